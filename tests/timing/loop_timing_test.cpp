@@ -1,19 +1,26 @@
-// Timing of the real loop on 2 cores (label timing, ~40 s). At 250 Hz and 1 kHz, on core 1 with
-// SCHED_FIFO 80, while core 0 runs a heavy numeric job (a CPU hog: dense Eigen LU solves and
-// products of 200 x 200 matrices, standing in for the identification / synthesis job) and the
-// plant side (sensor publication, ECU answers), we run in alternating 1.5 s slices
-//   - a bare clock_nanosleep(TIMER_ABSTIME) loop, and
-//   - the FlightLoop over the loopback HAL (real CAN codec) on the platform PeriodicTimer,
-// and assert: no allocation in the loop thread; every missed period counted and followed by a
-// clean resume (deadlines on the grid, no catch-up burst, step counter = executed + missed, the
-// plant got every command); loop lateness p50 and p99 within 1.5x + 50 us of the bare loop's.
-// The figures are printed and written to timing_loop.json in the build tree.
+// Timing of the real loop on 2 cores (label timing, ~45 s). At 250 Hz and at 1 kHz, on core 1
+// with SCHED_FIFO 80, while core 0 runs the adaptation job (subspace identification of an
+// 81-sensor record, then MIDAAS synthesis, over and over; adaptation_job.hpp) and the plant side
+// (sensor publication, ECU answers, a bus tap), we run in alternating short slices
+//   - a bare clock_nanosleep(TIMER_ABSTIME) loop (the floor the VM gives any program), and
+//   - the FlightLoop (81 sensors, SAS + a dense 3-mode-like G) over the loopback HAL (real CAN
+//     codec and buses) on the platform PeriodicTimer,
+// and assert only what the code controls:
+//   - no heap allocation in the loop thread;
+//   - every missed period counted and followed by a clean resume: TickAudit over every tick
+//     (deadline on the grid, never early, step gap == 1 + missed, no catch-up step), the
+//     timer's counters equal to the audit's, the loop's counters equal to what it was given;
+//   - every step's command reached the plant exactly once, in order: the k-th command frame on
+//     the bus decodes to the k-th step's command (telemetry) with alive counter k mod 16, and the
+//     ECU accepted exactly one command per step with nothing dropped;
+//   - loop lateness p50 and p99 within 1.5x + 50 us of the bare loop's, measured in the same run.
+// Never an absolute latency: host stalls of several ms happen on the shared VM and hit both.
+// Figures are printed and written to timing_loop_<rate>.json in the build tree.
 #include <gtest/gtest.h>
 #include <pthread.h>
 #include <sched.h>
 #include <time.h>
 
-#include <Eigen/Dense>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -23,11 +30,14 @@
 #include <vector>
 
 #include "fcs/loop/flight_loop.hpp"
+#include "hal/can/codec.hpp"
 #include "hal/loopback/loopback_links.hpp"
 #include "platform/rt/rt_thread.hpp"
 #include "platform/testing/allocation_counter.hpp"
 #include "platform/timing/monotonic_clock.hpp"
 #include "platform/timing/periodic_timer.hpp"
+#include "platform/timing/tick_audit.hpp"
+#include "tests/timing/adaptation_job.hpp"
 
 namespace midaas::fcs {
 namespace {
@@ -35,32 +45,32 @@ namespace {
 using platform::DurationHistogram;
 using platform::Nanoseconds;
 
+constexpr int kLoopCpu = 1;
+constexpr int kJobCpu = 0;
+constexpr int kLoopPriority = 80;
+// The plant side is real-time too (below the loop): frames must not pile up while the job and
+// other builds keep core 0 busy, or the bus queues would overflow for reasons outside the loop.
+constexpr int kPlantPriority = 60;
+
 std::int64_t now_ns() {
   timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return ts.tv_sec * 1'000'000'000LL + ts.tv_nsec;
 }
 
-void pin_other(int cpu) {
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  CPU_SET(cpu, &set);
-  pthread_setaffinity_np(pthread_self(), sizeof(set), &set);
-}
-
-platform::RtConfig loop_rt() {
+platform::RtConfig rt_config(int cpu, int priority) {
   platform::RtConfig rt;
-  rt.fifo_priority = 80;
-  rt.cpu = 1;
+  rt.fifo_priority = priority;
+  rt.cpu = cpu;
   rt.lock_memory = true;
-  rt.allow_non_rt = true;  // a refusal is reported in the output, the timing is then meaningless
+  rt.allow_non_rt = true;  // a refusal is reported; the timing is then not real-time
   return rt;
 }
 
-// The bare loop: the floor the VM gives any program.
+// The bare loop: absolute sleeps on the same grid rule (skip passed deadlines, no burst).
 DurationHistogram bare_loop(std::int64_t period_ns, std::int64_t slice_ns) {
   DurationHistogram h;
-  auto t = platform::start_rt_thread(loop_rt(), [&] {
+  auto t = platform::start_rt_thread(rt_config(kLoopCpu, kLoopPriority), [&] {
     std::int64_t next = now_ns() + period_ns;
     const std::int64_t end = next + slice_ns;
     while (next < end) {
@@ -72,7 +82,7 @@ DurationHistogram bare_loop(std::int64_t period_ns, std::int64_t slice_ns) {
       h.record(Nanoseconds(woke - next));
       next += period_ns;
       while (next < woke) {
-        next += period_ns;  // skip passed deadlines, like the loop's timer
+        next += period_ns;
       }
     }
   });
@@ -89,21 +99,91 @@ FcsConfig timing_config(double period_s) {
   c.sas.roll = {.stick_to_rate = 1.0, .stick_to_surface = 0.0, .kp = 0.13, .ki = 0.08};
   c.sas.pitch = {.stick_to_rate = 0.3, .stick_to_surface = 0.0, .kp = -0.32, .ki = -0.36};
   c.sas.yaw_damper_gain = -0.68;
-  c.health.sensor_stale_s = 1.0;  // the plant thread may be delayed by the hog; not under test
+  c.health.sensor_stale_s = 1.0;  // the plant thread may be delayed; staleness is not under test
   c.health.feedback_timeout_s = 1.0;
   return c;
 }
 
+// A dense G of rank 3 (three modes' K_i L_i), every entry non-zero: the compute cost of a 3-mode
+// MIDAAS gain on 81 sensors.
+GainSet three_mode_gain() {
+  GainSet g;
+  g.version = 1;
+  g.inputs = kInputs;
+  g.sensors = 81;
+  g.valid = true;
+  for (std::size_t mode = 0; mode < 3; ++mode) {
+    for (std::size_t i = 0; i < kSurfaces; ++i) {
+      const double k = 0.05 * std::cos(static_cast<double>(3 * mode + i + 1));
+      for (std::size_t j = 0; j < 81; ++j) {
+        g.at(i, j) += k * 0.02 * std::sin(static_cast<double>((mode + 1) * (j + 1)));
+      }
+    }
+  }
+  return g;
+}
+
+// One command as the plant saw it on the bus, and one as the loop recorded it.
+struct WireCommand {
+  std::array<double, kSurfaces> position{};
+  double throttle = 0.0;
+  std::uint8_t counter = 0;
+};
+struct StepCommand {
+  std::uint64_t step = 0;
+  std::array<double, kSurfaces> position{};
+  double throttle = 0.0;
+};
+
 struct LoopSliceResult {
   DurationHistogram lateness;
   DurationHistogram compute;
-  std::uint64_t steps = 0, missed = 0, overruns = 0, first_step = 0, last_step = 0;
-  std::uint64_t allocations = 0, bursts = 0, off_grid = 0, commands = 0;
+  std::uint64_t run = 0;            // steps executed
+  std::uint64_t missed_in_run = 0;  // Tick::missed_periods of executed steps
+  std::uint64_t missed_total = 0, overruns = 0;
+  std::uint64_t audit_violations = 0;
+  bool audit_agrees = false;
+  std::uint64_t allocations = 0;
+  std::uint64_t first_missed = 0, final_missed = 0;  // skips before the first / by the last tick
+  std::uint64_t loop_steps = 0, loop_missed = 0, loop_last_step = 0;
+  std::uint64_t first_run_step = 0, last_run_step = 0;
+  std::uint64_t send_failures = 0, telemetry_dropped = 0;
+  std::uint64_t ecu_accepted = 0, ecu_dropped = 0, tap_overflow = 0;
+  // Per-command comparison.
+  std::uint64_t wire_commands = 0, recorded_commands = 0;
+  std::uint64_t order_mismatches = 0, content_mismatches = 0, counter_mismatches = 0;
   bool rt_ok = false;
 };
 
-// The loop with its HAL for one slice: a plant thread on core 0 publishes sensor samples and
-// answers every command frame; the loop thread runs on core 1.
+void compare_commands(const std::vector<std::uint64_t>& run_steps,
+                      const std::vector<StepCommand>& recorded,
+                      const std::vector<WireCommand>& wire, LoopSliceResult& out) {
+  out.wire_commands = wire.size();
+  out.recorded_commands = recorded.size();
+  const std::size_t n = std::min(wire.size(), recorded.size());
+  for (std::size_t k = 0; k < recorded.size(); ++k) {
+    if (k >= run_steps.size() || recorded[k].step != run_steps[k]) {
+      ++out.order_mismatches;  // telemetry lost, duplicated or reordered a step
+    }
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    const WireCommand& w = wire[k];
+    const StepCommand& c = recorded[k];
+    bool same = hal::can::quantize_throttle(c.throttle) == w.throttle;
+    for (std::size_t i = 0; i < kSurfaces; ++i) {
+      same = same && hal::can::quantize_command_position(c.position[i]) == w.position[i];
+    }
+    if (!same) {
+      ++out.content_mismatches;
+    }
+    if (w.counter != ((wire[0].counter + k) & 0x0F)) {
+      ++out.counter_mismatches;  // a frame lost or repeated on the wire
+    }
+  }
+}
+
+// The loop with its HAL for one slice: a plant thread on core 0 publishes sensor samples,
+// answers every command, drains telemetry and taps the bus; the loop thread runs on core 1.
 LoopSliceResult loop_slice(double period_s, std::int64_t slice_ns) {
   LoopSliceResult out;
   const FcsConfig cfg = timing_config(period_s);
@@ -113,42 +193,34 @@ LoopSliceResult loop_slice(double period_s, std::int64_t slice_ns) {
   auto slot = std::make_unique<GainSlot>();
   auto ring = std::make_unique<TelemetryRing>();
   platform::MonotonicClock clock;
-  const auto period = Nanoseconds(static_cast<std::int64_t>(period_s * 1e9));
+  const auto period = Nanoseconds(static_cast<std::int64_t>(std::llround(period_s * 1e9)));
   platform::PeriodicTimer timer(clock, period);
+  platform::TickAudit audit(timer);
   LoopPorts ports{
       &actuators.flight_side(), &sensors.source(), &pilot.source(), slot.get(), ring.get(), &clock};
   auto loop = std::make_unique<FlightLoop>(cfg, ports);
-  GainSet g;  // a 3-mode-like dense G: every entry non-zero
-  g.version = 1;
-  g.inputs = kInputs;
-  g.sensors = 81;
-  g.valid = true;
-  for (std::size_t i = 0; i < kSurfaces; ++i) {
-    for (std::size_t j = 0; j < 81; ++j) {
-      g.at(i, j) = 1e-4 * std::sin(static_cast<double>(i * 81 + j));
-    }
-  }
-  slot->publish(g);
+  slot->publish(three_mode_gain());
 
-  std::atomic<bool> stop{false};
-  std::thread plant([&] {
-    pin_other(0);
+  const auto capacity = static_cast<std::size_t>(slice_ns / period.count()) + 16;
+  std::vector<std::uint64_t> run_steps(capacity);  // written by the loop thread, sized here
+  std::vector<StepCommand> recorded;
+  std::vector<WireCommand> wire;
+  recorded.reserve(capacity);
+  wire.reserve(capacity);
+
+  std::atomic<bool> loop_done{false};
+  std::atomic<bool> plant_ready{false};
+  auto plant_body = [&] {
     hal::SensorSample s;
     s.count = 81;
     for (std::size_t i = 0; i < 81; ++i) {
       s.valid.set(i);
     }
     hal::ActuatorCommand cmd;
-    while (!stop.load(std::memory_order_relaxed)) {
-      s.sequence += 1;
-      s.publish_time_ns = now_ns();
-      for (std::size_t i = 0; i < 81; ++i) {
-        s.values[i] = 0.01 * std::sin(1e-9 * static_cast<double>(s.publish_time_ns) * (i + 1));
-      }
-      sensors.sink().publish(s);
+    hal::can::CanFrame frame;
+    auto drain_all = [&] {
       while (actuators.plant_side().poll(now_ns(), cmd)) {
-        // poll() hands over only the newest command; cmd.step counts every accepted one.
-        out.commands = cmd.step;
+        out.ecu_accepted = cmd.step;  // the ECU's count of accepted commands
         for (std::size_t i = 0; i < kSurfaces; ++i) {
           hal::SurfaceReport r;
           r.position_rad = cmd.position_rad[i];
@@ -157,42 +229,68 @@ LoopSliceResult loop_slice(double period_s, std::int64_t slice_ns) {
           actuators.plant_side().send_feedback(hal::surface_at(i), r);
         }
       }
-      ring->drain([](const TelemetryRecord&) {});
+      // Every frame on the bus, in order: the command frames are the per-command record.
+      while (actuators.tap().receive(frame) == hal::can::RxStatus::kFrame) {
+        hal::can::CommandPayload p;
+        if (hal::can::classify(frame) == hal::can::FrameKind::kCommand &&
+            hal::can::decode_command(frame, p) == hal::can::DecodeError::kNone) {
+          wire.push_back({p.position_rad, p.throttle, p.counter});
+        }
+      }
+      ring->drain([&](const TelemetryRecord& r) {
+        StepCommand c;
+        c.step = r.step;
+        for (std::size_t i = 0; i < kSurfaces; ++i) {
+          c.position[i] = r.command[i];
+        }
+        c.throttle = r.command[kThrottle];
+        recorded.push_back(c);
+      });
+    };
+    plant_ready.store(true);
+    while (!loop_done.load(std::memory_order_acquire)) {
+      s.sequence += 1;
+      s.publish_time_ns = now_ns();
+      for (std::size_t i = 0; i < 81; ++i) {
+        s.values[i] = 0.01 * std::sin(1e-9 * static_cast<double>(s.publish_time_ns) * (i + 1));
+      }
+      sensors.sink().publish(s);
+      drain_all();
       std::this_thread::sleep_for(std::chrono::microseconds(200));
     }
-  });
+    drain_all();  // the loop has stopped: everything it sent is on the bus now
+  };
+  auto plant = platform::start_rt_thread(rt_config(kJobCpu, kPlantPriority), plant_body);
+  if (!plant.ok()) {
+    ADD_FAILURE() << "plant thread: " << plant.error().message;
+    return out;
+  }
+  while (!plant_ready.load()) {
+    std::this_thread::yield();
+  }
 
-  auto t = platform::start_rt_thread(loop_rt(), [&] {
+  auto t = platform::start_rt_thread(rt_config(kLoopCpu, kLoopPriority), [&] {
     timer.start();
     loop->start(timer.origin().count());
-    const std::int64_t end = timer.origin().count() + slice_ns;
+    const Nanoseconds end = timer.origin() + Nanoseconds(slice_ns);
     platform::ScopedAllocationCheck check;
-    std::int64_t prev_woke = 0;
-    std::uint64_t prev_step = 0;
-    bool first = true;
     while (true) {
       const auto tick = timer.wait_next();
-      if (tick.deadline.count() >= end) {
+      audit.observe(tick);  // every tick, also the one that ends the slice
+      if (tick.deadline >= end || out.run == run_steps.size()) {
+        out.final_missed = tick.missed_periods;
         break;
       }
       loop->step(tick);
-      if (first) {
-        out.first_step = tick.step;
-        first = false;
+      run_steps[out.run] = tick.step;
+      if (out.run == 0) {
+        out.first_run_step = tick.step;
+        out.first_missed = tick.missed_periods;
       } else {
-        // No catch-up burst: after a late step the next one waits for its own deadline.
-        if (tick.woke.count() - prev_woke < period.count() / 4 && tick.step == prev_step + 1 &&
-            tick.lateness.count() > period.count() / 2) {
-          ++out.bursts;
-        }
+        out.missed_in_run += tick.missed_periods;
       }
-      if (tick.deadline != timer.deadline(tick.step)) {
-        ++out.off_grid;
-      }
-      prev_woke = tick.woke.count();
-      prev_step = tick.step;
-      out.last_step = tick.step;
-      ++out.steps;
+      out.last_run_step = tick.step;
+      ++out.run;
     }
     out.allocations = check.allocations();
   });
@@ -200,42 +298,26 @@ LoopSliceResult loop_slice(double period_s, std::int64_t slice_ns) {
   if (t.ok()) {
     t->thread.join();
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(20));  // last feedback frames
-  stop.store(true);
-  plant.join();
+  loop_done.store(true, std::memory_order_release);
+  plant->thread.join();
+
+  run_steps.resize(out.run);
   out.lateness = timer.lateness();
   out.compute = loop->compute_time().histogram();
-  out.missed = timer.missed_periods();
+  out.missed_total = timer.missed_periods();
   out.overruns = timer.overruns();
+  out.audit_violations = audit.violations();
+  out.audit_agrees = audit.agrees_with_timer();
+  out.loop_steps = loop->counters().steps.load();
+  out.loop_missed = loop->counters().missed_periods.load();
+  out.loop_last_step = loop->counters().last_step.load();
+  out.send_failures = loop->counters().send_failures.load();
+  out.telemetry_dropped = loop->counters().telemetry_dropped.load();
+  out.ecu_dropped = actuators.plant_side().stats().dropped();
+  out.tap_overflow = actuators.tap().receive_overflows();
+  compare_commands(run_steps, recorded, wire, out);
   return out;
 }
-
-// The heavy job on core 0 for the whole test.
-class CpuHog {
- public:
-  CpuHog() {
-    thread_ = std::thread([this] {
-      pin_other(0);
-      Eigen::MatrixXd a = Eigen::MatrixXd::Random(200, 200);
-      Eigen::MatrixXd b = Eigen::MatrixXd::Random(200, 200);
-      while (!stop_.load(std::memory_order_relaxed)) {
-        b = a.partialPivLu().solve(b) * 0.5 + a * b * 1e-3;
-        b /= std::max(1.0, b.norm());
-        ++rounds_;
-      }
-    });
-  }
-  ~CpuHog() {
-    stop_.store(true);
-    thread_.join();
-  }
-  std::uint64_t rounds() const { return rounds_.load(); }
-
- private:
-  std::atomic<bool> stop_{false};
-  std::atomic<std::uint64_t> rounds_{0};
-  std::thread thread_;
-};
 
 double us(Nanoseconds ns) {
   return static_cast<double>(ns.count()) * 1e-3;
@@ -246,63 +328,102 @@ struct RateFigures {
   std::uint64_t steps = 0, missed = 0, overruns = 0;
 };
 
-void run_rate(double rate_hz, int slices, const char* name) {
-  CpuHog hog;
+void check_slice(const LoopSliceResult& r, int slice) {
+  SCOPED_TRACE("slice " + std::to_string(slice));
+  EXPECT_EQ(r.allocations, 0u) << "the loop thread allocated";
+  // Timer: every tick on the grid, never early, gaps == 1 + counted misses, no catch-up step;
+  // its counters tell the same story as the ticks it handed out.
+  EXPECT_EQ(r.audit_violations, 0u);
+  EXPECT_TRUE(r.audit_agrees);
+  // Loop counters: the steps it ran, the misses among them, the last step.
+  EXPECT_EQ(r.loop_steps, r.run);
+  EXPECT_EQ(r.loop_last_step, r.last_run_step);
+  EXPECT_EQ(r.loop_missed, r.first_missed + r.missed_in_run);
+  // Run steps span exactly the steps run plus the periods counted missed between them; the
+  // periods skipped before the first and by the tick that ended the slice complete the timer's.
+  EXPECT_EQ(r.last_run_step - r.first_run_step + 1, r.run + r.missed_in_run);
+  EXPECT_EQ(r.missed_total, r.first_missed + r.missed_in_run + r.final_missed);
+  // Plant: every step's command arrived exactly once, in order, nothing dropped anywhere.
+  EXPECT_EQ(r.send_failures, 0u);
+  EXPECT_EQ(r.telemetry_dropped, 0u);
+  EXPECT_EQ(r.tap_overflow, 0u);
+  EXPECT_EQ(r.recorded_commands, r.run);
+  EXPECT_EQ(r.wire_commands, r.run) << "command frames on the bus != steps run";
+  EXPECT_EQ(r.ecu_accepted, r.run) << "commands the ECU accepted != steps run";
+  EXPECT_EQ(r.ecu_dropped, 0u);
+  EXPECT_EQ(r.order_mismatches, 0u);
+  EXPECT_EQ(r.content_mismatches, 0u) << "a frame did not carry its step's command";
+  EXPECT_EQ(r.counter_mismatches, 0u);
+}
+
+void run_rate(double rate_hz, int slices, std::int64_t slice_ns, const char* name) {
+  test::AdaptationJob job(kJobCpu);
   const double period_s = 1.0 / rate_hz;
-  const auto period_ns = static_cast<std::int64_t>(period_s * 1e9);
-  const std::int64_t slice_ns = 1'500'000'000;
+  const auto period_ns = static_cast<std::int64_t>(std::llround(period_s * 1e9));
   RateFigures f;
+  bool rt_ok = true;
   for (int i = 0; i < slices; ++i) {
-    f.bare.merge(bare_loop(period_ns, slice_ns));
-    const LoopSliceResult r = loop_slice(period_s, slice_ns);
-    if (!r.rt_ok) {
-      std::printf("note: SCHED_FIFO / affinity refused: timing figures are not real-time\n");
+    // Alternate which one goes first, so neither always follows the other.
+    DurationHistogram bare;
+    LoopSliceResult r;
+    if (i % 2 == 0) {
+      bare = bare_loop(period_ns, slice_ns);
+      r = loop_slice(period_s, slice_ns);
+    } else {
+      r = loop_slice(period_s, slice_ns);
+      bare = bare_loop(period_ns, slice_ns);
     }
+    rt_ok = rt_ok && r.rt_ok;
+    check_slice(r, i);
+    f.bare.merge(bare);
     f.loop.merge(r.lateness);
     f.compute.merge(r.compute);
-    f.steps += r.steps;
-    f.missed += r.missed;
+    f.steps += r.run;
+    f.missed += r.missed_total;
     f.overruns += r.overruns;
-    EXPECT_EQ(r.allocations, 0u) << "the loop thread allocated";
-    EXPECT_EQ(r.off_grid, 0u) << "a step's deadline left the grid t0 + k * period";
-    EXPECT_EQ(r.bursts, 0u) << "catch-up burst after a late step";
-    // Step counter consistent: every grid period was either run or counted as missed.
-    EXPECT_EQ(r.last_step - r.first_step + 1, r.steps + r.missed);
-    // The plant got every command the loop sent (the ECU side saw the same step count).
-    EXPECT_GE(r.commands + 2, r.steps);
+  }
+  if (!rt_ok) {
+    std::printf("note: SCHED_FIFO / affinity refused: timing figures are not real-time\n");
   }
   std::printf(
       "%s: bare lateness p50 %.1f p99 %.1f p99.9 %.1f max %.1f us | loop lateness p50 %.1f p99 "
-      "%.1f p99.9 %.1f max %.1f us | compute p50 %.1f p99.9 %.1f max %.1f us | %llu steps, %llu "
-      "missed periods in %llu overruns; hog rounds %llu\n",
+      "%.1f p99.9 %.1f max %.1f us | compute p50 %.1f p99 %.1f p99.9 %.1f max %.1f us | %llu "
+      "steps, %llu missed periods in %llu overruns | job: %llu identifications, %llu syntheses, "
+      "%llu failed\n",
       name, us(f.bare.percentile(0.5)), us(f.bare.percentile(0.99)), us(f.bare.percentile(0.999)),
       us(f.bare.max()), us(f.loop.percentile(0.5)), us(f.loop.percentile(0.99)),
       us(f.loop.percentile(0.999)), us(f.loop.max()), us(f.compute.percentile(0.5)),
-      us(f.compute.percentile(0.999)), us(f.compute.max()),
+      us(f.compute.percentile(0.99)), us(f.compute.percentile(0.999)), us(f.compute.max()),
       static_cast<unsigned long long>(f.steps), static_cast<unsigned long long>(f.missed),
-      static_cast<unsigned long long>(f.overruns), static_cast<unsigned long long>(hog.rounds()));
+      static_cast<unsigned long long>(f.overruns),
+      static_cast<unsigned long long>(job.identifications()),
+      static_cast<unsigned long long>(job.syntheses()),
+      static_cast<unsigned long long>(job.failures()));
   std::ofstream(std::string(MIDAAS_BINARY_DIR) + "/timing_loop_" + name + ".json")
       << "{\"bare_p50_us\": " << us(f.bare.percentile(0.5))
       << ", \"bare_p99_us\": " << us(f.bare.percentile(0.99))
+      << ", \"bare_p999_us\": " << us(f.bare.percentile(0.999))
+      << ", \"bare_max_us\": " << us(f.bare.max())
       << ", \"loop_p50_us\": " << us(f.loop.percentile(0.5))
       << ", \"loop_p99_us\": " << us(f.loop.percentile(0.99))
       << ", \"loop_p999_us\": " << us(f.loop.percentile(0.999))
       << ", \"loop_max_us\": " << us(f.loop.max())
+      << ", \"compute_p50_us\": " << us(f.compute.percentile(0.5))
       << ", \"compute_p999_us\": " << us(f.compute.percentile(0.999)) << ", \"steps\": " << f.steps
-      << ", \"missed\": " << f.missed << "}\n";
+      << ", \"missed\": " << f.missed << ", \"overruns\": " << f.overruns << "}\n";
+  // The load was real: the job completed identifications while the loop ran.
+  EXPECT_GE(job.identifications(), 1u);
   // The loop adds no jitter of its own beyond the floor measured in the same run.
   EXPECT_LE(us(f.loop.percentile(0.5)), 1.5 * us(f.bare.percentile(0.5)) + 50.0);
   EXPECT_LE(us(f.loop.percentile(0.99)), 1.5 * us(f.bare.percentile(0.99)) + 50.0);
 }
 
 TEST(LoopTiming, At250HzBesideBareLoopUnderLoad) {
-  run_rate(250.0, 6, "250hz");
+  run_rate(250.0, 20, 500'000'000, "250hz");
 }
 
-// Disabled (issue 5 open): under host stalls the step span and steps + missed periods disagreed by
-// 2 (1498 vs 1500) once in a clean-checkout run; the accounting at an overrun needs a look.
-TEST(LoopTiming, DISABLED_At1kHzBesideBareLoopUnderLoad) {
-  run_rate(1000.0, 6, "1khz");
+TEST(LoopTiming, At1kHzBesideBareLoopUnderLoad) {
+  run_rate(1000.0, 20, 500'000'000, "1khz");
 }
 
 }  // namespace
