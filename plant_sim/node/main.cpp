@@ -91,8 +91,14 @@ int main(int argc, char** argv) {
   app.add_option("--summary", summary_path, "truth summary JSON written at exit");
   app.add_option("--throttle-trim", so.throttle_trim, "lever position of zero thrust increment");
   app.add_option("--roll-rate-per-stick", so.roll_rate_per_stick, "for the tracking error");
+  std::string pilot_model = "attitude";
+  app.add_option("--pilot", pilot_model,
+                 "attitude (pilot tracks attitude targets) or open-loop (scripted stick)")
+      ->check(CLI::IsMember({"attitude", "open-loop"}));
   app.add_option("--pitch-rate-per-stick", so.pitch_rate_per_stick, "for the tracking error");
   CLI11_PARSE(app, argc, argv);
+  so.pilot_model = pilot_model == "open-loop" ? plant::node::PilotModel::open_loop
+                                              : plant::node::PilotModel::attitude;
 
   auto scenario = plant::load_scenario(scenario_path);
   if (!scenario.ok())
@@ -185,18 +191,23 @@ int main(int argc, char** argv) {
   const plant::node::FlightTruth truth = station->truth();
   std::printf(
       "midaas-plant: %lld frames, %llu commands, flex accel RMS %.6g, tracking RMS %.6g, "
-      "max |x| %.3g\n",
+      "%s%s\n",
       static_cast<long long>(truth.frames),
       static_cast<unsigned long long>(truth.commands_received), truth.flex_accel_rms,
-      truth.tracking_rms, truth.max_abs_state);
+      truth.tracking_rms, truth.stable ? "stable" : "UNSTABLE: ", truth.verdict.c_str());
   if (!summary_path.empty()) {
     nlohmann::json j;
     j["frames"] = truth.frames;
     j["commands"] = truth.commands_received;
     j["flex_accel_rms"] = truth.flex_accel_rms;
     j["tracking_rms"] = truth.tracking_rms;
-    j["max_abs_state"] = truth.max_abs_state;
-    j["stable"] = truth.max_abs_state < 1e3;
+    j["stable"] = truth.stable;
+    j["verdict"] = truth.verdict;
+    j["max_body_rate"] = truth.max_body_rate;
+    j["max_attitude"] = truth.max_attitude;
+    j["max_flex_accel"] = truth.max_flex_accel;
+    j["max_modal_velocity"] = truth.max_modal_velocity;
+    j["max_thrust_n"] = truth.max_thrust_n;
     j["mode_velocity_rms"] = truth.mode_velocity_rms;
     j["lockstep_timeouts"] = lockstep_timeouts;
     j["t0_monotonic_ns"] = t0_ns;

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 namespace midaas::plant::node {
 
@@ -47,12 +49,63 @@ PlantStation::PlantStation(ScenarioRunner runner, PilotTask pilot, StationOption
 }
 
 void PlantStation::update_pilot() {
-  const PilotInput in = pilot_.sample(runner_.simulator().time());
-  const auto stick = [&](double v) { return std::clamp(v * options_.stick_per_rad, -1.0, 1.0); };
-  pilot_cmd_.stick_pitch = stick(in.axis[0]);
-  pilot_cmd_.stick_roll = stick(in.axis[1]);
-  pilot_cmd_.pedal = stick(in.axis[2]);
+  const Simulator& sim = runner_.simulator();
+  const PilotInput in = pilot_.sample(sim.time());
+  const auto clamp1 = [](double v) { return std::clamp(v, -1.0, 1.0); };
+  if (options_.pilot_model == PilotModel::attitude) {
+    // The pilot sees the true attitude (the horizon) and flies the target bar.
+    const Eigen::VectorXd& x = sim.state();
+    target_[0] = in.axis[0] * options_.pitch_target_per_axis;
+    target_[1] = in.axis[1] * options_.roll_target_per_axis;
+    pilot_cmd_.stick_pitch =
+        clamp1(options_.pitch_stick_per_rad * (target_[0] - x(StateLayout::theta)));
+    pilot_cmd_.stick_roll =
+        clamp1(options_.roll_stick_per_rad * (target_[1] - x(StateLayout::phi)));
+  } else {
+    pilot_cmd_.stick_pitch = clamp1(in.axis[0] * options_.stick_per_rad);
+    pilot_cmd_.stick_roll = clamp1(in.axis[1] * options_.stick_per_rad);
+  }
+  pilot_cmd_.pedal = clamp1(in.axis[2] * options_.stick_per_rad);
   pilot_cmd_.throttle = options_.throttle_trim;
+}
+
+void PlantStation::judge(const Eigen::VectorXd& x, double flex_peak) {
+  const StateLayout& L = runner_.simulator().model().layout;
+  FlightTruth& k = peaks_;
+  k.max_body_rate = std::max({k.max_body_rate, std::fabs(x(StateLayout::p)),
+                              std::fabs(x(StateLayout::q)), std::fabs(x(StateLayout::r))});
+  k.max_attitude =
+      std::max({k.max_attitude, std::fabs(x(StateLayout::theta)), std::fabs(x(StateLayout::phi))});
+  k.max_flex_accel = std::max(k.max_flex_accel, flex_peak);
+  for (int m = 0; m < L.mode_count; ++m) {
+    k.max_modal_velocity = std::max(k.max_modal_velocity, std::fabs(x(L.eta_dot(m))));
+  }
+  k.max_thrust_n = std::max(k.max_thrust_n, std::fabs(x(L.thrust)));
+  if (!k.stable) {
+    return;  // the first reason is the one reported
+  }
+  const double t = runner_.simulator().time();
+  const auto over = [&](double v, double bound, const char* what, const char* unit) {
+    if (v <= bound) {  // also false for NaN
+      return false;
+    }
+    char text[160];
+    std::snprintf(text, sizeof text, "%s %.4g %s exceeds %.4g at t = %.3f s", what, v, unit, bound,
+                  t);
+    k.verdict = text;
+    k.stable = false;
+    return true;
+  };
+  const StationOptions& o = options_;
+  if (!x.allFinite()) {
+    k.stable = false;
+    k.verdict = "non-finite state at t = " + std::to_string(t) + " s";
+    return;
+  }
+  (void)(over(k.max_body_rate, o.max_body_rate, "body rate", "rad/s") ||
+         over(k.max_attitude, o.max_attitude, "attitude", "rad") ||
+         over(k.max_flex_accel, o.max_flex_accel, "flexible acceleration", "m/s^2") ||
+         over(k.max_modal_velocity, o.max_modal_velocity, "modal velocity", "1/s"));
 }
 
 void PlantStation::publish(hal::SensorSink& sensors, hal::PilotSink* pilot,
@@ -123,22 +176,30 @@ void PlantStation::advance() {
   const Eigen::VectorXd& x = sim.state();
   const Eigen::MatrixXd& C = sim.model().continuous.C;
   double flex = 0.0;
+  double flex_peak = 0.0;
   for (const int row : accel_rows_) {
     double a = 0.0;
     for (const int j : flex_states_) {
       a += C(row, j) * x(j);
     }
     flex += a * a;
+    flex_peak = std::max(flex_peak, std::fabs(a));
   }
   flex_sq_ += accel_rows_.empty() ? 0.0 : flex / static_cast<double>(accel_rows_.size());
   for (std::size_t m = 0; m < mode_sq_.size(); ++m) {
     const double v = sim.modal_velocity(static_cast<int>(m));
     mode_sq_[m] += v * v;
   }
-  const double ep = options_.roll_rate_per_stick * pilot_cmd_.stick_roll - x(StateLayout::p);
-  const double eq = options_.pitch_rate_per_stick * pilot_cmd_.stick_pitch - x(StateLayout::q);
-  track_sq_ += ep * ep + eq * eq;
-  max_abs_ = std::max(max_abs_, x.cwiseAbs().maxCoeff());
+  if (options_.pilot_model == PilotModel::attitude) {
+    const double e_theta = target_[0] - x(StateLayout::theta);
+    const double e_phi = target_[1] - x(StateLayout::phi);
+    track_sq_ += e_theta * e_theta + e_phi * e_phi;
+  } else {
+    const double ep = options_.roll_rate_per_stick * pilot_cmd_.stick_roll - x(StateLayout::p);
+    const double eq = options_.pitch_rate_per_stick * pilot_cmd_.stick_pitch - x(StateLayout::q);
+    track_sq_ += ep * ep + eq * eq;
+  }
+  judge(x, flex_peak);
   ++frames_;
 
   runner_.step(c);
@@ -146,7 +207,7 @@ void PlantStation::advance() {
 }
 
 FlightTruth PlantStation::truth() const {
-  FlightTruth t;
+  FlightTruth t = peaks_;
   t.frames = frames_;
   const double n = frames_ > 0 ? static_cast<double>(frames_) : 1.0;
   t.flex_accel_rms = std::sqrt(flex_sq_ / n);
@@ -154,7 +215,6 @@ FlightTruth PlantStation::truth() const {
     t.mode_velocity_rms.push_back(std::sqrt(s / n));
   }
   t.tracking_rms = std::sqrt(track_sq_ / n);
-  t.max_abs_state = max_abs_;
   t.commands_received = commands_;
   return t;
 }

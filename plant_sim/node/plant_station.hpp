@@ -10,6 +10,7 @@
 // It also keeps the truth numbers a flight is judged by (flexible response, tracking error),
 // which only the plant can know exactly.
 
+#include <Eigen/Dense>
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -25,13 +26,38 @@
 
 namespace midaas::plant::node {
 
+// How the pilot flies the scenario's pitch and roll tracking segments.
+//  attitude (default): the segments are attitude targets (axis value x target_per_axis, rad)
+//    and the pilot closes the loop on the aircraft's true attitude, stick = gain x error, like
+//    the paper's pilots tracking a target bar. Attitude stays bounded; tracking error is the
+//    attitude error.
+//  open_loop: the segments are the stick itself (axis x stick_per_rad); attitude integrates the
+//    commanded rates (a random walk on a rate-command aircraft); tracking error is the body-rate
+//    error against stick x rate_per_stick. For identification-like runs only.
+enum class PilotModel { attitude, open_loop };
+
 struct StationOptions {
   double throttle_trim = 0.5;  // lever position meaning zero thrust increment (fcs trim)
-  double stick_per_rad = 2.0;  // pilot-task axis value (surface rad) -> normalised stick
-  // Commanded body rate per unit stick, for the tracking error (the fcs config's stick_to_rate).
+  PilotModel pilot_model = PilotModel::attitude;
+  // attitude pilot: target = axis value x target_per_axis (rad); stick = gain x (target - angle)
+  double pitch_target_per_axis = 0.2;  // 0.25 axis amplitude -> 2.9 deg pitch steps
+  double roll_target_per_axis = 1.0;   // 0.3 axis amplitude -> 17 deg bank steps
+  // Crossover-model gains (stick per rad): attitude bandwidth = gain x rate_per_stick, here
+  // 1.5 rad/s in pitch and roll, well inside the SAS rate loops (4.5 and 2.5 rad/s).
+  double pitch_stick_per_rad = 5.0;
+  double roll_stick_per_rad = 1.5;
+  double stick_per_rad = 2.0;  // open-loop pilot and pedal: axis value -> normalised stick
+  // Commanded body rate per unit stick (the fcs config's stick_to_rate), for the open-loop
+  // pilot's tracking error.
   double roll_rate_per_stick = 1.0;
   double pitch_rate_per_stick = 0.3;
   int heartbeat_every = 25;  // frames between heartbeats (10 Hz at 250 Hz)
+  // Divergence bounds of the stability verdict, physical quantities only (states in mixed
+  // units such as the thrust in N are never compared with a common number).
+  double max_body_rate = 3.0;       // rad/s, |p|, |q|, |r|
+  double max_attitude = 1.2;        // rad, |theta|, |phi|: the linear model's validity
+  double max_flex_accel = 200.0;    // m/s^2, flexible part of any accelerometer channel
+  double max_modal_velocity = 5.0;  // per structural mode, |eta_dot|
 };
 
 // An ECU that stops answering at a time (unplugged): no feedback, no heartbeat, and its
@@ -46,8 +72,17 @@ struct FlightTruth {
   std::int64_t frames = 0;
   double flex_accel_rms = 0.0;  // RMS over time and channels of the flexible part of ax/ay/az
   std::vector<double> mode_velocity_rms;  // per structural mode: RMS of eta_dot
-  double tracking_rms = 0.0;              // RMS of (p_cmd - p, q_cmd - q), rigid rates, rad/s
-  double max_abs_state = 0.0;             // divergence check
+  // RMS rigid-body tracking error: attitude pilot (theta_t - theta, phi_t - phi) in rad;
+  // open-loop pilot (p_cmd - p, q_cmd - q) in rad/s.
+  double tracking_rms = 0.0;
+  // Peaks of the physical quantities the stability verdict bounds (StationOptions::max_*).
+  double max_body_rate = 0.0;
+  double max_attitude = 0.0;
+  double max_flex_accel = 0.0;
+  double max_modal_velocity = 0.0;
+  double max_thrust_n = 0.0;  // |thrust increment|, reported (the auto-throttle's work)
+  bool stable = true;         // every peak within its bound, no NaN
+  std::string verdict;        // which bound was exceeded, when not stable
   std::uint64_t commands_received = 0;
 };
 
@@ -81,6 +116,7 @@ class PlantStation {
   PlantStation(ScenarioRunner runner, PilotTask pilot, StationOptions options,
                std::vector<EcuOutage> outages);
   void update_pilot();
+  void judge(const Eigen::VectorXd& x, double flex_peak);
 
   ScenarioRunner runner_;
   PilotTask pilot_;
@@ -98,7 +134,8 @@ class PlantStation {
   double flex_sq_ = 0.0;
   std::vector<double> mode_sq_;
   double track_sq_ = 0.0;
-  double max_abs_ = 0.0;
+  double target_[2] = {0.0, 0.0};  // attitude pilot: pitch, roll target (rad)
+  FlightTruth peaks_;
   std::int64_t frames_ = 0;
 };
 

@@ -9,3 +9,17 @@ if(TARGET midaas::plant)
   midaas_gtest(NAME test_fcs_sas_design LABEL unit SOURCES sas_design_test.cpp
                DEPS midaas::fcs midaas::plant)
 endif()
+if(TARGET midaas::plant AND TARGET midaas::fcs_app)
+  midaas_gtest(NAME test_fcs_closed_loop LABEL unit SOURCES closed_loop_test.cpp
+               DEPS midaas::fcs_app midaas::fcs midaas::plant)
+endif()
+# Lockstep flights through `midaas fly` (target of tools/): the SAS-only tracking flight is stable
+# and repeatable; the open-loop scripted pilot's attitude random walk is judged out of bounds.
+add_test(NAME fcs_fly_sas_only
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fly_repeatable.sh $<TARGET_FILE:midaas>
+                 ${CMAKE_CURRENT_BINARY_DIR}/fly_sas_only)
+add_test(NAME fcs_fly_open_loop_pilot_judged_unstable
+         COMMAND $<TARGET_FILE:midaas> fly --seconds 20 --pilot open-loop)
+set_tests_properties(fcs_fly_sas_only PROPERTIES LABELS integration TIMEOUT 60)
+set_tests_properties(fcs_fly_open_loop_pilot_judged_unstable PROPERTIES LABELS integration
+                     TIMEOUT 60 PASS_REGULAR_EXPRESSION "closed loop stable +NO -- attitude")

@@ -38,7 +38,7 @@ for n in flights:
     if plant[n] and fcs[n]:
         steps = fcs[n]["steps"]
         check(f"{n}: closed loop stable", plant[n]["stable"],
-              f"max |x| {plant[n]['max_abs_state']:.3g}, {steps} fcs steps, "
+              f"{plant[n]['verdict'] or 'peaks within bounds'}, body rate {plant[n]['max_body_rate']:.3g} rad/s, flex accel {plant[n]['max_flex_accel']:.3g} m/s^2, {steps} fcs steps, "
               f"{fcs[n]['missed_periods']} missed periods")
         check(f"{n}: the loop kept flying", steps >= 0.95 * 12 * 250, f"{steps} steps")
 

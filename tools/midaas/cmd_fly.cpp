@@ -9,6 +9,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <complex>
 #include <cstdio>
@@ -19,6 +20,7 @@
 #include <vector>
 
 #include "adapt/synthesis/pole_tracking.hpp"
+#include "fcs/app/closed_loop.hpp"
 #include "fcs/app/gain_file.hpp"
 #include "fcs/app/telemetry_writer.hpp"
 #include "fcs/config/fcs_config.hpp"
@@ -46,6 +48,7 @@ struct FlyOptions {
   std::string freeze;    // "surface:time"
   std::string unplug;    // "surface:time"
   std::string modes_of;  // gain file whose design modes are the table's problem modes
+  std::string pilot = "attitude";
 };
 
 [[noreturn]] void fail(const std::string& message, int code = 2) {
@@ -111,6 +114,8 @@ void run(const FlyOptions& o) {
   so.throttle_trim = cfg->sas.throttle_trim;
   so.roll_rate_per_stick = cfg->sas.roll.stick_to_rate;
   so.pitch_rate_per_stick = cfg->sas.pitch.stick_to_rate;
+  so.pilot_model = o.pilot == "open-loop" ? plant::node::PilotModel::open_loop
+                                          : plant::node::PilotModel::attitude;
   auto station = plant::node::PlantStation::create(plant::reference_aircraft_config(),
                                                    std::move(scenario.value()), o.configuration,
                                                    o.condition, so, outages);
@@ -165,14 +170,18 @@ void run(const FlyOptions& o) {
   for (std::int64_t k = 0; k < steps; ++k) {
     const std::int64_t t_ns = timer.deadline(timer.next_step()).count();
     station->publish(sensors.sink(), &pilot.sink(), actuators.plant_side(), t_ns);
-    loop->step(timer.wait_next());
+    const auto tick = timer.wait_next();
+    // Compute time on the host clock: the lockstep clock does not move inside a step.
+    const auto begin = std::chrono::steady_clock::now();
+    loop->step(tick);
+    compute.record(std::chrono::duration_cast<midaas::platform::Nanoseconds>(
+        std::chrono::steady_clock::now() - begin));
     // Lockstep: the plant steps only once the command of this step is on the bus.
     if (!station->receive(actuators.plant_side(), t_ns)) {
       fail("lockstep broken: no command frame for step " + std::to_string(k), 3);
     }
     station->advance();
     const fcs::TelemetryRecord& r = loop->last_record();
-    compute.record(midaas::platform::Nanoseconds(r.compute_ns));
     for (std::size_t i = 0; i < fcs::kSurfaces; ++i) {
       if (first_flag_step[i] < 0 && r.surface_flags[i] != 0)
         first_flag_step[i] = k;
@@ -224,7 +233,17 @@ void run(const FlyOptions& o) {
       problem.push_back(idx[i]);
   }
 
-  const bool stable = truth.max_abs_state < 1e3;
+  // Stability, judged twice: the closed-loop eigenvalues of the truth model with the loop's
+  // linear laws (SAS + G at the loop step), and the flight's physical peaks (body rates,
+  // attitude, flexible accelerations, modal velocities) within the station's bounds.
+  Eigen::MatrixXd G_loop = Eigen::MatrixXd::Zero(fcs::kInputs, static_cast<Eigen::Index>(p));
+  if (gains) {
+    G_loop = gains->G;
+  }
+  auto eig = fcs::closed_loop_verdict(model.continuous, cfg->sas, G_loop, period);
+  if (!eig.ok())
+    fail(eig.error().message);
+  const bool stable = eig->stable && truth.stable;
   std::printf("flight: %s %s, %s, %.1f s at %.0f Hz, gains %s\n", o.aircraft.c_str(),
               o.configuration.c_str(), model.condition.c_str(), o.seconds, 1.0 / period,
               gains ? o.gains.c_str() : "none (SAS only)");
@@ -237,10 +256,20 @@ void run(const FlyOptions& o) {
   }
   std::printf("flexible acceleration RMS (ax/ay/az, %zu ch)  %.6g m/s^2\n", p / 3,
               truth.flex_accel_rms);
-  std::printf("rigid-body tracking error RMS (p, q)       %.6g rad/s\n", truth.tracking_rms);
-  std::printf("closed loop stable                         %s (max |x| %.3g)\n",
-              stable ? "yes" : "NO", truth.max_abs_state);
-  std::printf("loop compute p50 / p99 / max               %.1f / %.1f / %.1f us (lockstep)\n",
+  std::printf("rigid-body tracking error RMS %s %.6g %s\n",
+              o.pilot == "open-loop" ? "(p, q)          " : "(theta, phi)    ", truth.tracking_rms,
+              o.pilot == "open-loop" ? "rad/s" : "rad");
+  std::printf("closed-loop poles (truth, SAS%s, %.0f Hz)   spectral radius %.6f, %d neutral%s\n",
+              gains ? " + G" : "", 1.0 / period, eig->spectral_radius, eig->neutral,
+              eig->stable ? "" : (" -- " + eig->reason).c_str());
+  std::printf(
+      "peaks: body rate %.3g rad/s, attitude %.3g rad, flex accel %.3g m/s^2, "
+      "eta_dot %.3g, thrust %.3g N\n",
+      truth.max_body_rate, truth.max_attitude, truth.max_flex_accel, truth.max_modal_velocity,
+      truth.max_thrust_n);
+  std::printf("closed loop stable                         %s%s\n", stable ? "yes" : "NO",
+              truth.stable ? "" : (" -- " + truth.verdict).c_str());
+  std::printf("loop compute p50 / p99 / max               %.1f / %.1f / %.1f us (host clock)\n",
               compute.percentile(0.5).count() * 1e-3, compute.percentile(0.99).count() * 1e-3,
               compute.max().count() * 1e-3);
   for (std::size_t i = 0; i < fcs::kSurfaces; ++i) {
@@ -254,6 +283,15 @@ void run(const FlyOptions& o) {
     j["gains"] = gains ? o.gains : "none";
     j["seconds"] = o.seconds;
     j["stable"] = stable;
+    j["eigen_stable"] = eig->stable;
+    j["spectral_radius"] = eig->spectral_radius;
+    j["neutral_poles"] = eig->neutral;
+    j["peaks_stable"] = truth.stable;
+    j["verdict"] = truth.verdict;
+    j["max_body_rate"] = truth.max_body_rate;
+    j["max_attitude"] = truth.max_attitude;
+    j["max_flex_accel"] = truth.max_flex_accel;
+    j["compute_p50_us"] = compute.percentile(0.5).count() * 1e-3;
     j["flex_accel_rms"] = truth.flex_accel_rms;
     j["tracking_rms"] = truth.tracking_rms;
     j["compute_p99_us"] = compute.percentile(0.99).count() * 1e-3;
@@ -295,6 +333,9 @@ void setup(CLI::App& root) {
   cmd->add_option("--unplug", opts->unplug, "ECU of SURFACE:TIME_S stops answering");
   cmd->add_option("--modes-of", opts->modes_of,
                   "gain file naming the problem modes of the table (when flying SAS only)");
+  cmd->add_option("--pilot", opts->pilot,
+                  "attitude (pilot tracks attitude targets) or open-loop (scripted stick)")
+      ->check(CLI::IsMember({"attitude", "open-loop"}));
   cmd->callback([opts] { run(*opts); });
 }
 

@@ -1,0 +1,100 @@
+// The closed-loop stability judge of `midaas fly` (fcs/app/closed_loop.hpp):
+//   - the SAS as matrices reproduces StabilityAugmentation step for step (random sensor inputs,
+//     stick centred, nothing saturated), so the eigenvalues judge the law the loop really runs;
+//   - on the full aeroelastic reference aircraft at 250 Hz the shipped SAS gives a stable loop
+//     with exactly two neutral poles (bank and pitch attitude: each PI integrator is minus an
+//     attitude) and spectral radius 0.999387 (the auto-throttle/phugoid pole at s = -0.153; the
+//     same figure as an independent numpy/scipy closure of the exported model, see
+//     fcs/docs/sas_design.md);
+//   - a pitch loop of the wrong sign is judged unstable, and a wrongly sized G is refused.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <random>
+
+#include "fcs/app/closed_loop.hpp"
+#include "fcs/config/fcs_config.hpp"
+#include "fcs/sas/stability_augmentation.hpp"
+#include "plant_sim/aircraft/reference_aircraft.hpp"
+
+namespace midaas::fcs {
+namespace {
+
+FcsConfig shipped() {
+  auto c = load_fcs_config(MIDAAS_FCS_DEFAULT_CONFIG);
+  EXPECT_TRUE(c.ok()) << (c.ok() ? "" : c.error().message);
+  return c.value();
+}
+
+TEST(SasLinearModel, ReproducesTheLoopsSasStepForStep) {
+  const FcsConfig cfg = shipped();
+  const double dt = cfg.loop.period_s;
+  constexpr std::size_t p = 81;
+  const SasLinearModel m = sas_linear_model(cfg.sas, dt, p);
+  StabilityAugmentation sas;
+  sas.configure(cfg.sas, dt);
+  std::mt19937_64 rng(42);
+  std::normal_distribution<double> n(0.0, 0.2);
+  Eigen::VectorXd z = Eigen::VectorXd::Zero(m.A.rows());
+  std::array<double, p> y{};
+  bool valid[p];
+  std::fill(std::begin(valid), std::end(valid), true);
+  const std::array<Saturation, kInputs> sat{};
+  const std::array<bool, kInputs> held{};
+  double worst = 0.0;
+  for (int k = 0; k < 2000; ++k) {
+    for (double& v : y) {
+      v = n(rng);
+    }
+    if (k == 0) {
+      y[cfg.sas.yaw_rate_channel] = 0.0;  // the washout primes on its first sample
+    }
+    const Eigen::Map<const Eigen::VectorXd> yv(y.data(), p);
+    const Eigen::VectorXd u = m.C * z + m.D * yv;
+    z = m.A * z + m.B * yv;
+    SasOutput out;
+    sas.step(Stick{}, y.data(), valid, sat, held, out);
+    for (std::size_t i = 0; i < kInputs; ++i) {
+      worst = std::max(worst, std::fabs(out.feedback[i] - u(static_cast<Eigen::Index>(i))));
+    }
+  }
+  EXPECT_LT(worst, 1e-12);
+}
+
+TEST(ClosedLoopVerdict, ShippedSasOnTheReferenceAircraftIsStable) {
+  const FcsConfig cfg = shipped();
+  const plant::AircraftModel& a = plant::reference_aircraft();
+  const Eigen::MatrixXd G = Eigen::MatrixXd::Zero(kInputs, a.continuous.outputs());
+  auto v = closed_loop_verdict(a.continuous, cfg.sas, G, cfg.loop.period_s);
+  ASSERT_TRUE(v.ok()) << v.error().message;
+  EXPECT_TRUE(v->stable) << v->reason;
+  EXPECT_EQ(v->neutral, 2);
+  EXPECT_NEAR(v->spectral_radius, 0.999387, 2e-6);
+  EXPECT_EQ(v->poles.size(), static_cast<std::size_t>(a.continuous.states() + 5));
+}
+
+TEST(ClosedLoopVerdict, WrongSignPitchLoopIsUnstable) {
+  FcsConfig cfg = shipped();
+  cfg.sas.pitch.kp = -cfg.sas.pitch.kp;
+  cfg.sas.pitch.ki = -cfg.sas.pitch.ki;
+  const plant::AircraftModel& a = plant::reference_aircraft();
+  const Eigen::MatrixXd G = Eigen::MatrixXd::Zero(kInputs, a.continuous.outputs());
+  auto v = closed_loop_verdict(a.continuous, cfg.sas, G, cfg.loop.period_s);
+  ASSERT_TRUE(v.ok()) << v.error().message;
+  EXPECT_FALSE(v->stable);
+  EXPECT_GT(v->spectral_radius, 1.0);
+  EXPECT_NE(v->reason.find("outside the unit circle"), std::string::npos) << v->reason;
+}
+
+TEST(ClosedLoopVerdict, WrongSizeGIsRefusedWithTheShape) {
+  const FcsConfig cfg = shipped();
+  const plant::AircraftModel& a = plant::reference_aircraft();
+  auto v =
+      closed_loop_verdict(a.continuous, cfg.sas, Eigen::MatrixXd::Zero(3, 80), cfg.loop.period_s);
+  ASSERT_FALSE(v.ok());
+  EXPECT_NE(v.error().message.find("G is 3 x 80"), std::string::npos) << v.error().message;
+}
+
+}  // namespace
+}  // namespace midaas::fcs
