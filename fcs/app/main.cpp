@@ -68,6 +68,8 @@ int main(int argc, char** argv) {
   app.add_option("--telemetry", telemetry_path, "telemetry CSV written at exit");
   app.add_option("--summary", summary_path, "summary JSON written at exit");
   app.add_flag("--allow-non-rt", allow_non_rt, "run without SCHED_FIFO/affinity/mlock (dev)");
+  int cpu_override = -2;
+  app.add_option("--cpu", cpu_override, "core of the loop thread (overrides loop.cpu; -1: no pin)");
   app.add_flag("--lockstep", lockstep,
                "step on each new sensor sample (stepped clock) instead of the real-time timer");
   app.add_flag("--sas-only", sas_only, "start with the MIDAAS gains faded out");
@@ -79,6 +81,8 @@ int main(int argc, char** argv) {
   fcs::FcsConfig& c = cfg.value();
   if (!gains_path.empty())
     c.gains.gain_file = gains_path;
+  if (cpu_override >= -1)
+    c.loop.cpu = cpu_override;
   if (!can_iface.empty())
     c.transport.can_interface = can_iface;
   if (dds_domain >= 0)

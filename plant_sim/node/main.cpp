@@ -91,6 +91,10 @@ int main(int argc, char** argv) {
   app.add_option("--summary", summary_path, "truth summary JSON written at exit");
   app.add_option("--throttle-trim", so.throttle_trim, "lever position of zero thrust increment");
   app.add_option("--roll-rate-per-stick", so.roll_rate_per_stick, "for the tracking error");
+  int pilot_every = 1;
+  app.add_option("--pilot-every", pilot_every,
+                 "realtime: publish the pilot stick every N frames (1 = every frame)");
+  const int cost_every = 10;
   std::string pilot_model = "attitude";
   app.add_option("--pilot", pilot_model,
                  "attitude (pilot tracks attitude targets) or open-loop (scripted stick)")
@@ -151,7 +155,10 @@ int main(int argc, char** argv) {
   platform::MonotonicClock clock;
   const auto period = platform::Nanoseconds(static_cast<std::int64_t>(1e9 / rate));
   std::int64_t lockstep_timeouts = 0;
-  std::int64_t t0_ns = 0;  // CLOCK_MONOTONIC of simulation time 0 (realtime)
+  std::int64_t t0_ns = 0;                  // CLOCK_MONOTONIC of simulation time 0 (realtime)
+  platform::DurationHistogram frame_cost;  // receive + advance + publish, realtime
+  std::uint64_t missed = 0;
+  double lateness_p50_us = 0.0, lateness_p99_us = 0.0;
   if (mode == "realtime") {
     platform::PeriodicTimer timer(clock, period);
     timer.start();
@@ -159,9 +166,23 @@ int main(int argc, char** argv) {
     while (!g_stop.load() && (frames < 0 || station->frame() < frames)) {
       const auto tick = timer.wait_next();
       station->receive(ecus, tick.woke.count());
-      station->advance();
-      station->publish(*sensors.value(), pilot.value().get(), ecus, clock.now().count());
+      // The aircraft does not wait: a missed period still passes its frames (holding the
+      // command), so simulation time stays on the wall clock.
+      for (std::uint64_t k = 0; k <= tick.missed_periods; ++k) {
+        station->advance();
+      }
+      // Stamped with the wake time: no extra clock read (a syscall costs ~0.2 ms in the UML
+      // guest); the frame is computed from state at the wake.
+      const bool with_pilot = pilot_every <= 1 || station->frame() % pilot_every == 0;
+      station->publish(*sensors.value(), with_pilot ? pilot.value().get() : nullptr, ecus,
+                       tick.woke.count());
+      if (cost_every > 0 && station->frame() % cost_every == 0) {
+        frame_cost.record(clock.now() - tick.woke);  // sampled: the measurement is a syscall
+      }
     }
+    missed = timer.missed_periods();
+    lateness_p50_us = timer.lateness().percentile(0.5).count() * 1e-3;
+    lateness_p99_us = timer.lateness().percentile(0.99).count() * 1e-3;
   } else {
     // Lockstep time: frame k is stamped k * period; the next frame waits for a command.
     // Give the subscriber time to match before the first sample (DDS discovery).
@@ -211,6 +232,10 @@ int main(int argc, char** argv) {
     j["mode_velocity_rms"] = truth.mode_velocity_rms;
     j["lockstep_timeouts"] = lockstep_timeouts;
     j["t0_monotonic_ns"] = t0_ns;
+    j["missed_periods"] = missed;
+    j["lateness_us"] = {{"p50", lateness_p50_us}, {"p99", lateness_p99_us}};
+    j["frame_cost_us"] = {{"p50", frame_cost.percentile(0.5).count() * 1e-3},
+                          {"p99", frame_cost.percentile(0.99).count() * 1e-3}};
     std::ofstream(summary_path) << j.dump(2) << "\n";
   }
   return 0;
