@@ -34,6 +34,7 @@
 #include "hal/loopback/loopback_links.hpp"
 #include "platform/rt/rt_thread.hpp"
 #include "platform/testing/allocation_counter.hpp"
+#include "platform/timing/bare_loop.hpp"
 #include "platform/timing/monotonic_clock.hpp"
 #include "platform/timing/periodic_timer.hpp"
 #include "platform/timing/tick_audit.hpp"
@@ -67,29 +68,16 @@ platform::RtConfig rt_config(int cpu, int priority) {
   return rt;
 }
 
-// The bare loop: absolute sleeps on the same grid rule (skip passed deadlines, no burst).
+// The bare loop (platform/timing/bare_loop.hpp) on the loop's core and priority.
 DurationHistogram bare_loop(std::int64_t period_ns, std::int64_t slice_ns) {
-  DurationHistogram h;
+  platform::BareLoopResult bare;
   auto t = platform::start_rt_thread(rt_config(kLoopCpu, kLoopPriority), [&] {
-    std::int64_t next = now_ns() + period_ns;
-    const std::int64_t end = next + slice_ns;
-    while (next < end) {
-      timespec ts{static_cast<time_t>(next / 1'000'000'000LL),
-                  static_cast<long>(next % 1'000'000'000LL)};
-      while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) != 0) {
-      }
-      const std::int64_t woke = now_ns();
-      h.record(Nanoseconds(woke - next));
-      next += period_ns;
-      while (next < woke) {
-        next += period_ns;
-      }
-    }
+    platform::run_bare_loop(Nanoseconds(period_ns), Nanoseconds(slice_ns), bare);
   });
   if (t.ok()) {
     t->thread.join();
   }
-  return h;
+  return bare.lateness;
 }
 
 FcsConfig timing_config(double period_s) {

@@ -1,0 +1,27 @@
+#pragma once
+// The floor: a bare clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME) loop with no work, measured
+// the same way as the loop's timer (lateness = wake - deadline; deadlines that passed during a
+// late wake are skipped, no burst). Real-time tests and `midaas bench loop` run it on the same
+// core, priority and rate as the loop, in the same run, and judge the loop against it: whatever
+// the bare loop sees is the machine's (host stalls, SMIs, the hypervisor), not the code's.
+//
+// Runs on the calling thread (set it up with platform/rt first); no allocation.
+
+#include <cstdint>
+
+#include "platform/timing/clock.hpp"
+#include "platform/timing/duration_histogram.hpp"
+
+namespace midaas::platform {
+
+struct BareLoopResult {
+  DurationHistogram lateness;  // one sample per wake
+  std::uint64_t wakes = 0;
+  std::uint64_t missed_periods = 0;  // deadlines skipped because a wake came a period late
+};
+
+// Sleeps on the grid now + period * k, k = 1, 2, ... for `duration`, recording each wake's
+// lateness into `out` (added to what it holds).
+void run_bare_loop(Nanoseconds period, Nanoseconds duration, BareLoopResult& out);
+
+}  // namespace midaas::platform
