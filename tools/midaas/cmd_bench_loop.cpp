@@ -446,6 +446,53 @@ void run_loop_phase(const BenchLoopOptions& o, const midaas::fcs::FcsConfig& con
   f.dds_received = sensor_ports.source->stats().received;
 }
 
+// Step compute with warm caches: the same loop, HAL and G, steps run back to back on the loop
+// core (each tick stamped now), sensors and ECU answers served from the same thread between
+// steps. The difference to the real-time figure is what the cache loses while the loop sleeps
+// and other work runs on its core.
+DurationHistogram warm_compute(const BenchLoopOptions& o, const midaas::fcs::FcsConfig& config,
+                               std::size_t steps, bool& real_time) {
+  using namespace midaas;
+  hal::loopback::LoopbackActuatorLink actuators;
+  hal::loopback::LoopbackSensorLink sensors;
+  auto slot = std::make_unique<fcs::GainSlot>();
+  platform::MonotonicClock clock;
+  fcs::LoopPorts ports{
+      &actuators.flight_side(), &sensors.source(), nullptr, slot.get(), nullptr, &clock};
+  auto loop = std::make_unique<fcs::FlightLoop>(config, ports);
+  slot->publish(rank_three_gain(config.loop.sensor_count));
+  run_rt(o, o.cpu, o.priority, real_time, [&] {
+    hal::SensorSample s;
+    s.count = static_cast<std::uint32_t>(config.loop.sensor_count);
+    for (std::size_t i = 0; i < s.count; ++i)
+      s.valid.set(i);
+    hal::ActuatorCommand cmd;
+    loop->start(now_ns());
+    for (std::size_t k = 0; k < steps; ++k) {
+      s.sequence = k + 1;
+      s.publish_time_ns = now_ns();
+      for (std::size_t i = 0; i < s.count; ++i)
+        s.values[i] = 0.01 * std::sin(1e-3 * static_cast<double>(k * (i + 1)));
+      sensors.sink().publish(s);
+      platform::PeriodicTimer::Tick tick;
+      tick.step = k;
+      tick.woke = Nanoseconds{now_ns()};
+      tick.deadline = tick.woke;
+      loop->step(tick);
+      while (actuators.plant_side().poll(now_ns(), cmd)) {
+        for (std::size_t i = 0; i < fcs::kSurfaces; ++i) {
+          hal::SurfaceReport r;
+          r.position_rad = cmd.position_rad[i];
+          r.status = hal::actuator_status::kEngaged;
+          r.time_ns = now_ns();
+          actuators.plant_side().send_feedback(hal::surface_at(i), r);
+        }
+      }
+    }
+  });
+  return loop->compute_time().histogram();
+}
+
 // ---- the command ----------------------------------------------------------------------------
 
 void print_row(const char* name, std::uint64_t wakes, double p50, double p99, double p999,
@@ -544,6 +591,9 @@ void run(const BenchLoopOptions& o) {
     run_loop_phase(o, config, sensors, slice, real_time, loop);
   }
 
+  const auto warm_steps = static_cast<std::size_t>(std::min(20000.0, 2.0 * o.seconds * o.rate_hz));
+  const DurationHistogram warm = warm_compute(o, config, warm_steps, real_time);
+
   if (!real_time)
     std::printf("NOTE: real-time set-up was refused (see warnings): figures are NOT real-time\n");
   std::printf("\nwake lateness (wake - deadline) [us]\n");
@@ -571,6 +621,7 @@ void run(const BenchLoopOptions& o) {
                 us(h.percentile(0.99)), us(h.percentile(0.999)), us(h.max()));
   };
   line("step compute (wake -> sent)", loop.compute);
+  line("  same, warm, back to back", warm);
   line("publication -> frame on bus", loop.end_to_end);
   if (loop.dds_delivery.count() > 0) {
     line("  DDS delivery (write -> slot)", loop.dds_delivery);
@@ -635,6 +686,7 @@ void run(const BenchLoopOptions& o) {
     h("bare_lateness", bare.lateness);
     h("loop_lateness", loop.lateness);
     h("compute", loop.compute);
+    h("compute_warm", warm);
     h("end_to_end", loop.end_to_end);
     h("dds_delivery", loop.dds_delivery);
     h("delivery_plus_step", loop.pipeline);
