@@ -151,9 +151,15 @@ struct CyclictestFigures {
   }
 };
 
+// 1 us buckets up to 4 periods (at least 4 ms): the tail past one period is an overrun, but its
+// size still matters for p99.9.
+std::int64_t cyclictest_buckets(std::int64_t period_us) {
+  return std::clamp<std::int64_t>(4 * period_us, 4000, 40000);
+}
+
 void run_cyclictest(const BenchLoopOptions& o, int seconds, std::int64_t period_us,
                     CyclictestFigures& out) {
-  const std::int64_t bucket_count = std::max<std::int64_t>(period_us, 1000);
+  const std::int64_t bucket_count = cyclictest_buckets(period_us);
   const std::string command = "cyclictest -m -q -t1 -p" + std::to_string(o.priority) + " -a" +
                               std::to_string(o.cpu) + " -i" + std::to_string(period_us) + " -D" +
                               std::to_string(seconds) + " -h" + std::to_string(bucket_count) +
@@ -610,7 +616,7 @@ void run(const BenchLoopOptions& o) {
   std::printf(
       "(cyclictest: 1 us buckets up to %lld us, \"beyond\" past that; missed = periods "
       "skipped after a wake later than a period; cyclictest does not skip)\n",
-      static_cast<long long>(std::max<std::int64_t>(period_us, 1000)));
+      static_cast<long long>(cyclictest_buckets(period_us)));
 
   std::printf(
       "\nflight loop [us]                  count        p50        p99      p99.9        "
