@@ -27,7 +27,9 @@
 #include <fstream>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <random>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -95,6 +97,17 @@ midaas::platform::RtConfig rt_config(const BenchLoopOptions& o, int cpu, int pri
   return rt;
 }
 
+// Each refusal once, however many threads and phases hit it.
+void print_refusals_once(const std::vector<std::string>& warnings) {
+  static std::mutex mutex;
+  static std::set<std::string> printed;
+  const std::lock_guard<std::mutex> lock(mutex);
+  for (const std::string& w : warnings) {
+    if (printed.insert(w).second)
+      std::fprintf(stderr, "warning: %s\n", w.c_str());
+  }
+}
+
 // Runs body on a real-time thread and waits for it. Refusals: an error (exit 3) unless
 // --allow-non-rt, then each is printed once as a warning and `real_time` turns false.
 template <class Body>
@@ -106,13 +119,8 @@ void run_rt(const BenchLoopOptions& o, int cpu, int priority, bool& real_time, B
              "--allow-non-rt, figures are then not real-time)",
          3);
   }
-  static bool warned = false;
-  for (const std::string& w : started->report.warnings) {
-    if (!warned)
-      std::fprintf(stderr, "warning: %s\n", w.c_str());
-  }
   if (!started->report.warnings.empty()) {
-    warned = true;
+    print_refusals_once(started->report.warnings);
     real_time = false;
   }
   started->thread.join();
