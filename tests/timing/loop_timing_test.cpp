@@ -7,7 +7,9 @@
 //     codec and buses) on the platform PeriodicTimer,
 // and assert only what the code controls:
 //   - no heap allocation in the loop thread;
-//   - every missed period counted and followed by a clean resume: TickAudit over every tick
+//   - every missed period counted and followed by a clean resume (two overruns of 2.5 periods
+//     are forced in every slice, one on its last step, besides what the host causes): TickAudit
+//     over every tick
 //     (deadline on the grid, never early, step gap == 1 + missed, no catch-up step), the
 //     timer's counters equal to the audit's, the loop's counters equal to what it was given;
 //   - every step's command reached the plant exactly once, in order: the k-th command frame on
@@ -132,6 +134,7 @@ struct LoopSliceResult {
   std::uint64_t audit_violations = 0;
   bool audit_agrees = false;
   std::uint64_t allocations = 0;
+  std::uint64_t forced_overruns = 0;
   std::uint64_t first_missed = 0, final_missed = 0;  // skips before the first / by the last tick
   std::uint64_t loop_steps = 0, loop_missed = 0, loop_last_step = 0;
   std::uint64_t first_run_step = 0, last_run_step = 0;
@@ -279,6 +282,16 @@ LoopSliceResult loop_slice(double period_s, std::int64_t slice_ns) {
       }
       out.last_run_step = tick.step;
       ++out.run;
+      // Forced overruns, so the skip-and-resume path runs in every slice whatever the host
+      // does: step 50 and the slice's last step take 2.5 periods (the latter is the boundary
+      // of issue 5: its skip is counted by the tick that ends the slice).
+      const bool last = tick.deadline + period >= end;
+      if (out.run == 50 || last) {
+        const std::int64_t until = tick.woke.count() + 5 * period.count() / 2;
+        while (now_ns() < until) {
+        }
+        ++out.forced_overruns;
+      }
     }
     out.allocations = check.allocations();
   });
@@ -319,6 +332,12 @@ struct RateFigures {
 void check_slice(const LoopSliceResult& r, int slice) {
   SCOPED_TRACE("slice " + std::to_string(slice));
   EXPECT_EQ(r.allocations, 0u) << "the loop thread allocated";
+  // The forced overruns (2.5 periods each: at least 2 periods missed) were counted, the last one
+  // by the tick that ended the slice.
+  EXPECT_EQ(r.forced_overruns, 2u);
+  EXPECT_GE(r.overruns, 2u);
+  EXPECT_GE(r.missed_in_run, 2u);
+  EXPECT_GE(r.final_missed, 2u);
   // Timer: every tick on the grid, never early, gaps == 1 + counted misses, no catch-up step;
   // its counters tell the same story as the ticks it handed out.
   EXPECT_EQ(r.audit_violations, 0u);
