@@ -54,6 +54,11 @@ constexpr int kLoopPriority = 80;
 // The plant side is real-time too (below the loop): frames must not pile up while the job and
 // other builds keep core 0 busy, or the bus queues would overflow for reasons outside the loop.
 constexpr int kPlantPriority = 60;
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr bool kLockMemory = false;  // mlockall would fault in the sanitizer's huge shadow maps
+#else
+constexpr bool kLockMemory = true;
+#endif
 
 std::int64_t now_ns() {
   timespec ts;
@@ -65,7 +70,7 @@ platform::RtConfig rt_config(int cpu, int priority) {
   platform::RtConfig rt;
   rt.fifo_priority = priority;
   rt.cpu = cpu;
-  rt.lock_memory = true;
+  rt.lock_memory = kLockMemory;
   rt.allow_non_rt = true;  // a refusal is reported; the timing is then not real-time
   return rt;
 }
