@@ -2,6 +2,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <numeric>
 #include <sstream>
 
@@ -27,8 +29,13 @@ Result<Identification> identify(const IoData& data, double Ts, const IdentifyOpt
     return st.error();
   if (!(Ts > 0.0) || !std::isfinite(Ts))
     return make_error("ssid", "sample time Ts must be > 0");
-  const Index m = data.inputs();
+  const Index m = data.inputs() - o.excitation_channels;
   const Index p = data.outputs();
+  if (o.excitation_channels < 0 || o.excitation_channels >= data.inputs()) {
+    return make_error("ssid", "excitation_channels must leave at least one model input (got " +
+                                  std::to_string(o.excitation_channels) + " of " +
+                                  std::to_string(data.inputs()) + " input channels)");
+  }
   if (m < 1)
     return make_error("ssid", "need at least one input channel");
   if (p < 1)
@@ -44,14 +51,19 @@ Result<Identification> identify(const IoData& data, double Ts, const IdentifyOpt
 
   Identification id;
   auto t0 = Clock::now();
-  auto hc = HankelCorrelation::create(m, p, s, o.chunk);
+  auto hc = HankelCorrelation::create(data.inputs(), p, s, o.chunk);
   if (!hc)
     return hc.error();
   hc->add(data, [&](Index d, Index t) { report("correlation", d, t); });
   id.seconds_correlation = since(t0);
 
   t0 = Clock::now();
-  auto sub = estimate_subspace(*hc, o);
+  // The subspace step runs at identification_order when that is larger than the model order:
+  // the model is then reduced to `order` states by modal dominance (below).
+  IdentifyOptions so = o;
+  if (o.order > 0 && o.identification_order > o.order)
+    so.order = o.identification_order;
+  auto sub = estimate_subspace(*hc, so);
   if (!sub)
     return sub.error();
   id.singular_values = sub->singular_values;
@@ -80,14 +92,48 @@ Result<Identification> identify(const IoData& data, double Ts, const IdentifyOpt
   id.seconds_subspace = since(t0);
 
   t0 = Clock::now();
-  auto fit = fit_output_equation(blocks, cm, data, sub->output_scale, o.estimate_d, o.estimate_x0,
-                                 o.chunk, [&](Index d, Index t) { report("least squares", d, t); });
+  const IoData model_data = without_leading_inputs(data, o.excitation_channels);
+  auto fit =
+      fit_output_equation(blocks, cm, model_data, sub->output_scale, o.estimate_d, o.estimate_x0,
+                          o.chunk, [&](Index d, Index t) { report("least squares", d, t); });
   if (!fit)
     return fit.error();
+  Index n_kept = n;
+  if (o.order > 0 && n > o.order) {
+    // Modal reduction: keep the `order` states of the most dominant modal terms (peak gain in
+    // weighted units: outputs as in the subspace step, inputs per unit RMS), modes inside
+    // reduction_band_hz first; then refit B, D, x0 for the kept ones.
+    const auto dominance = modal_peak_gains(blocks, sub->output_scale.asDiagonal() * cm,
+                                            fit->B * sub->input_scale.cwiseInverse().asDiagonal());
+    std::vector<char> in_band(blocks.size(), 1);
+    for (std::size_t j = 0; j < blocks.size(); ++j) {
+      const double hz = std::abs(std::log(blocks[j].pole)) / (2.0 * M_PI * Ts);
+      in_band[j] = o.reduction_band_hz <= 0.0 || hz <= o.reduction_band_hz;
+    }
+    Eigen::MatrixXd cr(p, o.order);
+    std::vector<ModalBlock> reduced;
+    Index next = 0;
+    for (const std::size_t j : select_dominant_modes(blocks, dominance, in_band, o.order)) {
+      ModalBlock b = blocks[j];
+      cr.middleCols(next, b.size) = cm.middleCols(b.start, b.size);
+      b.start = next;
+      next += b.size;
+      reduced.push_back(b);
+    }
+    n_kept = next;
+    cm = cr.leftCols(n_kept);
+    blocks = reduced;
+    fit =
+        fit_output_equation(blocks, cm, model_data, sub->output_scale, o.estimate_d, o.estimate_x0,
+                            o.chunk, [&](Index d, Index t) { report("least squares", d, t); });
+    if (!fit)
+      return fit.error();
+  }
   id.seconds_least_squares = since(t0);
+  const Index n_model = n_kept;
 
-  id.order = n;
-  id.model.A = block_diagonal(blocks, n);
+  id.order = n_model;
+  id.model.A = block_diagonal(blocks, n_model);
   id.model.B = fit->B;
   id.model.C = cm;
   id.model.D = fit->D;

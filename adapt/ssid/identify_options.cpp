@@ -10,6 +10,10 @@ const char* to_string(Method m) {
   return m == Method::po_moesp ? "po-moesp" : "pi-moesp";
 }
 
+const char* to_string(OutputWeighting w) {
+  return w == OutputWeighting::rms ? "rms" : "innovation";
+}
+
 const char* to_string(StabilityConstraint c) {
   return c == StabilityConstraint::none ? "none" : "reflect";
 }
@@ -57,6 +61,20 @@ Result<IdentifyOptions> options_from_json(const std::string& json_text, const Id
       ok = as_index(o.block_rows), want = "a non-negative integer";
     } else if (key == "block_rows_margin") {
       ok = as_index(o.block_rows_margin), want = "a non-negative integer";
+    } else if (key == "excitation_channels") {
+      ok = as_index(o.excitation_channels), want = "a non-negative integer";
+    } else if (key == "identification_order") {
+      ok = as_index(o.identification_order), want = "a non-negative integer";
+    } else if (key == "reduction_band_hz") {
+      ok = as_double(o.reduction_band_hz) && o.reduction_band_hz >= 0, want = "a number >= 0";
+    } else if (key == "innovation_floor") {
+      ok = as_double(o.innovation_floor) && o.innovation_floor > 0 && o.innovation_floor < 1,
+      want = "a number in (0, 1)";
+    } else if (key == "output_weighting") {
+      want = "\"rms\" or \"innovation\"";
+      ok = value.is_string() && (value == "rms" || value == "innovation");
+      if (ok)
+        o.output_weighting = value == "rms" ? OutputWeighting::rms : OutputWeighting::innovation;
     } else if (key == "chunk") {
       ok = as_index(o.chunk) && o.chunk > 0, want = "a positive integer";
     } else if (key == "regularization") {

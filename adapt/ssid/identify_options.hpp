@@ -17,20 +17,41 @@ enum class Method {
   pi_moesp,  // past inputs only: consistent for any output noise colour in open loop
 };
 
+enum class OutputWeighting {
+  rms,         // outputs scaled to unit RMS only (normalize_channels)
+  innovation,  // then by the inverse of each output's one-step prediction error
+};
+
 enum class StabilityConstraint {
   none,     // report unstable poles, keep them
   reflect,  // move poles outside max_pole_radius to radius min(1/|z|, max_pole_radius)
 };
 
 struct IdentifyOptions {
-  Eigen::Index order = 0;       // n; 0 = from the largest singular-value gap
+  Eigen::Index order = 0;  // n; 0 = from the largest singular-value gap
+  // Order of the subspace step when larger than `order`: A, C are identified at this order and
+  // the model is reduced to `order` states by modal dominance (0 = identify at `order`).
+  Eigen::Index identification_order = 0;
+  // Modal reduction ranks the modes with natural frequency up to this (Hz) before all others:
+  // above the excitation bandwidth a mode's input coupling is not determined by the experiment.
+  // 0 = no band.
+  double reduction_band_hz = 0.0;
   Eigen::Index max_order = 40;  // gap search range when order == 0
   Eigen::Index block_rows = 0;  // s; 0 = max(2, ceil(n/p) + block_rows_margin)
   Eigen::Index block_rows_margin = 2;
   Method method = Method::po_moesp;
+  // The first `excitation_channels` input columns of the data are the known excitation added at
+  // the actuator commands (independent of the noise), used only as instruments: past and future
+  // excitation replace U_f as the instrument of U_f, which makes the projection consistent on
+  // closed-loop data. The model's inputs are the remaining columns. 0 = open-loop MOESP.
+  Eigen::Index excitation_channels = 0;
   // Scale every channel to unit RMS before the SVD and the least squares, so sensors in
   // different units weigh alike (the model is returned in the original units).
   bool normalize_channels = true;
+  OutputWeighting output_weighting = OutputWeighting::rms;
+  // Innovation weighting: a prediction error below this fraction of the channel's energy is
+  // raised to it (noise-free channels would otherwise get unbounded weight).
+  double innovation_floor = 1e-6;
   // Ridge added to the instrument Gram, relative to its mean diagonal: noise-free records give
   // a rank-deficient past-output block (rank n, not p s).
   double regularization = 1e-10;
@@ -55,6 +76,7 @@ struct IdentifyOptions {
 
 const char* to_string(Method m);
 const char* to_string(StabilityConstraint c);
+const char* to_string(OutputWeighting w);
 
 // Applies the keys present in the JSON text (an object) on top of `base`; unknown keys and
 // values of the wrong type are errors naming the key.

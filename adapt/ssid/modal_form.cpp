@@ -94,6 +94,69 @@ Eigen::MatrixXd block_diagonal(const std::vector<ModalBlock>& blocks, Index n) {
   return a;
 }
 
+std::vector<double> modal_peak_gains(const std::vector<ModalBlock>& blocks,
+                                     const Eigen::MatrixXd& Cw, const Eigen::MatrixXd& Bw) {
+  using cd = std::complex<double>;
+  std::vector<double> gains;
+  for (const ModalBlock& b : blocks) {
+    const cd z =
+        b.size == 2 ? std::polar(1.0, std::arg(b.pole)) : cd(b.pole.real() >= 0.0 ? 1.0 : -1.0);
+    const Eigen::MatrixXcd ab = block_diagonal({ModalBlock{0, b.size, b.pole}}, b.size).cast<cd>();
+    const Eigen::MatrixXcd resolvent =
+        (z * Eigen::MatrixXcd::Identity(b.size, b.size) - ab).inverse();
+    const Eigen::MatrixXcd g = Cw.middleCols(b.start, b.size).cast<cd>() * resolvent *
+                               Bw.middleRows(b.start, b.size).cast<cd>();
+    gains.push_back(Eigen::JacobiSVD<Eigen::MatrixXcd>(g).singularValues()(0));
+  }
+  return gains;
+}
+
+std::vector<std::size_t> select_dominant_modes(const std::vector<ModalBlock>& blocks,
+                                               const std::vector<double>& dominance,
+                                               const std::vector<char>& in_band, Index states) {
+  std::vector<std::size_t> order(blocks.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    if (in_band[a] != in_band[b])
+      return in_band[a] > in_band[b];
+    return dominance[a] > dominance[b];
+  });
+  std::vector<char> keep(blocks.size(), 0);
+  Index used = 0;
+  for (const std::size_t j : order) {
+    if (used + blocks[j].size <= states) {
+      keep[j] = 1;
+      used += blocks[j].size;
+    }
+  }
+  if (used + 1 == states) {
+    // One state short: trade the weakest kept real pole for the strongest pair left out.
+    std::size_t weakest_real = blocks.size(), best_pair = blocks.size();
+    for (auto it = order.rbegin(); it != order.rend(); ++it) {
+      if (keep[*it] && blocks[*it].size == 1) {
+        weakest_real = *it;
+        break;
+      }
+    }
+    for (const std::size_t j : order) {
+      if (!keep[j] && blocks[j].size == 2) {
+        best_pair = j;
+        break;
+      }
+    }
+    if (weakest_real < blocks.size() && best_pair < blocks.size()) {
+      keep[weakest_real] = 0;
+      keep[best_pair] = 1;
+    }
+  }
+  std::vector<std::size_t> out;
+  for (std::size_t j = 0; j < blocks.size(); ++j) {
+    if (keep[j])
+      out.push_back(j);
+  }
+  return out;
+}
+
 std::vector<PoleIssue> constrain_poles(std::vector<ModalBlock>& blocks,
                                        std::vector<Index>& kept_states, const IdentifyOptions& o) {
   std::vector<PoleIssue> issues;

@@ -33,6 +33,22 @@ Result<RealModalForm> real_modal_form(const Eigen::MatrixXd& A, double condition
 // The block-diagonal matrix of `blocks` (n x n).
 Eigen::MatrixXd block_diagonal(const std::vector<ModalBlock>& blocks, Eigen::Index n);
 
+// Dominance of every modal term of (A, Cw, Bw) in the real modal form: the 2-norm of
+// Cw_b (z I - A_b)^-1 Bw_b at the block's own resonance (z = e^{j arg pole}; z = +-1 for a real
+// pole), i.e. the peak gain of that term (the dominant-pole index |R| / |Re lambda|).
+std::vector<double> modal_peak_gains(const std::vector<ModalBlock>& blocks,
+                                     const Eigen::MatrixXd& Cw, const Eigen::MatrixXd& Bw);
+
+// Indices (ascending) of the blocks kept by modal reduction to `states` states: blocks with
+// in_band[j] first, each group by decreasing `dominance`; a pair needs two states. When one
+// state is left over and no real block remains, the least dominant kept real block gives way
+// to the most dominant pair left out, so the result has exactly `states` states whenever the
+// blocks allow it.
+std::vector<std::size_t> select_dominant_modes(const std::vector<ModalBlock>& blocks,
+                                               const std::vector<double>& dominance,
+                                               const std::vector<char>& in_band,
+                                               Eigen::Index states);
+
 // A pole that synthesis must not trust, and what was done with it.
 struct PoleIssue {
   std::complex<double> original;  // discrete pole as identified

@@ -75,6 +75,16 @@ Status validate(const IoData& data, const std::string& where) {
   return {};
 }
 
+IoData without_leading_inputs(const IoData& data, Eigen::Index count) {
+  IoData out = data;
+  for (int i = 0; i < out.count; ++i) {
+    SignalView& u = out.pieces[static_cast<std::size_t>(i)].u;
+    u.data += count * u.channel_stride;
+    u.channels -= count;
+  }
+  return out;
+}
+
 void gather(const IoData& data, Eigen::Index first, Eigen::Index length,
             Eigen::Ref<Eigen::MatrixXd> out) {
   const Eigen::Index m = data.inputs();

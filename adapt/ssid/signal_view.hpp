@@ -81,6 +81,9 @@ inline IoData io_of(const Eigen::MatrixXd& u, const Eigen::MatrixXd& y) {
 // The range must lie inside the record.
 IoData slice(const IoData& data, Eigen::Index first, Eigen::Index length);
 
+// The same record without its first `count` input channels (excitation used as instruments).
+IoData without_leading_inputs(const IoData& data, Eigen::Index count);
+
 // Checks that every piece has matching u/y lengths, consistent channel counts and only finite
 // values. `where` prefixes the message, which names the signal, sample and channel.
 Status validate(const IoData& data, const std::string& where);

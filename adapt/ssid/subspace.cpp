@@ -62,19 +62,22 @@ Index order_from_gap(const Eigen::VectorXd& sv, Index max_order, double toleranc
 }
 
 Result<SubspaceEstimate> estimate_subspace(const HankelCorrelation& hc, const IdentifyOptions& o) {
-  const Index m = hc.inputs();
+  const Index mi = hc.inputs();  // excitation channels first, then the model inputs
+  const Index k_exc = o.excitation_channels;
+  const Index m = mi - k_exc;
   const Index p = hc.outputs();
   const Index s = hc.block_rows();
-  const Index dim = m + p;
+  const Index dim = mi + p;
   const Index samples = hc.samples();
   const Index columns = samples - 2 * s + 1;
-  if (m < 1)
-    return make_error("ssid", "need at least one input");
+  if (k_exc < 0 || m < 1)
+    return make_error("ssid", "need at least one model input besides the excitation channels");
   // The Gram of the stacked Hankel matrix is singular with fewer columns than rows.
   if (columns < 2 * s * dim) {
     std::ostringstream os;
-    os << "too few samples: " << samples << " samples for s = " << s << " block rows with m = " << m
-       << ", p = " << p << " (need N >= 2 s (m + p + 1) - 1 = " << 2 * s * (dim + 1) - 1 << ")";
+    os << "too few samples: " << samples << " samples for s = " << s
+       << " block rows with m = " << mi << ", p = " << p
+       << " (need N >= 2 s (m + p + 1) - 1 = " << 2 * s * (dim + 1) - 1 << ")";
     return make_error("ssid", os.str());
   }
   auto gram = hc.gram();
@@ -89,10 +92,10 @@ Result<SubspaceEstimate> estimate_subspace(const HankelCorrelation& hc, const Id
     const double rms = std::sqrt(energy(c) / static_cast<double>(samples));
     if (!(rms > 0.0)) {
       std::ostringstream os;
-      if (c < m) {
+      if (c < mi) {
         os << "input " << c << " is identically zero (no excitation)";
       } else {
-        os << "output " << c - m << " is identically zero";
+        os << "output " << c - mi << " is identically zero";
       }
       return make_error("ssid", os.str());
     }
@@ -103,23 +106,30 @@ Result<SubspaceEstimate> estimate_subspace(const HankelCorrelation& hc, const Id
   for (Index t = 0; t < 2 * s; ++t)
     w.segment(t * dim, dim) = scale;
 
-  // Row sets of the Hankel matrix: U_f, instruments (U_p [, Y_p]), Y_f.
-  std::vector<Index> uf, up, yp, yf;
+  // Row sets of the Hankel matrix: U_f, instruments (U_p [, Y_p]), Y_f; R_p, R_f: excitation.
+  std::vector<Index> uf, up, yp, yf, rp, rf;
   for (Index t = 0; t < s; ++t) {
-    for (Index c = 0; c < m; ++c)
+    for (Index c = 0; c < k_exc; ++c) {
+      rp.push_back(t * dim + c);
+      rf.push_back((s + t) * dim + c);
+    }
+    for (Index c = k_exc; c < mi; ++c) {
       up.push_back(t * dim + c);
-    for (Index c = 0; c < p; ++c)
-      yp.push_back(t * dim + m + c);
-    for (Index c = 0; c < m; ++c)
       uf.push_back((s + t) * dim + c);
-    for (Index c = 0; c < p; ++c)
-      yf.push_back((s + t) * dim + m + c);
+    }
+    for (Index c = 0; c < p; ++c) {
+      yp.push_back(t * dim + mi + c);
+      yf.push_back((s + t) * dim + mi + c);
+    }
   }
+  const bool excitation_iv = k_exc > 0;
 
-  // Persistent excitation: the input Hankel Gram [U_f; U_p] must be well conditioned.
+  // Persistent excitation: the input Hankel Gram [U_f; U_p] (with excitation instruments:
+  // [R_f; R_p]) must be well conditioned.
   {
-    std::vector<Index> uu = uf;
-    uu.insert(uu.end(), up.begin(), up.end());
+    std::vector<Index> uu = excitation_iv ? rf : uf;
+    uu.insert(uu.end(), excitation_iv ? rp.begin() : up.begin(),
+              excitation_iv ? rp.end() : up.end());
     Eigen::MatrixXd guu = pick(g, uu, uu, w);
     const double mean_diag = guu.diagonal().mean();
     Eigen::MatrixXd l = guu;
@@ -127,7 +137,8 @@ Result<SubspaceEstimate> estimate_subspace(const HankelCorrelation& hc, const Id
     const double min_pivot = pd ? l.diagonal().cwiseAbs2().minCoeff() : 0.0;
     if (!pd || min_pivot < o.excitation_tolerance * mean_diag) {
       std::ostringstream os;
-      os << "input is not persistently exciting of order 2s = " << 2 * s
+      os << (excitation_iv ? "excitation" : "input")
+         << " is not persistently exciting of order 2s = " << 2 * s
          << " (the input block-Hankel matrix is rank deficient: relative Cholesky pivot "
          << min_pivot / mean_diag << " < " << o.excitation_tolerance
          << "); excite every input with a broadband signal";
@@ -135,7 +146,12 @@ Result<SubspaceEstimate> estimate_subspace(const HankelCorrelation& hc, const Id
     }
   }
 
-  std::vector<Index> lead = uf;
+  // Leading rows of the factorisation: [U_f; Z] (PO/PI-MOESP: U_f is its own instrument), or
+  // with excitation channels Z = [R_f; R_p; U_p [; Y_p]] alone: in closed loop U_f depends on
+  // the noise through the feedback, the excitation and the past do not.
+  std::vector<Index> lead = excitation_iv ? rf : uf;
+  if (excitation_iv)
+    lead.insert(lead.end(), rp.begin(), rp.end());
   lead.insert(lead.end(), up.begin(), up.end());
   if (o.method == Method::po_moesp)
     lead.insert(lead.end(), yp.begin(), yp.end());
@@ -168,10 +184,39 @@ Result<SubspaceEstimate> estimate_subspace(const HankelCorrelation& hc, const Id
     const double one = 1.0;
     dtrsm_(&side, &uplo, &tr, &diag, &rows, &cols, &one, l.data(), &cols, lyk.data(), &rows);
   }
-  // The part along the instruments after U_f is removed; its left singular vectors span Gamma.
-  const Eigen::MatrixXd ob = lyk.rightCols(nk - nf);
+  // Output weighting: every output row of the first future block is scaled by the inverse of
+  // its one-step prediction error (the residual of y(k) given the leading rows, the Schur
+  // complement of the factored Gram), so channels weigh by signal-to-noise, not by energy.
+  Eigen::VectorXd yweight = Eigen::VectorXd::Ones(p);
+  if (o.output_weighting == OutputWeighting::innovation) {
+    for (Index c = 0; c < p; ++c) {
+      const Index r = yf[static_cast<std::size_t>(c)];
+      const double total = w(r) * w(r) * g(r, r);
+      const double resid = std::max(total - lyk.row(c).squaredNorm(), o.innovation_floor * total);
+      yweight(c) = std::sqrt(total / resid);
+    }
+    for (Index t = 0; t < s; ++t)
+      lyk.middleRows(t * p, p) = yweight.asDiagonal() * lyk.middleRows(t * p, p);
+  }
+  // The part of Y_f along the instruments after U_f is removed; its left singular vectors span
+  // Gamma. MOESP: the coordinates beyond U_f's. Excitation instruments: Y_f's coordinates on Z
+  // minus their part along U_f's projection onto Z.
+  Eigen::MatrixXd ob;
+  Index rank_limit = nk - nf;
+  if (excitation_iv) {
+    Eigen::MatrixXd luk = pick(g, uf, lead, w);
+    const char side = 'R', uplo = 'L', tr = 'T', diag = 'N';
+    const int rows = static_cast<int>(nf), cols = static_cast<int>(nk);
+    const double one = 1.0;
+    dtrsm_(&side, &uplo, &tr, &diag, &rows, &cols, &one, l.data(), &cols, luk.data(), &rows);
+    const Eigen::HouseholderQR<Eigen::MatrixXd> qr(luk.transpose());
+    const Eigen::MatrixXd q1 = qr.householderQ() * Eigen::MatrixXd::Identity(nk, nf);
+    ob = lyk - (lyk * q1) * q1.transpose();
+  } else {
+    ob = lyk.rightCols(nk - nf);
+  }
   Eigen::MatrixXd oo = Eigen::MatrixXd::Zero(ny, ny);
-  detail::syrk_lower('N', static_cast<int>(ny), static_cast<int>(nk - nf), 1.0, ob.data(),
+  detail::syrk_lower('N', static_cast<int>(ny), static_cast<int>(ob.cols()), 1.0, ob.data(),
                      static_cast<int>(ny), 0.0, oo.data(), static_cast<int>(ny));
   detail::symmetrize_from_lower(oo);
   Eigen::VectorXd eval(ny);
@@ -202,11 +247,11 @@ Result<SubspaceEstimate> estimate_subspace(const HankelCorrelation& hc, const Id
   if (n == 0) {
     n = order_from_gap(sv, std::min(o.max_order, shift_limit), o.order_tolerance);
   }
-  if (n > shift_limit || n > nk - nf) {
+  if (n > shift_limit || n > rank_limit) {
     std::ostringstream os;
     os << "order " << n << " is larger than s = " << s
        << " block rows support (need (s-1) p = " << shift_limit << " >= n and instrument rows "
-       << nk - nf << " >= n); raise --block-rows";
+       << rank_limit << " >= n); raise --block-rows";
     return make_error("ssid", os.str());
   }
   if (!(sv(n - 1) > o.order_tolerance * sv(0))) {
@@ -221,8 +266,8 @@ Result<SubspaceEstimate> estimate_subspace(const HankelCorrelation& hc, const Id
   for (Index k = 0; k < n; ++k)
     gamma.col(k) = oo.col(ny - 1 - k);
   est.A = gamma.topRows(shift_limit).colPivHouseholderQr().solve(gamma.bottomRows(shift_limit));
-  est.input_scale = scale.head(m);
-  est.output_scale = scale.tail(p);
+  est.input_scale = scale.segment(k_exc, m);
+  est.output_scale = scale.tail(p).cwiseProduct(yweight);
   est.C = est.output_scale.cwiseInverse().asDiagonal() * gamma.topRows(p);
   return est;
 }

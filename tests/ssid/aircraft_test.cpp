@@ -1,17 +1,25 @@
-// The reference aircraft flown by plant_sim's Simulator (plant_sim/scenarios/identification.json:
-// 20 s at 250 Hz, pilot tracking task plus band-limited random excitation at the three surface
-// commands, light turbulence, sensor noise). The identified 30th-order model must carry the
-// three problem modes (5.6, 8.0, 9.8 Hz) within 1 % in frequency and 0.01 in damping and the
-// rigid-body poles; open loop and closed loop (a static rate-feedback SAS with one frame of
-// delay stands in for the runtime's SAS, which is dynamic).
+// The reference aircraft flown by plant_sim's ScenarioRunner (plant_sim/scenarios/
+// identification.json: pilot tracking task, light turbulence, sensor noise) with the
+// identification experiment of plant_sim/scenarios/identification_experiment.json: band-limited
+// random excitation generated on the flight-computer side and added at the three surface
+// commands (stabilator RMS twice aileron and rudder). The identified 30th-order model must carry
+// the three problem modes (5.6 A, 8.0 A, 9.8 S Hz) within 1 % in frequency and 0.01 in damping
+// ratio and the rigid-body poles (paper Figure 9), open loop and with the fcs SAS closed in
+// lockstep (closed-loop data: the excitation record is the instrument).
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "adapt/lti/discretize.hpp"
 #include "adapt/lti/modal.hpp"
+#include "adapt/ssid/excitation.hpp"
 #include "adapt/ssid/fit_report.hpp"
 #include "adapt/ssid/identify.hpp"
+#include "fcs/config/fcs_config.hpp"
+#include "fcs/sas/stability_augmentation.hpp"
 #include "plant_sim/aircraft/reference_aircraft.hpp"
 #include "plant_sim/sim/scenario.hpp"
 #ifdef MIDAAS_SSID_HAVE_SYNTHESIS
@@ -25,11 +33,39 @@ namespace {
 
 using Eigen::Index;
 constexpr Index kSurfaces = 3;  // stabilator, aileron, rudder commands
+constexpr double kProblemHz[] = {5.6, 8.0, 9.8};
 
-struct Record {
-  double ts = 0;
-  Eigen::MatrixXd u, y;
+struct Experiment {
+  double seconds = 20;
+  ExcitationDesign excitation;
+  IdentifyOptions options;
 };
+
+const Experiment& experiment() {
+  static const Experiment e = [] {
+    const std::string file =
+        MIDAAS_SOURCE_DIR "/plant_sim/scenarios/identification_experiment.json";
+    std::ifstream in(file);
+    std::stringstream text;
+    text << in.rdbuf();
+    const auto j = nlohmann::json::parse(text.str());
+    Experiment x;
+    x.seconds = j.at("seconds").get<double>();
+    auto exc = excitation_from_json(j.at("excitation").dump(), file);
+    EXPECT_TRUE(exc.ok()) << exc.error().message;
+    auto opt = options_from_json(j.at("identify").dump(), IdentifyOptions{}, file);
+    EXPECT_TRUE(opt.ok()) << opt.error().message;
+    if (exc.ok())
+      x.excitation = *exc;
+    if (opt.ok())
+      x.options = *opt;
+    // The reduction band is the excitation's: above it the experiment does not determine a
+    // mode's input coupling.
+    x.options.reduction_band_hz = x.excitation.bandwidth_hz;
+    return x;
+  }();
+  return e;
+}
 
 plant::Scenario identification_scenario() {
   auto sc = plant::load_scenario(MIDAAS_SOURCE_DIR "/plant_sim/scenarios/identification.json");
@@ -47,85 +83,111 @@ const plant::AircraftModel& truth_model() {
   return model;
 }
 
-// Flies the scenario for its 20 s. u(k) is the surface command the actuators received over
-// [t_k, t_k+1] (pilot + excitation + SAS), y(k) the sensor frame at t_k (the one the flight
-// computer holds when it computes u(k)): y(k) = C x(k) + D u(k-1), the truth sampled, with the
-// accelerometer feed-through one frame late. With K (3 x p) not empty, the SAS adds -K y(k).
-Record fly(const Eigen::MatrixXd& sas, std::uint64_t seed) {
+struct Record {
+  double ts = 0;
+  Eigen::MatrixXd u;  // surface commands the actuators received (pilot + excitation + SAS)
+  Eigen::MatrixXd r;  // what the flight computer added from outside the loop (excitation + pilot)
+  Eigen::MatrixXd y;
+};
+
+// Flies the scenario. u(k) is the command the actuators hold over [t_k, t_k+1], y(k) the sensor
+// frame at t_k (the one the flight computer holds when it computes u(k)). With `sas`, the fcs
+// SAS closes its rate loops on y(k) in lockstep, as FlightLoop::step does.
+Record fly(bool sas, std::uint64_t seed) {
+  const Experiment& x = experiment();
   auto sc = identification_scenario();
   sc.options.seed = seed;
-  // The identification test's excitation: 0.01 rad RMS band-limited to 12 Hz (the scenario's
-  // 0.002 rad to 30 Hz drowns the problem band under turbulence and spreads a 30-state model
-  // over the modes up to 30 Hz).
-  sc.excitation.rms_rad = 0.01;
-  sc.excitation.bandwidth_hz = 12.0;
+  sc.excitation.rms_rad = 0.0;  // the excitation is the flight computer's (below)
   auto run = plant::ScenarioRunner::create(plant::reference_aircraft_config(), sc);
   EXPECT_TRUE(run.ok()) << run.error().message;
   if (!run.ok())
     return {};
   const double ts = run->simulator().frame_period();
-  const auto n = static_cast<Index>(std::lround(20.0 / ts));
+  const auto n = static_cast<Index>(std::lround(x.seconds / ts));
   const Index p = run->simulator().model().continuous.outputs();
-  Record r{ts, Eigen::MatrixXd(n, kSurfaces), Eigen::MatrixXd(n, p)};
+  ExcitationDesign design = x.excitation;
+  design.seed += 1000 * seed;
+  auto exc = band_limited_excitation(design, n, ts);
+  EXPECT_TRUE(exc.ok()) << exc.error().message;
+  if (!exc.ok() || exc->cols() != kSurfaces)
+    return {};
+
+  auto cfg = fcs::load_fcs_config(MIDAAS_FCS_DEFAULT_CONFIG);
+  EXPECT_TRUE(cfg.ok()) << cfg.error().message;
+  fcs::SasConfig sas_config = cfg.ok() ? cfg->sas : fcs::SasConfig{};
+  sas_config.auto_throttle = false;  // the throttle is not an identification input
+  fcs::StabilityAugmentation augmentation;
+  augmentation.configure(sas_config, ts);
+  std::array<bool, fcs::kMaxSensors> valid{};
+  valid.fill(true);
+  const std::array<fcs::Saturation, fcs::kInputs> sat{};
+  const std::array<bool, fcs::kInputs> held{};
+  fcs::SasOutput out;
+
+  Record r{ts, Eigen::MatrixXd(n, kSurfaces), Eigen::MatrixXd(n, kSurfaces), Eigen::MatrixXd(n, p)};
   Eigen::VectorXd y = Eigen::VectorXd::Zero(p);
   for (Index k = 0; k < n; ++k) {
     plant::Commands c;
-    if (sas.size() > 0) {
-      const Eigen::VectorXd fb = -sas * y;
+    for (Index j = 0; j < kSurfaces; ++j)
+      c.surface[static_cast<std::size_t>(j)] = (*exc)(k, j);
+    if (sas) {
+      augmentation.step(fcs::Stick{}, y.data(), valid.data(), sat, held, out);
       for (Index j = 0; j < kSurfaces; ++j)
-        c.surface[static_cast<std::size_t>(j)] = fb(j);
+        c.surface[static_cast<std::size_t>(j)] += out.feedback[static_cast<std::size_t>(j)];
     }
     r.y.row(k) = y.transpose();
     y = run->step(c).values;
     r.u.row(k) = run->simulator().applied_input().head(kSurfaces).transpose();
+    for (Index j = 0; j < kSurfaces; ++j)
+      r.r(k, j) = (*exc)(k, j) + run->last_pilot().surface[static_cast<std::size_t>(j)];
   }
   return r;
 }
 
-Eigen::MatrixXd rate_sas(const plant::AircraftModel& ac) {
-  Eigen::MatrixXd k = Eigen::MatrixXd::Zero(kSurfaces, ac.continuous.outputs());
-  // Signs from the stability check below (+0.3/+0.1/-0.5 destabilises the truth).
-  k(0, ac.output_index("cg_q")) = -0.3;  // pitch damper
-  k(1, ac.output_index("cg_p")) = -0.1;  // roll damper
-  k(2, ac.output_index("cg_r")) = -0.5;  // yaw damper
-  return k;
+// Open loop: MOESP on (u, y). Closed loop: the external record r is the instrument.
+Result<Identification> identify_aircraft(const Record& r, bool closed_loop) {
+  IdentifyOptions o = experiment().options;
+  if (!closed_loop)
+    return identify(io_of(r.u, r.y), r.ts, o);
+  Eigen::MatrixXd ru(r.u.rows(), 2 * kSurfaces);
+  ru << r.r, r.u;
+  o.excitation_channels = kSurfaces;
+  return identify(io_of(ru, r.y), r.ts, o);
 }
 
-Result<Identification> identify_aircraft(const Record& r) {
-  IdentifyOptions o;
-  o.order = 30;
-  o.block_rows = 12;  // s = 3 (the default rule for p = 81) leaves the modes 3-16 % off
-  return identify(io_of(r.u, r.y), r.ts, o);
+const plant::StructuralMode& nearest_mode(const plant::AircraftModel& ac, double hz) {
+  const plant::StructuralMode* truth = &ac.modes.front();
+  for (const auto& m : ac.modes) {
+    if (std::abs(m.hz - hz) < std::abs(truth->hz - hz))
+      truth = &m;
+  }
+  return *truth;
 }
 
-void check_identified(const plant::AircraftModel& ac, const Record& r, const char* label) {
-  auto id = identify_aircraft(r);
+void check_identified(const plant::AircraftModel& ac, const Record& r, bool closed_loop) {
+  const char* label = closed_loop ? "closed loop" : "open loop";
+  auto id = identify_aircraft(r, closed_loop);
   ASSERT_TRUE(id.ok()) << id.error().message;
+  EXPECT_EQ(id->order, 30);
   const double record_s = r.ts * static_cast<double>(r.u.rows());
   const auto rows = lti::modal_table(id->model);
-  std::printf("[%s] s = %ld, order %ld, %zu pole issues, %.3f s\n", label,
-              static_cast<long>(id->block_rows), static_cast<long>(id->order),
-              id->pole_issues.size(),
+  std::printf("[%s] s = %ld, subspace order %ld -> %ld states, %zu pole issues, %.3f s\n", label,
+              static_cast<long>(id->block_rows), static_cast<long>(id->svd_order),
+              static_cast<long>(id->order), id->pole_issues.size(),
               id->seconds_correlation + id->seconds_subspace + id->seconds_least_squares);
-  for (const double hz : {5.6, 8.0, 9.8}) {
-    const plant::StructuralMode* truth = nullptr;
-    for (const auto& m : ac.modes) {
-      if (truth == nullptr || std::abs(m.hz - hz) < std::abs(truth->hz - hz))
-        truth = &m;
-    }
-    ASSERT_NE(truth, nullptr);
+  for (const double hz : kProblemHz) {
+    const plant::StructuralMode& truth = nearest_mode(ac, hz);
     lti::ModeRow t;
-    t.pole = truth->pole;
-    t.frequency_hz = truth->hz;
-    t.damping = truth->damping;
+    t.pole = truth.pole;
+    t.frequency_hz = truth.hz;
+    t.damping = truth.damping;
     const auto mm = match_modes({t}, rows);
     ASSERT_EQ(mm.size(), 1u);
     std::printf("[%s] %-36s truth %.4f Hz zeta %.4f | id %.4f Hz zeta %.4f | %+.3f %% %+.4f\n",
-                label, truth->label.c_str(), truth->hz, truth->damping,
-                mm[0].identified.frequency_hz, mm[0].identified.damping,
-                mm[0].frequency_error_percent, mm[0].damping_error);
-    EXPECT_LT(std::abs(mm[0].frequency_error_percent), 1.0) << truth->label;
-    EXPECT_LT(std::abs(mm[0].damping_error), 0.01) << truth->label;
+                label, truth.label.c_str(), truth.hz, truth.damping, mm[0].identified.frequency_hz,
+                mm[0].identified.damping, mm[0].frequency_error_percent, mm[0].damping_error);
+    EXPECT_LT(std::abs(mm[0].frequency_error_percent), 1.0) << truth.label;
+    EXPECT_LT(std::abs(mm[0].damping_error), 0.01) << truth.label;
   }
   for (const auto& rb : ac.rigid_poles) {
     lti::ModeRow t;
@@ -149,23 +211,11 @@ void check_identified(const plant::AircraftModel& ac, const Record& r, const cha
 }
 
 TEST(AircraftIdentification, OpenLoopThirtyStatesCarryTheProblemModes) {
-  const auto& ac = truth_model();
-  check_identified(ac, fly(Eigen::MatrixXd(), 1), "open loop");
+  check_identified(truth_model(), fly(false, 1), false);
 }
 
-TEST(AircraftIdentification, ClosedLoopStaticSasThirtyStatesCarryTheProblemModes) {
-  const auto& ac = truth_model();
-  {
-    // The stand-in SAS must give a stable closed loop on the truth.
-    const auto& c = ac.continuous;
-    const Eigen::MatrixXd k = rate_sas(ac);
-    const Eigen::MatrixXd du = c.D.leftCols(kSurfaces);
-    const Eigen::MatrixXd e = (Eigen::MatrixXd::Identity(kSurfaces, kSurfaces) + k * du).inverse();
-    const Eigen::MatrixXd acl = c.A - c.B.leftCols(kSurfaces) * e * k * c.C;
-    const double max_re = Eigen::EigenSolver<Eigen::MatrixXd>(acl).eigenvalues().real().maxCoeff();
-    ASSERT_LT(max_re, 0.0) << "the stand-in SAS destabilises the truth";
-  }
-  check_identified(ac, fly(rate_sas(ac), 2), "closed loop");
+TEST(AircraftIdentification, ClosedLoopSasThirtyStatesCarryTheProblemModes) {
+  check_identified(truth_model(), fly(true, 2), true);
 }
 
 #ifdef MIDAAS_SSID_HAVE_SYNTHESIS
@@ -173,14 +223,14 @@ TEST(AircraftIdentification, ClosedLoopStaticSasThirtyStatesCarryTheProblemModes
 // truth, damp the three problem modes to zeta >= 0.08 and leave the rigid body unchanged.
 TEST(AircraftIdentification, GainsDesignedOnTheIdentifiedModelDampTheTruth) {
   const auto& ac = truth_model();
-  auto id = identify_aircraft(fly(Eigen::MatrixXd(), 1));
+  auto id = identify_aircraft(fly(false, 1), false);
   ASSERT_TRUE(id.ok()) << id.error().message;
   auto cont = lti::d2c(id->model);
   ASSERT_TRUE(cont.ok()) << cont.error().message;
   cont->input_names = {"stabilator_cmd", "aileron_cmd", "rudder_cmd"};
   cont->output_names = ac.continuous.output_names;
   synthesis::SynthesisOptions so;
-  so.targets.frequencies_hz = {5.6, 8.0, 9.8};
+  so.targets.frequencies_hz = {kProblemHz[0], kProblemHz[1], kProblemHz[2]};
   auto gains = synthesis::synthesize(*cont, so);
   ASSERT_TRUE(gains.ok()) << gains.error().message;
   Eigen::MatrixXd g = Eigen::MatrixXd::Zero(ac.continuous.inputs(), ac.continuous.outputs());
@@ -188,14 +238,9 @@ TEST(AircraftIdentification, GainsDesignedOnTheIdentifiedModelDampTheTruth) {
 
   std::vector<std::complex<double>> start;
   std::vector<std::string> names;
-  for (const double hz : {5.6, 8.0, 9.8}) {
-    const plant::StructuralMode* truth = nullptr;
-    for (const auto& m : ac.modes) {
-      if (truth == nullptr || std::abs(m.hz - hz) < std::abs(truth->hz - hz))
-        truth = &m;
-    }
-    start.push_back(truth->pole);
-    names.push_back(truth->label);
+  for (const double hz : kProblemHz) {
+    start.push_back(nearest_mode(ac, hz).pole);
+    names.push_back(nearest_mode(ac, hz).label);
   }
   for (const auto& rb : ac.rigid_poles) {
     start.push_back(rb.pole);
