@@ -8,6 +8,7 @@
 //              [--allow-non-rt] [--lockstep]
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -162,18 +163,23 @@ int main(int argc, char** argv) {
     // short sleep: this mode is for repeatable batch runs, not for real-time timing.
     midaas::hal::SensorSample s;
     std::uint64_t last_seq = 0;
+    int backoff_us = 200;
     bool started = false;
     std::uint64_t done = 0;
     const auto idle_limit = std::chrono::seconds(5);
     auto last_progress = std::chrono::steady_clock::now();
     while (!g_stop.load() && (max_steps == 0 || done < max_steps)) {
       if (!sensors.value()->latest(s) || s.sequence == last_seq) {
-        std::this_thread::sleep_for(std::chrono::microseconds(50));
+        // Back off from 0.2 ms to 2 ms: in the UML guest every sleep is a syscall pair costing
+        // ~0.4 ms of its only CPU, which the plant needs to compute the next frame.
+        std::this_thread::sleep_for(std::chrono::microseconds(backoff_us));
+        backoff_us = std::min(2 * backoff_us, 2000);
         if (std::chrono::steady_clock::now() - last_progress > idle_limit)
           break;
         continue;
       }
       last_seq = s.sequence;
+      backoff_us = 200;
       last_progress = std::chrono::steady_clock::now();
       if (!started) {
         stepped.set(platform::Nanoseconds(s.publish_time_ns));

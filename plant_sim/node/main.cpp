@@ -19,6 +19,8 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include <poll.h>
+
 #include "hal/can/can_ecu_bus.hpp"
 #include "hal/can/socketcan_transport.hpp"
 #include "hal/dds/dds_link.hpp"
@@ -91,9 +93,15 @@ int main(int argc, char** argv) {
   app.add_option("--summary", summary_path, "truth summary JSON written at exit");
   app.add_option("--throttle-trim", so.throttle_trim, "lever position of zero thrust increment");
   app.add_option("--roll-rate-per-stick", so.roll_rate_per_stick, "for the tracking error");
+  int lockstep_wait_ms = 200;
+  app.add_option("--lockstep-wait-ms", lockstep_wait_ms,
+                 "lockstep: wall time a frame waits for its command before passing without it");
+  double lockstep_give_up_s = 30.0;
+  app.add_option("--lockstep-give-up", lockstep_give_up_s,
+                 "lockstep: seconds without any command before the plant gives up");
   int pilot_every = 1;
   app.add_option("--pilot-every", pilot_every,
-                 "realtime: publish the pilot stick every N frames (1 = every frame)");
+                 "publish the pilot stick every N frames (1 = every frame)");
   const int cost_every = 10;
   std::string pilot_model = "attitude";
   app.add_option("--pilot", pilot_model,
@@ -155,8 +163,9 @@ int main(int argc, char** argv) {
   platform::MonotonicClock clock;
   const auto period = platform::Nanoseconds(static_cast<std::int64_t>(1e9 / rate));
   std::int64_t lockstep_timeouts = 0;
-  std::int64_t t0_ns = 0;                  // CLOCK_MONOTONIC of simulation time 0 (realtime)
-  platform::DurationHistogram frame_cost;  // receive + advance + publish, realtime
+  std::int64_t t0_ns = 0;  // CLOCK_MONOTONIC of simulation time 0 (realtime)
+  platform::DurationHistogram cost_rx, cost_sim, cost_pub;  // realtime phases, sampled
+  std::uint64_t wakes = 0;
   std::uint64_t missed = 0;
   double lateness_p50_us = 0.0, lateness_p99_us = 0.0;
   if (mode == "realtime") {
@@ -165,19 +174,26 @@ int main(int argc, char** argv) {
     t0_ns = timer.origin().count();
     while (!g_stop.load() && (frames < 0 || station->frame() < frames)) {
       const auto tick = timer.wait_next();
+      // Every cost_every-th wake is timed by phase (each clock read is a syscall: ~0.2 ms in
+      // the UML guest, so not on every frame).
+      const bool timed = cost_every > 0 && ++wakes % cost_every == 0;
       station->receive(ecus, tick.woke.count());
+      const auto t_rx = timed ? clock.now() : tick.woke;
       // The aircraft does not wait: a missed period still passes its frames (holding the
       // command), so simulation time stays on the wall clock.
       for (std::uint64_t k = 0; k <= tick.missed_periods; ++k) {
         station->advance();
       }
-      // Stamped with the wake time: no extra clock read (a syscall costs ~0.2 ms in the UML
-      // guest); the frame is computed from state at the wake.
-      const bool with_pilot = pilot_every <= 1 || station->frame() % pilot_every == 0;
+      const auto t_sim = timed ? clock.now() : tick.woke;
+      // Stamped with the wake time (no extra clock read); the frame is the state at the wake.
+      const bool with_pilot = pilot_every <= 1 || wakes % pilot_every == 0;
       station->publish(*sensors.value(), with_pilot ? pilot.value().get() : nullptr, ecus,
                        tick.woke.count());
-      if (cost_every > 0 && station->frame() % cost_every == 0) {
-        frame_cost.record(clock.now() - tick.woke);  // sampled: the measurement is a syscall
+      if (timed) {
+        const auto t_pub = clock.now();
+        cost_rx.record(t_rx - tick.woke);
+        cost_sim.record(t_sim - t_rx);
+        cost_pub.record(t_pub - t_sim);
       }
     }
     missed = timer.missed_periods();
@@ -185,27 +201,42 @@ int main(int argc, char** argv) {
     lateness_p99_us = timer.lateness().percentile(0.99).count() * 1e-3;
   } else {
     // Lockstep time: frame k is stamped k * period; the next frame waits for a command.
-    // Give the subscriber time to match before the first sample (DDS discovery).
+    // Before the first command the frame is republished every wait (DDS discovery, a slow
+    // flight computer start); after it, a command missing for lockstep_wait_ms (lost, or the
+    // bus is off) lets the frame pass holding the last command: the aircraft does not stop, and
+    // the flight computer sees the next frame. No command for lockstep_give_up_s: failure.
     std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    bool flying = false;
+    auto last_command = std::chrono::steady_clock::now();
     while (!g_stop.load() && (frames < 0 || station->frame() < frames)) {
       const std::int64_t t = station->frame() * period.count();
-      station->publish(*sensors.value(), pilot.value().get(), ecus, t);
+      const bool with_pilot = pilot_every <= 1 || station->frame() % pilot_every == 0 || !flying;
+      station->publish(*sensors.value(), with_pilot ? pilot.value().get() : nullptr, ecus, t);
       const auto begin = std::chrono::steady_clock::now();
       bool got = false;
       while (!g_stop.load() && !(got = station->receive(ecus, t))) {
-        std::this_thread::sleep_for(std::chrono::microseconds(50));
-        if (std::chrono::steady_clock::now() - begin > std::chrono::milliseconds(200)) {
-          ++lockstep_timeouts;  // republish: a sample can be lost before the reader matched
-          station->publish(*sensors.value(), pilot.value().get(), ecus, t);
-          if (lockstep_timeouts > 50) {
-            return fail("lockstep: no command from the flight computer for frame " +
-                        std::to_string(station->frame()));
-          }
+        // Block on the CAN socket (a polling sleep loop costs the UML guest a syscall pair per
+        // turn, ~0.4 ms of its only CPU); any frame, a signal or 10 ms wakes it.
+        pollfd pfd{transport.value()->fd(), POLLIN, 0};
+        ::poll(&pfd, 1, 10);
+        const auto now = std::chrono::steady_clock::now();
+        if (now - last_command > std::chrono::duration<double>(lockstep_give_up_s)) {
+          return fail("lockstep: no command from the flight computer for " +
+                      std::to_string(lockstep_give_up_s) + " s (frame " +
+                      std::to_string(station->frame()) + ")");
+        }
+        if (now - begin > std::chrono::milliseconds(lockstep_wait_ms)) {
           break;
         }
       }
-      if (got)
+      if (got) {
+        flying = true;
+        last_command = std::chrono::steady_clock::now();
         station->advance();
+      } else if (flying) {
+        ++lockstep_timeouts;
+        station->advance();
+      }
     }
   }
 
@@ -233,9 +264,23 @@ int main(int argc, char** argv) {
     j["lockstep_timeouts"] = lockstep_timeouts;
     j["t0_monotonic_ns"] = t0_ns;
     j["missed_periods"] = missed;
+    const midaas::hal::BusStatistics& b = ecus.stats();
+    j["can"] = {{"tx", b.tx_frames},
+                {"tx_overflow", b.tx_overflow},
+                {"rx_accepted", b.rx_frames},
+                {"rx_overflow", b.rx_overflow},
+                {"drop_dlc", b.drop_dlc},
+                {"drop_crc", b.drop_crc},
+                {"drop_counter_repeated", b.drop_counter_repeated},
+                {"drop_counter_jump", b.drop_counter_jump},
+                {"drop_unknown_id", b.drop_unknown_id},
+                {"error_frames", b.rx_error_frames}};
     j["lateness_us"] = {{"p50", lateness_p50_us}, {"p99", lateness_p99_us}};
-    j["frame_cost_us"] = {{"p50", frame_cost.percentile(0.5).count() * 1e-3},
-                          {"p99", frame_cost.percentile(0.99).count() * 1e-3}};
+    const auto us = [](const platform::DurationHistogram& h) {
+      return nlohmann::json{{"p50", h.percentile(0.5).count() * 1e-3},
+                            {"p99", h.percentile(0.99).count() * 1e-3}};
+    };
+    j["cost_us"] = {{"receive", us(cost_rx)}, {"advance", us(cost_sim)}, {"publish", us(cost_pub)}};
     std::ofstream(summary_path) << j.dump(2) << "\n";
   }
   return 0;

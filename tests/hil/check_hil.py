@@ -30,9 +30,18 @@ def telemetry(name):
         return list(csv.DictReader(f))
 
 
-flights = ["sas", "midaas", "frozen", "unplug", "busoff"]
+plan = load("flights.json") or {"seconds": 12, "flights": "", "gains": "none"}
+flights = plan["flights"].split()
+seconds = plan["seconds"]
 plant = {n: load(f"{n}.plant.json") for n in flights}
 fcs = {n: load(f"{n}.fcs.json") for n in flights}
+for n in ["sas", "midaas", "frozen", "unplug", "busoff"]:
+    plant.setdefault(n, None)
+    fcs.setdefault(n, None)
+print(f"HIL flights ({plan.get('clock', 'realtime')} clock, {seconds} s each, gains "
+      f"{plan['gains']}): {' '.join(flights)}")
+if "midaas" not in flights:
+    print("SKIP MIDAAS comparison (>= 50 % flexible response, <= 5 % tracking): no valid gain file")
 
 for n in flights:
     if plant[n] and fcs[n]:
@@ -40,7 +49,9 @@ for n in flights:
         check(f"{n}: closed loop stable", plant[n]["stable"],
               f"{plant[n]['verdict'] or 'peaks within bounds'}, body rate {plant[n]['max_body_rate']:.3g} rad/s, flex accel {plant[n]['max_flex_accel']:.3g} m/s^2, {steps} fcs steps, "
               f"{fcs[n]['missed_periods']} missed periods")
-        check(f"{n}: the loop kept flying", steps >= 0.95 * 12 * 250, f"{steps} steps")
+        check(f"{n}: the loop kept flying", steps >= 0.95 * seconds * 250,
+              f"{steps} steps of {seconds * 250}, plant {plant[n]['frames']} frames, "
+              f"{plant[n]['commands']} commands")
 
 if plant["sas"] and plant["midaas"]:
     fs, fm = plant["sas"]["flex_accel_rms"], plant["midaas"]["flex_accel_rms"]

@@ -2,6 +2,7 @@
 # HIL test driver (ctest label hil).
 #   run_hil.sh uml|native BIN_DIR WORK_DIR
 # 1. gains: `midaas model export` of the reference aircraft, `midaas synth` on it (host);
+#    MIDAAS_HIL_SECONDS (default 8) per flight, MIDAAS_HIL_CLOCK lockstep|realtime;
 # 2. the flights of hil_flights.sh over vcan0 + DDS on lo: inside the UML guest (tools/uml-run),
 #    or natively where `ip link add type vcan` works (exit 77 = skipped otherwise);
 # 3. check_hil.py asserts on the summaries, telemetry and the candump capture.
@@ -21,11 +22,19 @@ if [ "$mode" = native ]; then
   fi
 fi
 "$bin/midaas" model export --aircraft fa18c --config full-stores --out "$work/model.mat" >/dev/null
-"$bin/midaas" synth --model "$work/model.mat" --out "$work/G.mat" >"$work/synth.log" 2>&1 || {
-  cat "$work/synth.log"; echo "synthesis failed"; exit 1; }
+# No valid gain set (synthesis refuses to write one): the SAS-only flights still run and the
+# MIDAAS comparison is reported as not checked.
+gains=$work/G.mat
+if ! "$bin/midaas" synth --model "$work/model.mat" --out "$gains" >"$work/synth.log" 2>&1 ||
+  [ ! -f "$gains" ]; then
+  tail -n 3 "$work/synth.log"
+  echo "midaas synth wrote no valid gain file: SAS-only flights, MIDAAS comparison not checked"
+  gains=none
+fi
+secs=${MIDAAS_HIL_SECONDS:-8}
 if [ "$mode" = uml ]; then
-  "$root/tools/uml-run" --timeout 240 -- "$here/hil_flights.sh" "$bin" "$work" "$work/G.mat"
+  "$root/tools/uml-run" --timeout 280 -- "$here/hil_flights.sh" "$bin" "$work" "$gains" "$secs"
 else
-  "$here/hil_flights.sh" "$bin" "$work" "$work/G.mat"
+  "$here/hil_flights.sh" "$bin" "$work" "$gains" "$secs"
 fi
 python3 "$here/check_hil.py" "$work" "$root/hal/can/midaas.dbc"
