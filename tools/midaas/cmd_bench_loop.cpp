@@ -531,7 +531,7 @@ void print_histogram_row(const char* name, const DurationHistogram& h, std::uint
 
 void run(const BenchLoopOptions& o) {
   if (!(o.rate_hz >= 10.0 && o.rate_hz <= 10'000.0))
-    fail("--rate " + std::to_string(o.rate_hz) + " Hz is outside 10..10000");
+    fail("--rate " + CLI::detail::to_string(o.rate_hz) + " Hz is outside 10..10000");
   if (!(o.seconds >= 1.0 && o.seconds <= 3600.0))
     fail("--seconds must be within 1..3600");
   if (o.rounds < 1 || o.rounds > 100)
@@ -621,10 +621,11 @@ void run(const BenchLoopOptions& o) {
     std::printf("%-22s not run: %s\n", "cyclictest", ct.error.c_str());
   }
   print_histogram_row("flight loop", loop.lateness, loop.missed);
-  std::printf(
-      "(cyclictest: 1 us buckets up to %lld us, \"beyond\" past that; missed = periods "
-      "skipped after a wake later than a period; cyclictest does not skip)\n",
-      static_cast<long long>(cyclictest_buckets(period_us)));
+  if (ct.ran)
+    std::printf(
+        "(cyclictest: 1 us buckets up to %lld us, \"beyond\" past that; missed = periods "
+        "skipped after a wake later than a period; cyclictest does not skip)\n",
+        static_cast<long long>(cyclictest_buckets(period_us)));
 
   std::printf(
       "\nflight loop [us]                  count        p50        p99      p99.9        "
