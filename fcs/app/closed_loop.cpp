@@ -122,4 +122,40 @@ Result<ClosedLoopVerdict> closed_loop_verdict(const lti::StateSpace& plant, cons
   return v;
 }
 
+Result<std::vector<std::complex<double>>> track_closed_loop_poles(
+    const lti::StateSpace& plant, const SasConfig& sas, const Eigen::MatrixXd& G, double dt_s,
+    const std::vector<std::complex<double>>& seeds, int steps) {
+  std::vector<std::complex<double>> current = seeds;
+  const int n = G.isZero(0.0) ? 0 : std::max(steps, 1);
+  for (int k = 0; k <= n; ++k) {
+    const double alpha = n == 0 ? 0.0 : static_cast<double>(k) / n;
+    auto v = closed_loop_verdict(plant, sas, alpha * G, dt_s);
+    if (!v.ok()) {
+      return v.error();
+    }
+    std::vector<std::complex<double>> s;
+    for (const auto z : v->poles) {
+      s.push_back(std::log(z) / dt_s);
+    }
+    std::vector<bool> taken(s.size(), false);
+    for (auto& c : current) {
+      std::size_t best = s.size();
+      for (std::size_t i = 0; i < s.size(); ++i) {
+        if (taken[i] || s[i].imag() <= 0.0) {
+          continue;
+        }
+        if (best == s.size() || std::abs(s[i] - c) < std::abs(s[best] - c)) {
+          best = i;
+        }
+      }
+      if (best == s.size()) {
+        return make_error("track_closed_loop_poles", "no closed-loop pole left to continue a seed");
+      }
+      taken[best] = true;
+      c = s[best];
+    }
+  }
+  return current;
+}
+
 }  // namespace midaas::fcs

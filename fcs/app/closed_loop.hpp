@@ -39,4 +39,12 @@ Result<ClosedLoopVerdict> closed_loop_verdict(const lti::StateSpace& plant, cons
                                               const Eigen::MatrixXd& G, double dt_s,
                                               double neutral_tol = 1e-7);
 
+// The continuous-equivalent poles s = log(z) / dt of the closed loop that continue `seeds`
+// (continuous poles, e.g. the open-loop structural modes): matched by distance on the SAS-only
+// loop (the SAS barely moves structural poles), then followed while G is scaled 0 -> 1 in
+// `steps` (nearest continuation at each step, so close modes are not swapped).
+Result<std::vector<std::complex<double>>> track_closed_loop_poles(
+    const lti::StateSpace& plant, const SasConfig& sas, const Eigen::MatrixXd& G, double dt_s,
+    const std::vector<std::complex<double>>& seeds, int steps = 20);
+
 }  // namespace midaas::fcs

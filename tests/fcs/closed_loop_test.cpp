@@ -6,12 +6,15 @@
 //     attitude) and spectral radius 0.999387 (the auto-throttle/phugoid pole at s = -0.153; the
 //     same figure as an independent numpy/scipy closure of the exported model, see
 //     fcs/docs/sas_design.md);
-//   - a pitch loop of the wrong sign is judged unstable, and a wrongly sized G is refused.
+//   - a pitch loop of the wrong sign is judged unstable, and a wrongly sized G is refused;
+//   - the pole tracker returns the open-loop structural poles exactly when nothing is closed,
+//     and the SAS alone moves them little (it is designed on the rigid body).
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "fcs/app/closed_loop.hpp"
 #include "fcs/config/fcs_config.hpp"
@@ -85,6 +88,47 @@ TEST(ClosedLoopVerdict, WrongSignPitchLoopIsUnstable) {
   EXPECT_FALSE(v->stable);
   EXPECT_GT(v->spectral_radius, 1.0);
   EXPECT_NE(v->reason.find("outside the unit circle"), std::string::npos) << v->reason;
+}
+
+std::vector<std::complex<double>> structural_poles(const plant::AircraftModel& a) {
+  std::vector<std::complex<double>> p;
+  for (const auto& m : a.modes) {
+    p.push_back(m.pole);
+  }
+  return p;
+}
+
+TEST(TrackClosedLoopPoles, WithoutFeedbackTheyAreTheOpenLoopPolesExactly) {
+  // ZOH maps lambda to exp(lambda h) and the tracker maps back with log / h: with no SAS and no
+  // G the structural poles must come back unchanged (the known answer is the model's own).
+  FcsConfig cfg = shipped();
+  cfg.sas.enabled = false;
+  const plant::AircraftModel& a = plant::reference_aircraft();
+  const auto open = structural_poles(a);
+  auto t = track_closed_loop_poles(a.continuous, cfg.sas,
+                                   Eigen::MatrixXd::Zero(kInputs, a.continuous.outputs()),
+                                   cfg.loop.period_s, open);
+  ASSERT_TRUE(t.ok()) << t.error().message;
+  ASSERT_EQ(t->size(), open.size());
+  for (std::size_t i = 0; i < open.size(); ++i) {
+    EXPECT_LT(std::abs((*t)[i] - open[i]), 1e-6 * std::abs(open[i])) << a.modes[i].label;
+  }
+}
+
+TEST(TrackClosedLoopPoles, TheSasBarelyMovesTheStructuralModes) {
+  const FcsConfig cfg = shipped();
+  const plant::AircraftModel& a = plant::reference_aircraft();
+  const auto open = structural_poles(a);
+  auto t = track_closed_loop_poles(a.continuous, cfg.sas,
+                                   Eigen::MatrixXd::Zero(kInputs, a.continuous.outputs()),
+                                   cfg.loop.period_s, open);
+  ASSERT_TRUE(t.ok()) << t.error().message;
+  for (std::size_t i = 0; i < open.size(); ++i) {
+    const double z_open = -open[i].real() / std::abs(open[i]);
+    const double z_sas = -(*t)[i].real() / std::abs((*t)[i]);
+    EXPECT_NEAR(z_sas, z_open, 0.005) << a.modes[i].label;
+    EXPECT_NEAR(std::abs((*t)[i]), std::abs(open[i]), 0.02 * std::abs(open[i])) << a.modes[i].label;
+  }
 }
 
 TEST(ClosedLoopVerdict, WrongSizeGIsRefusedWithTheShape) {

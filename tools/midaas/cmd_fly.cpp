@@ -19,7 +19,6 @@
 #include <string>
 #include <vector>
 
-#include "adapt/synthesis/pole_tracking.hpp"
 #include "fcs/app/closed_loop.hpp"
 #include "fcs/app/gain_file.hpp"
 #include "fcs/app/telemetry_writer.hpp"
@@ -191,17 +190,19 @@ void run(const FlyOptions& o) {
   writer.stop();
   const plant::node::FlightTruth truth = station->truth();
 
-  // Truth damping: the model's structural poles, open loop and with G closed on the truth model
-  // (followed through the gain homotopy, not matched by distance).
+  // Truth damping: the model's structural poles open loop, and in the loop as it runs (SAS and
+  // G, discrete at the loop step), followed through the gain homotopy, not matched by distance.
   std::vector<std::complex<double>> open;
   for (const auto& m : model.modes)
     open.push_back(m.pole);
-  std::vector<std::complex<double>> closed = open;
+  Eigen::MatrixXd G_loop = Eigen::MatrixXd::Zero(fcs::kInputs, static_cast<Eigen::Index>(p));
   if (gains) {
-    auto tracked = midaas::synthesis::track_poles_dense(model.continuous, gains->G, open, 20);
-    if (tracked.ok())
-      closed = tracked.value();
+    G_loop = gains->G;
   }
+  auto tracked = fcs::track_closed_loop_poles(model.continuous, cfg->sas, G_loop, period, open);
+  if (!tracked.ok())
+    fail(tracked.error().message);
+  const std::vector<std::complex<double>>& closed = tracked.value();
   // Problem modes: those the gain set (or --modes-of) was designed for, else the three least
   // damped.
   std::vector<double> design_hz;
@@ -236,10 +237,6 @@ void run(const FlyOptions& o) {
   // Stability, judged twice: the closed-loop eigenvalues of the truth model with the loop's
   // linear laws (SAS + G at the loop step), and the flight's physical peaks (body rates,
   // attitude, flexible accelerations, modal velocities) within the station's bounds.
-  Eigen::MatrixXd G_loop = Eigen::MatrixXd::Zero(fcs::kInputs, static_cast<Eigen::Index>(p));
-  if (gains) {
-    G_loop = gains->G;
-  }
   auto eig = fcs::closed_loop_verdict(model.continuous, cfg->sas, G_loop, period);
   if (!eig.ok())
     fail(eig.error().message);
@@ -247,10 +244,10 @@ void run(const FlyOptions& o) {
   std::printf("flight: %s %s, %s, %.1f s at %.0f Hz, gains %s\n", o.aircraft.c_str(),
               o.configuration.c_str(), model.condition.c_str(), o.seconds, 1.0 / period,
               gains ? o.gains.c_str() : "none (SAS only)");
-  std::printf("%-28s %8s %10s %10s %14s\n", "problem mode", "Hz", "zeta open", "zeta w/ G",
-              "eta_dot RMS");
+  std::printf("%-34s %6s %10s %12s %12s\n", "problem mode", "Hz", "zeta open",
+              gains ? "zeta SAS+G" : "zeta SAS", "eta_dot RMS");
   for (std::size_t i : problem) {
-    std::printf("%-28s %8.2f %10.4f %10.4f %14.6g\n", model.modes[i].label.c_str(),
+    std::printf("%-34s %6.2f %10.4f %12.4f %12.6g\n", model.modes[i].label.c_str(),
                 model.modes[i].hz, damping_of(open[i]), damping_of(closed[i]),
                 truth.mode_velocity_rms[i]);
   }
