@@ -98,6 +98,16 @@ std::vector<std::complex<double>> structural_poles(const plant::AircraftModel& a
   return p;
 }
 
+// The structural poles tracked in the loop of `sas` with no MIDAAS gain.
+std::vector<std::complex<double>> tracked_without_g(const FcsConfig& cfg) {
+  const plant::AircraftModel& a = plant::reference_aircraft();
+  auto t = track_closed_loop_poles(a.continuous, cfg.sas,
+                                   Eigen::MatrixXd::Zero(kInputs, a.continuous.outputs()),
+                                   cfg.loop.period_s, structural_poles(a));
+  EXPECT_TRUE(t.ok()) << (t.ok() ? "" : t.error().message);
+  return t.ok() ? t.value() : std::vector<std::complex<double>>{};
+}
+
 TEST(TrackClosedLoopPoles, WithoutFeedbackTheyAreTheOpenLoopPolesExactly) {
   // ZOH maps lambda to exp(lambda h) and the tracker maps back with log / h: with no SAS and no
   // G the structural poles must come back unchanged (the known answer is the model's own).
@@ -105,29 +115,23 @@ TEST(TrackClosedLoopPoles, WithoutFeedbackTheyAreTheOpenLoopPolesExactly) {
   cfg.sas.enabled = false;
   const plant::AircraftModel& a = plant::reference_aircraft();
   const auto open = structural_poles(a);
-  auto t = track_closed_loop_poles(a.continuous, cfg.sas,
-                                   Eigen::MatrixXd::Zero(kInputs, a.continuous.outputs()),
-                                   cfg.loop.period_s, open);
-  ASSERT_TRUE(t.ok()) << t.error().message;
-  ASSERT_EQ(t->size(), open.size());
+  const auto t = tracked_without_g(cfg);
+  ASSERT_EQ(t.size(), open.size());
   for (std::size_t i = 0; i < open.size(); ++i) {
-    EXPECT_LT(std::abs((*t)[i] - open[i]), 1e-6 * std::abs(open[i])) << a.modes[i].label;
+    EXPECT_LT(std::abs(t[i] - open[i]), 1e-6 * std::abs(open[i])) << a.modes[i].label;
   }
 }
 
 TEST(TrackClosedLoopPoles, TheSasBarelyMovesTheStructuralModes) {
-  const FcsConfig cfg = shipped();
   const plant::AircraftModel& a = plant::reference_aircraft();
   const auto open = structural_poles(a);
-  auto t = track_closed_loop_poles(a.continuous, cfg.sas,
-                                   Eigen::MatrixXd::Zero(kInputs, a.continuous.outputs()),
-                                   cfg.loop.period_s, open);
-  ASSERT_TRUE(t.ok()) << t.error().message;
+  const auto t = tracked_without_g(shipped());
+  ASSERT_EQ(t.size(), open.size());
   for (std::size_t i = 0; i < open.size(); ++i) {
     const double z_open = -open[i].real() / std::abs(open[i]);
-    const double z_sas = -(*t)[i].real() / std::abs((*t)[i]);
+    const double z_sas = -t[i].real() / std::abs(t[i]);
     EXPECT_NEAR(z_sas, z_open, 0.005) << a.modes[i].label;
-    EXPECT_NEAR(std::abs((*t)[i]), std::abs(open[i]), 0.02 * std::abs(open[i])) << a.modes[i].label;
+    EXPECT_NEAR(std::abs(t[i]), std::abs(open[i]), 0.02 * std::abs(open[i])) << a.modes[i].label;
   }
 }
 
