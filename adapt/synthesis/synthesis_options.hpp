@@ -17,9 +17,9 @@ namespace midaas::synthesis {
 
 struct TargetSelection {
   double band_min_hz = 3.0;  // automatic targets: structural modes in this band ...
-  double band_max_hz = 20.0;
-  double damping_threshold = 0.05;     // ... with open-loop damping below this ...
-  double min_relative_peak = 0.25;     // ... whose modal peak is at least this fraction of the
+  double band_max_hz = 12.0;
+  double damping_threshold = 0.025;    // ... with open-loop damping below this ...
+  double min_relative_peak = 0.0;      // ... whose modal peak is at least this fraction of the
                                        // largest candidate's (0 keeps every lightly damped mode)
   std::vector<double> frequencies_hz;  // explicit list: nearest lightly damped mode to each
 };
@@ -54,7 +54,7 @@ struct SynthesisOptions {
   AlphaRule alpha_rule = AlphaRule::zero_at_origin;
   double rank_tolerance = 1e-10;         // pseudo-inverse / null space (relative)
   double reachability_tolerance = 1e-8;  // |y B| / (||y|| ||B||) below: unreachable mode
-  int kl_max_iterations = 20;
+  int kl_max_iterations = 60;
   double kl_tolerance = 1e-6;    // relative change of K, L (up to sign)
   int pole_tracking_steps = 16;  // secular-equation homotopy per closure
   LqrOptions lqr;

@@ -261,6 +261,7 @@ int main(int argc, char** argv) {
     j["max_modal_velocity"] = truth.max_modal_velocity;
     j["max_thrust_n"] = truth.max_thrust_n;
     j["mode_velocity_rms"] = truth.mode_velocity_rms;
+    j["mode_accel_rms"] = truth.mode_accel_rms;
     j["lockstep_timeouts"] = lockstep_timeouts;
     j["t0_monotonic_ns"] = t0_ns;
     j["missed_periods"] = missed;

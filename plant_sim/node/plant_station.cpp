@@ -44,6 +44,7 @@ PlantStation::PlantStation(ScenarioRunner runner, PilotTask pilot, StationOption
     flex_states_.push_back(m.layout.aero_lag(static_cast<int>(k)));
   }
   mode_sq_.assign(m.modes.size(), 0.0);
+  mode_accel_sq_.assign(m.modes.size(), 0.0);
   command_.throttle = options_.throttle_trim;
   update_pilot();
 }
@@ -186,9 +187,19 @@ void PlantStation::advance() {
     flex_peak = std::max(flex_peak, std::fabs(a));
   }
   flex_sq_ += accel_rows_.empty() ? 0.0 : flex / static_cast<double>(accel_rows_.size());
+  const StateLayout& L = sim.model().layout;
+  const double per_row = accel_rows_.empty() ? 0.0 : 1.0 / static_cast<double>(accel_rows_.size());
   for (std::size_t m = 0; m < mode_sq_.size(); ++m) {
-    const double v = sim.modal_velocity(static_cast<int>(m));
+    const int k = static_cast<int>(m);
+    const double v = sim.modal_velocity(k);
     mode_sq_[m] += v * v;
+    double sq = 0.0;
+    for (const int row : accel_rows_) {
+      const double a = C(row, L.eta(k)) * x(L.eta(k)) + C(row, L.eta_dot(k)) * x(L.eta_dot(k)) +
+                       C(row, L.aero_lag(k)) * x(L.aero_lag(k));
+      sq += a * a;
+    }
+    mode_accel_sq_[m] += sq * per_row;
   }
   if (options_.pilot_model == PilotModel::attitude) {
     const double e_theta = target_[0] - x(StateLayout::theta);
@@ -213,6 +224,9 @@ FlightTruth PlantStation::truth() const {
   t.flex_accel_rms = std::sqrt(flex_sq_ / n);
   for (double s : mode_sq_) {
     t.mode_velocity_rms.push_back(std::sqrt(s / n));
+  }
+  for (double s : mode_accel_sq_) {
+    t.mode_accel_rms.push_back(std::sqrt(s / n));
   }
   t.tracking_rms = std::sqrt(track_sq_ / n);
   t.commands_received = commands_;

@@ -72,6 +72,10 @@ struct FlightTruth {
   std::int64_t frames = 0;
   double flex_accel_rms = 0.0;  // RMS over time and channels of the flexible part of ax/ay/az
   std::vector<double> mode_velocity_rms;  // per structural mode: RMS of eta_dot
+  // per structural mode: its share of flex_accel_rms (RMS over time and ax/ay/az channels of
+  // the acceleration its own states produce); the squares do not add up to flex_accel_rms^2
+  // exactly (cross terms between modes)
+  std::vector<double> mode_accel_rms;
   // RMS rigid-body tracking error: attitude pilot (theta_t - theta, phi_t - phi) in rad;
   // open-loop pilot (p_cmd - p, q_cmd - q) in rad/s.
   double tracking_rms = 0.0;
@@ -133,6 +137,7 @@ class PlantStation {
   std::vector<int> flex_states_;
   double flex_sq_ = 0.0;
   std::vector<double> mode_sq_;
+  std::vector<double> mode_accel_sq_;
   double track_sq_ = 0.0;
   double target_[2] = {0.0, 0.0};  // attitude pilot: pitch, roll target (rad)
   FlightTruth peaks_;

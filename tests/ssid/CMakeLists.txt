@@ -2,15 +2,21 @@ midaas_gtest(NAME test_ssid LABEL unit
              SOURCES slicot_example_test.cpp daisy_test.cpp hankel_correlation_test.cpp
                      synthetic_test.cpp bad_input_test.cpp
              DEPS midaas::ssid midaas::lti TIMEOUT 120)
-# Not yet passing (issue 6 stays open): the 9.80 Hz symmetric mode is identified 2.4-2.5 % off in
-# frequency (criterion 1 %), so the aircraft acceptance is off by default until it passes.
-option(MIDAAS_SSID_AIRCRAFT_TESTS "Register the aircraft identification acceptance (not yet passing)" OFF)
-if(MIDAAS_SSID_AIRCRAFT_TESTS AND TARGET midaas::plant AND TARGET midaas::fcs)
+# Aircraft acceptance (plant_sim flights, fcs SAS in lockstep; ~3 s): the problem modes within
+# 1 % / 0.01 open and closed loop pass and are registered. The rigid-body assertions do not
+# pass yet (short period / roll subsidence 10-25 % off depending on the noise realisation):
+# behind MIDAAS_SSID_AIRCRAFT_RIGID_TESTS (OFF).
+option(MIDAAS_SSID_AIRCRAFT_RIGID_TESTS "Also assert the rigid-body poles of the aircraft identification (not yet passing)" OFF)
+if(TARGET midaas::plant AND TARGET midaas::fcs)
   midaas_gtest(NAME test_ssid_aircraft LABEL adaptation SOURCES aircraft_test.cpp
                DEPS midaas::ssid midaas::lti midaas::plant midaas::fcs
                     nlohmann_json::nlohmann_json TIMEOUT 120)
-  # The Figure-10 check needs the synthesis library (built in parallel by its owner).
-  # Not compiled yet against the synthesis library: enable once checked (MIDAAS_SSID_WITH_SYNTHESIS).
+  if(MIDAAS_SSID_AIRCRAFT_RIGID_TESTS)
+    target_compile_definitions(test_ssid_aircraft PRIVATE MIDAAS_SSID_RIGID_BODY_TESTS)
+  endif()
+  # Paper Figure 10 (gains synthesised on the identified model damp the truth): needs a working
+  # `midaas synth` (issue 4); behind MIDAAS_SSID_WITH_SYNTHESIS (OFF).
+  option(MIDAAS_SSID_WITH_SYNTHESIS "Compile the Figure-10 synthesis check into test_ssid_aircraft" OFF)
   if(TARGET midaas::synthesis AND MIDAAS_SSID_WITH_SYNTHESIS)
     target_link_libraries(test_ssid_aircraft PRIVATE midaas::synthesis)
     target_compile_definitions(test_ssid_aircraft PRIVATE MIDAAS_SSID_HAVE_SYNTHESIS)

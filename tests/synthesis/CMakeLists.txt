@@ -6,9 +6,13 @@ midaas_gtest(NAME test_synthesis LABEL unit
              DEPS midaas::synthesis)
 midaas_gtest(NAME test_synthesis_compleib LABEL unit SOURCES compleib_test.cpp
              DEPS midaas::synthesis)
-# Not yet passing (issue 4 stays open): the default target selection picks only the 5.58 Hz mode
-# on the reference aircraft and spill-over lowers the 30 and 36 Hz modes' damping, so the aircraft
-# acceptance is off by default until it passes.
+if(TARGET midaas::plant)
+  midaas_gtest(NAME test_synthesis_aircraft_targets LABEL unit SOURCES aircraft_targets_test.cpp
+               DEPS midaas::synthesis midaas::plant)
+endif()
+# Not yet passing (issue 4 stays open): on the reference aircraft the 8.01 Hz mode does not reach
+# zeta 0.10 (its blend leaks into the actuator modes) and every closure lowers some other
+# structural mode's damping by ~1e-3 (30, 36 Hz), so the acceptance is off until it passes.
 option(MIDAAS_SYNTHESIS_AIRCRAFT_TESTS "Register the aircraft synthesis acceptance (not yet passing)"
        OFF)
 if(MIDAAS_SYNTHESIS_AIRCRAFT_TESTS AND TARGET midaas::plant)

@@ -44,25 +44,6 @@ TEST_F(ReferenceAircraft, ModelHasThePaperShape) {
   EXPECT_EQ(gains_->G.row(3).norm(), 0.0);
 }
 
-// The default automatic selection (lightly damped in 3-20 Hz AND a modal peak >= 1/4 of the
-// largest) picks exactly the three problem modes, not the 16 lightly damped ones in the band.
-TEST_F(ReferenceAircraft, DefaultSelectionPicksTheThreeProblemModes) {
-  SynthesisOptions all = options_;
-  all.targets.min_relative_peak = 0.0;
-  auto every = select_targets(*sys_, all);
-  ASSERT_TRUE(every.ok()) << every.error().message;
-  for (const TargetMode& t : every.value())
-    std::cout << "candidate " << t.frequency_hz << " Hz  zeta " << t.damping << "  relative peak "
-              << t.peak << "\n";
-  auto chosen = select_targets(*sys_, options_);
-  ASSERT_TRUE(chosen.ok()) << chosen.error().message;
-  ASSERT_EQ(chosen->size(), 3u);
-  const double want[] = {5.58, 8.01, 9.80};
-  for (size_t i = 0; i < 3; ++i)
-    EXPECT_NEAR((*chosen)[i].frequency_hz, want[i], 0.05);
-  ASSERT_EQ(gains_->modes.size(), 3u);
-}
-
 TEST_F(ReferenceAircraft, ProblemModesReachTargetDamping) {
   for (double f : {5.6, 8.0, 9.8}) {
     const TrackedMode* t = nullptr;

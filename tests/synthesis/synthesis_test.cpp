@@ -17,10 +17,13 @@ using cd = std::complex<double>;
 
 TEST(Synthesis, AutomaticTargetsAreDampedAndRigidPolesPreserved) {
   const lti::StateSpace sys = test::make_aeroelastic_model({});
-  const SynthesisOptions o;
+  // The defaults (3-12 Hz, zeta < 0.025) fit the reference aircraft; this model's lightly damped
+  // modes are spread wider: band 3-20 Hz, zeta < 0.05 picks 5.6, 8.0, 9.8, 14 Hz (23 Hz is out).
+  SynthesisOptions o;
+  o.targets.band_max_hz = 20.0;
+  o.targets.damping_threshold = 0.05;
   auto gains = synthesize(sys, o);
   ASSERT_TRUE(gains.ok()) << gains.error().message;
-  // Band 3-20 Hz, zeta < 0.05: 5.6, 8.0, 9.8, 14 Hz (23 Hz is outside).
   ASSERT_EQ(gains->modes.size(), 4u);
   EXPECT_NEAR(gains->modes[0].target.frequency_hz, 5.6, 0.3);
   EXPECT_EQ(gains->G.rows(), 4);

@@ -298,9 +298,18 @@ void run(const FlyOptions& o) {
                        {"hz", model.modes[i].hz},
                        {"zeta_open", damping_of(open[i])},
                        {"zeta_closed", damping_of(closed[i])},
-                       {"eta_dot_rms", truth.mode_velocity_rms[i]}});
+                       {"eta_dot_rms", truth.mode_velocity_rms[i]},
+                       {"accel_rms", truth.mode_accel_rms[i]}});
     }
     j["modes"] = modes;
+    nlohmann::json all = nlohmann::json::array();
+    for (std::size_t i = 0; i < model.modes.size(); ++i) {
+      all.push_back({{"label", model.modes[i].label},
+                     {"hz", model.modes[i].hz},
+                     {"eta_dot_rms", truth.mode_velocity_rms[i]},
+                     {"accel_rms", truth.mode_accel_rms[i]}});
+    }
+    j["all_modes"] = all;
     nlohmann::json flags = nlohmann::json::array();
     for (std::size_t i = 0; i < fcs::kSurfaces; ++i) {
       flags.push_back(first_flag_step[i] >= 0 ? first_flag_step[i] * period : -1.0);

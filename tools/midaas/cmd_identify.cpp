@@ -67,7 +67,7 @@ std::vector<std::string> split(const std::string& s, char sep) {
   return out;
 }
 
-Record read_mat(const std::string& file) {
+Record read_mat(const std::string& file, const std::string& input_list) {
   auto r = lti::MatFileReader::open(file);
   if (!r)
     fail(r.error().message);
@@ -99,6 +99,21 @@ Record read_mat(const std::string& file) {
   if (rec.u.rows() != rec.y.rows()) {
     fail(file + ": mismatched lengths: u has " + std::to_string(rec.u.rows()) + " samples, y has " +
          std::to_string(rec.y.rows()));
+  }
+  if (!input_list.empty()) {
+    // Keep the named input columns, in the order given (e.g. drop an unexcited throttle).
+    if (rec.input_names.size() != static_cast<std::size_t>(rec.u.cols()))
+      fail(file + ": --inputs needs input_names with one name per column of u");
+    const auto wanted = split(input_list, ',');
+    Eigen::MatrixXd u(rec.u.rows(), static_cast<Eigen::Index>(wanted.size()));
+    for (std::size_t j = 0; j < wanted.size(); ++j) {
+      const auto it = std::find(rec.input_names.begin(), rec.input_names.end(), wanted[j]);
+      if (it == rec.input_names.end())
+        fail(file + ": input '" + wanted[j] + "' not in input_names");
+      u.col(static_cast<Eigen::Index>(j)) = rec.u.col(it - rec.input_names.begin());
+    }
+    rec.u = u;
+    rec.input_names = wanted;
   }
   return rec;
 }
@@ -223,7 +238,7 @@ void run(const IdentifyCli& cli) {
 
   Record rec;
   if (ends_with(cli.data, ".mat")) {
-    rec = read_mat(cli.data);
+    rec = read_mat(cli.data, cli.inputs);
   } else if (ends_with(cli.data, ".csv")) {
     rec = read_csv(cli.data, cli.inputs);
   } else {
@@ -252,7 +267,8 @@ void run(const IdentifyCli& cli) {
                                ? rec.output_names
                                : std::vector<std::string>{};
 
-  std::printf("method %s, block rows s = %ld\nsingular values:", ssid::to_string(o.method),
+  std::printf("method %s, output weighting %s, block rows s = %ld\nsingular values:",
+              ssid::to_string(o.method), ssid::to_string(o.output_weighting),
               static_cast<long>(id->block_rows));
   const Eigen::Index shown =
       std::min<Eigen::Index>(id->singular_values.size(), 2 * id->svd_order + 6);
@@ -359,7 +375,9 @@ void setup(CLI::App& root) {
                   "Final fraction of the record held out for validation")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 0.9));
-  cmd->add_option("--inputs", cli->inputs, "CSV: comma-separated input columns (default *_cmd)");
+  cmd->add_option("--inputs", cli->inputs,
+                  "Comma-separated input channels (CSV columns, default *_cmd; .mat: names in "
+                  "input_names, default all columns of u)");
   cmd->add_option("--method", cli->method, "po-moesp (default) or pi-moesp")
       ->check(CLI::IsMember({"po-moesp", "pi-moesp"}));
   cmd->add_option("--stability", cli->stability, "reflect (default) or none")
