@@ -25,7 +25,12 @@ for i, m in enumerate(runs[0]["modes"]):
     print(label)
     row("  truth damping zeta", [r["modes"][i]["zeta_closed"] for r in runs], "{:14.4f}", False)
     row("  modal velocity RMS", [r["modes"][i]["eta_dot_rms"] for r in runs])
+    row("  its flexible accel RMS (m/s^2)", [r["modes"][i]["accel_rms"] for r in runs])
 row("flexible accel RMS (m/s^2)", [r["flex_accel_rms"] for r in runs])
+# The accelerometers' flexible content by mode (SAS only): the problem modes need not dominate it.
+shares = sorted(runs[0]["all_modes"], key=lambda m: -m["accel_rms"])[:3]
+print("  largest shares (SAS only): " + ", ".join(
+    f"{m['label']} {m['hz']:.2f} Hz {m['accel_rms']:.3g}" for m in shares))
 row("rigid tracking error RMS (rad)", [r["tracking_rms"] for r in runs])
 row("closed-loop spectral radius", [r["spectral_radius"] for r in runs], "{:14.6f}", False)
 print(f"{'closed loop stable':38s}" + "".join(f"{('yes' if r['stable'] else 'NO'):>14s}"

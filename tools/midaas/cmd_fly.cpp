@@ -244,15 +244,24 @@ void run(const FlyOptions& o) {
   std::printf("flight: %s %s, %s, %.1f s at %.0f Hz, gains %s\n", o.aircraft.c_str(),
               o.configuration.c_str(), model.condition.c_str(), o.seconds, 1.0 / period,
               gains ? o.gains.c_str() : "none (SAS only)");
-  std::printf("%-34s %6s %10s %12s %12s\n", "problem mode", "Hz", "zeta open",
-              gains ? "zeta SAS+G" : "zeta SAS", "eta_dot RMS");
+  std::printf("%-34s %6s %10s %12s %12s %12s\n", "problem mode", "Hz", "zeta open",
+              gains ? "zeta SAS+G" : "zeta SAS", "eta_dot RMS", "accel RMS");
   for (std::size_t i : problem) {
-    std::printf("%-34s %6.2f %10.4f %12.4f %12.6g\n", model.modes[i].label.c_str(),
+    std::printf("%-34s %6.2f %10.4f %12.4f %12.6g %12.6g\n", model.modes[i].label.c_str(),
                 model.modes[i].hz, damping_of(open[i]), damping_of(closed[i]),
-                truth.mode_velocity_rms[i]);
+                truth.mode_velocity_rms[i], truth.mode_accel_rms[i]);
   }
   std::printf("flexible acceleration RMS (ax/ay/az, %zu ch)  %.6g m/s^2\n", p / 3,
               truth.flex_accel_rms);
+  // Which mode the accelerometers mostly see: the problem modes need not dominate it.
+  const auto largest = static_cast<std::size_t>(
+      std::max_element(truth.mode_accel_rms.begin(), truth.mode_accel_rms.end()) -
+      truth.mode_accel_rms.begin());
+  if (largest < model.modes.size()) {
+    std::printf("  largest share: %s %.2f Hz, accel RMS %.4g m/s^2\n",
+                model.modes[largest].label.c_str(), model.modes[largest].hz,
+                truth.mode_accel_rms[largest]);
+  }
   std::printf("rigid-body tracking error RMS %s %.6g %s\n",
               o.pilot == "open-loop" ? "(p, q)          " : "(theta, phi)    ", truth.tracking_rms,
               o.pilot == "open-loop" ? "rad/s" : "rad");
