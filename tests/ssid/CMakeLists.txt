@@ -2,10 +2,11 @@ midaas_gtest(NAME test_ssid LABEL unit
              SOURCES slicot_example_test.cpp daisy_test.cpp hankel_correlation_test.cpp
                      synthetic_test.cpp bad_input_test.cpp
              DEPS midaas::ssid midaas::lti TIMEOUT 120)
-# Aircraft acceptance (plant_sim flights, fcs SAS in lockstep; ~3 s): the problem modes within
-# 1 % / 0.01 open and closed loop pass and are registered. The rigid-body assertions do not
-# pass yet (short period / roll subsidence 10-25 % off depending on the noise realisation):
-# behind MIDAAS_SSID_AIRCRAFT_RIGID_TESTS (OFF).
+# Aircraft acceptance (plant_sim flights, fcs SAS in lockstep; seeds 1-3 each, ~8 s): the
+# problem modes within 1 % / 0.01 open and closed loop pass (seeds 1-7 checked) and are
+# registered. The rigid-body assertions do not pass yet (short period 3.5-25 %, roll
+# subsidence up to 22 % off depending on the seed; see aircraft_test.cpp): behind
+# MIDAAS_SSID_AIRCRAFT_RIGID_TESTS (OFF).
 option(MIDAAS_SSID_AIRCRAFT_RIGID_TESTS "Also assert the rigid-body poles of the aircraft identification (not yet passing)" OFF)
 if(TARGET midaas::plant AND TARGET midaas::fcs)
   midaas_gtest(NAME test_ssid_aircraft LABEL adaptation SOURCES aircraft_test.cpp
@@ -14,8 +15,9 @@ if(TARGET midaas::plant AND TARGET midaas::fcs)
   if(MIDAAS_SSID_AIRCRAFT_RIGID_TESTS)
     target_compile_definitions(test_ssid_aircraft PRIVATE MIDAAS_SSID_RIGID_BODY_TESTS)
   endif()
-  # Paper Figure 10 (gains synthesised on the identified model damp the truth): needs a working
-  # `midaas synth` (issue 4); behind MIDAAS_SSID_WITH_SYNTHESIS (OFF).
+  # Paper Figure 10 (gains synthesised on the identified model damp the truth): compiles, fails
+  # in synthesize (the K/L iteration converges for none of the three modes on the identified
+  # model); behind MIDAAS_SSID_WITH_SYNTHESIS (OFF).
   option(MIDAAS_SSID_WITH_SYNTHESIS "Compile the Figure-10 synthesis check into test_ssid_aircraft" OFF)
   if(TARGET midaas::synthesis AND MIDAAS_SSID_WITH_SYNTHESIS)
     target_link_libraries(test_ssid_aircraft PRIVATE midaas::synthesis)

@@ -8,9 +8,12 @@
 // lockstep (closed-loop data: the excitation record is the instrument).
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <ostream>
 #include <sstream>
 
 #include "adapt/lti/discretize.hpp"
@@ -89,6 +92,9 @@ struct Record {
   Eigen::MatrixXd u;  // surface commands the actuators received (pilot + excitation + SAS)
   Eigen::MatrixXd r;  // what the flight computer added from outside the loop (excitation + pilot)
   Eigen::MatrixXd y;
+  // Samples with a surface at its actuator rate limit: there the surface does not follow the
+  // command u, so the linear model from u is violated (per surface).
+  std::array<Index, kSurfaces> rate_limited{};
 };
 
 // Flies the scenario. u(k) is the command the actuators hold over [t_k, t_k+1], y(k) the sensor
@@ -139,8 +145,13 @@ Record fly(bool sas, std::uint64_t seed) {
     r.y.row(k) = y.transpose();
     y = run->step(c).values;
     r.u.row(k) = run->simulator().applied_input().head(kSurfaces).transpose();
-    for (Index j = 0; j < kSurfaces; ++j)
+    for (Index j = 0; j < kSurfaces; ++j) {
+      const auto surface = static_cast<plant::Surface>(j);
+      const double rate = run->simulator().state()(truth_model().layout.surface_rate(surface));
+      const double limit = truth_model().actuators[static_cast<std::size_t>(j)].rate_limit_rad_s;
+      r.rate_limited[static_cast<std::size_t>(j)] += std::abs(rate) >= limit ? 1 : 0;
       r.r(k, j) = (*exc)(k, j) + run->last_pilot().surface[static_cast<std::size_t>(j)];
+    }
   }
   return r;
 }
@@ -170,32 +181,67 @@ struct Flight {
   Result<Identification> id = make_error("ssid test", "not flown");
 };
 
-// One flight and identification per loop type, shared by the tests below.
-const Flight& flight(bool closed_loop) {
-  static const Flight open = [] {
-    Flight f{fly(false, 1)};
-    f.id = identify_aircraft(f.record, false);
-    return f;
-  }();
-  static const Flight closed = [] {
-    Flight f{fly(true, 2)};
-    f.id = identify_aircraft(f.record, true);
-    return f;
-  }();
-  return closed_loop ? closed : open;
+// Every check runs on three noise realisations (turbulence, sensor noise, pilot and excitation
+// seeds) per loop type, so a pass is not one lucky record.
+constexpr std::uint64_t kSeeds[] = {1, 2, 3};
+
+struct Case {
+  bool closed_loop = false;
+  std::uint64_t seed = 1;
+};
+
+void PrintTo(const Case& c, std::ostream* os) {
+  *os << (c.closed_loop ? "closed loop" : "open loop") << " seed " << c.seed;
 }
 
-void check_problem_modes(bool closed_loop) {
+std::string case_name(const testing::TestParamInfo<Case>& info) {
+  return std::string(info.param.closed_loop ? "ClosedLoopSas" : "OpenLoop") + "Seed" +
+         std::to_string(info.param.seed);
+}
+
+std::vector<Case> all_cases() {
+  std::vector<Case> out;
+  for (const bool closed : {false, true}) {
+    for (const std::uint64_t seed : kSeeds)
+      out.push_back({closed, seed});
+  }
+  return out;
+}
+
+// One flight and identification per case, shared by the tests below.
+const Flight& flight(const Case& c) {
+  static std::map<std::pair<bool, std::uint64_t>, Flight> flights;
+  const auto key = std::make_pair(c.closed_loop, c.seed);
+  auto it = flights.find(key);
+  if (it == flights.end()) {
+    Flight f{fly(c.closed_loop, c.seed)};
+    f.id = identify_aircraft(f.record, c.closed_loop);
+    it = flights.emplace(key, std::move(f)).first;
+  }
+  return it->second;
+}
+
+std::string label_of(const Case& c) {
+  return std::string(c.closed_loop ? "closed loop" : "open loop") + " seed " +
+         std::to_string(c.seed);
+}
+
+void check_problem_modes(const Case& c) {
   const auto& ac = truth_model();
-  const char* label = closed_loop ? "closed loop" : "open loop";
-  const auto& id = flight(closed_loop).id;
+  const std::string label = label_of(c);
+  const auto& id = flight(c).id;
   ASSERT_TRUE(id.ok()) << id.error().message;
   EXPECT_EQ(id->order, 30);
   const auto rows = lti::modal_table(id->model);
-  std::printf("[%s] s = %ld, subspace order %ld -> %ld states, %zu pole issues, %.3f s\n", label,
-              static_cast<long>(id->block_rows), static_cast<long>(id->svd_order),
-              static_cast<long>(id->order), id->pole_issues.size(),
-              id->seconds_correlation + id->seconds_subspace + id->seconds_least_squares);
+  const auto& lim = flight(c).record.rate_limited;
+  std::printf(
+      "[%s] s = %ld, subspace order %ld -> %ld states, %zu pole issues, %.3f s; samples "
+      "at the rate limit: stabilator %ld aileron %ld rudder %ld of %ld\n",
+      label.c_str(), static_cast<long>(id->block_rows), static_cast<long>(id->svd_order),
+      static_cast<long>(id->order), id->pole_issues.size(),
+      id->seconds_correlation + id->seconds_subspace + id->seconds_least_squares,
+      static_cast<long>(lim[0]), static_cast<long>(lim[1]), static_cast<long>(lim[2]),
+      static_cast<long>(flight(c).record.u.rows()));
   for (const double hz : kProblemHz) {
     const plant::StructuralMode& truth = nearest_mode(ac, hz);
     lti::ModeRow t;
@@ -205,8 +251,9 @@ void check_problem_modes(bool closed_loop) {
     const auto mm = match_modes({t}, rows);
     ASSERT_EQ(mm.size(), 1u);
     std::printf("[%s] %-36s truth %.4f Hz zeta %.4f | id %.4f Hz zeta %.4f | %+.3f %% %+.4f\n",
-                label, truth.label.c_str(), truth.hz, truth.damping, mm[0].identified.frequency_hz,
-                mm[0].identified.damping, mm[0].frequency_error_percent, mm[0].damping_error);
+                label.c_str(), truth.label.c_str(), truth.hz, truth.damping,
+                mm[0].identified.frequency_hz, mm[0].identified.damping,
+                mm[0].frequency_error_percent, mm[0].damping_error);
     EXPECT_LT(std::abs(mm[0].frequency_error_percent), 1.0) << truth.label;
     EXPECT_LT(std::abs(mm[0].damping_error), 0.01) << truth.label;
   }
@@ -215,12 +262,18 @@ void check_problem_modes(bool closed_loop) {
 #ifdef MIDAAS_SSID_RIGID_BODY_TESTS
 // Every rigid-body pole of the truth has an identified pole near it: within 10 %, or, for a
 // pole slower than one cycle over the record (phugoid, spiral), within the record's frequency
-// resolution 2 pi / T. Not yet met (the short period and the roll subsidence come out 10-25 %
-// off depending on the noise realisation): behind MIDAAS_SSID_AIRCRAFT_RIGID_TESTS.
-void check_rigid_body(bool closed_loop) {
+// resolution 2 pi / T. Not yet met, behind MIDAAS_SSID_AIRCRAFT_RIGID_TESTS: over seeds 1-7,
+// open and closed loop, the short period comes out 3.5-25 % off (6 of 14 flights beyond 10 %)
+// and the roll subsidence up to 22 % (4 beyond 10 %, at times as a complex pair). Part of it
+// is the experiment: at 0.02 rad RMS the stabilator sits at its 0.7 rad/s rate limit in ~30 %
+// of the samples (printed per flight), where the surface does not follow the command u. At
+// 0.010 rad (~6 %; aileron and rudder 0.015) the short period is within 5 % on 13 of 14
+// flights, but the 9.8 Hz symmetric mode, reached only through the stabilator, then fails its
+// bounds on 4 of 14 and the roll subsidence / Dutch roll still miss 10 % on 4.
+void check_rigid_body(const Case& c) {
   const auto& ac = truth_model();
-  const char* label = closed_loop ? "closed loop" : "open loop";
-  const auto& f = flight(closed_loop);
+  const std::string label = label_of(c);
+  const auto& f = flight(c);
   ASSERT_TRUE(f.id.ok()) << f.id.error().message;
   const double record_s = f.record.ts * static_cast<double>(f.record.u.rows());
   const auto rows = lti::modal_table(f.id->model);
@@ -232,7 +285,7 @@ void check_rigid_body(bool closed_loop) {
     const auto mm = match_modes({t}, rows);
     const double rel = std::abs(mm[0].identified.pole - rb.pole) / std::abs(rb.pole);
     const double miss = std::abs(mm[0].identified.pole - rb.pole);
-    std::printf("[%s] rigid %-22s truth %9.4f%+9.4fi | id %9.4f%+9.4fi | rel %.3f\n", label,
+    std::printf("[%s] rigid %-22s truth %9.4f%+9.4fi | id %9.4f%+9.4fi | rel %.3f\n", label.c_str(),
                 rb.name.c_str(), rb.pole.real(), rb.pole.imag(), mm[0].identified.pole.real(),
                 mm[0].identified.pole.imag(), rel);
     if (std::abs(rb.pole) * record_s < 2 * M_PI) {
@@ -244,29 +297,30 @@ void check_rigid_body(bool closed_loop) {
 }
 #endif
 
-TEST(AircraftIdentification, OpenLoopThirtyStatesCarryTheProblemModes) {
-  check_problem_modes(false);
-}
+class AircraftIdentification : public testing::TestWithParam<Case> {};
 
-TEST(AircraftIdentification, ClosedLoopSasThirtyStatesCarryTheProblemModes) {
-  check_problem_modes(true);
+TEST_P(AircraftIdentification, ThirtyStatesCarryTheProblemModes) {
+  check_problem_modes(GetParam());
 }
 
 #ifdef MIDAAS_SSID_RIGID_BODY_TESTS
-TEST(AircraftIdentification, OpenLoopRigidBodyPolesIdentified) {
-  check_rigid_body(false);
-}
-TEST(AircraftIdentification, ClosedLoopSasRigidBodyPolesIdentified) {
-  check_rigid_body(true);
+TEST_P(AircraftIdentification, RigidBodyPolesIdentified) {
+  check_rigid_body(GetParam());
 }
 #endif
 
+INSTANTIATE_TEST_SUITE_P(Flights, AircraftIdentification, testing::ValuesIn(all_cases()),
+                         case_name);
+
 #ifdef MIDAAS_SSID_HAVE_SYNTHESIS
 // Paper Figure 10: MIDAAS gains synthesised on the identified (open-loop) model, applied to the
-// truth, damp the three problem modes to zeta >= 0.08 and leave the rigid body unchanged.
-TEST(AircraftIdentification, GainsDesignedOnTheIdentifiedModelDampTheTruth) {
+// truth, damp the three problem modes to zeta >= 0.08 and leave the rigid body unchanged. Not
+// yet met: on the identified models of seeds 1-3 the K/L iteration converges for none of the
+// three modes (8.0 and 9.8 Hz alone neither; fixed rho 1e-2 .. 1e2, kl_tolerance up to 1e-2, 400
+// passes, exact_dc alpha, D = 0, the unreduced 50-state model: same), so synthesize fails first.
+TEST(AircraftFigure10, GainsDesignedOnTheIdentifiedModelDampTheTruth) {
   const auto& ac = truth_model();
-  const auto& id = flight(false).id;
+  const auto& id = flight(Case{false, 1}).id;
   ASSERT_TRUE(id.ok()) << id.error().message;
   auto cont = lti::d2c(id->model);
   ASSERT_TRUE(cont.ok()) << cont.error().message;
