@@ -59,6 +59,24 @@ void butterworth(Eigen::Ref<Eigen::VectorXd> x, double fc, double Ts, int order)
   }
 }
 
+// Unit white noise per channel through the low-pass, each column scaled to its RMS target.
+Eigen::MatrixXd filtered_noise(const std::vector<double>& rms, double fc, int order,
+                               std::uint64_t seed, Eigen::Index samples, double Ts) {
+  const auto channels = static_cast<Eigen::Index>(rms.size());
+  Eigen::MatrixXd e(samples, channels);
+  Normal normal(seed);
+  for (Eigen::Index t = 0; t < samples; ++t) {
+    for (Eigen::Index c = 0; c < channels; ++c)
+      e(t, c) = normal();
+  }
+  for (Eigen::Index c = 0; c < channels; ++c) {
+    butterworth(e.col(c), fc, Ts, order);
+    const double now = std::sqrt(e.col(c).squaredNorm() / static_cast<double>(samples));
+    e.col(c) *= now > 0.0 ? rms[static_cast<std::size_t>(c)] / now : 0.0;
+  }
+  return e;
+}
+
 }  // namespace
 
 Result<ExcitationDesign> excitation_from_json(const std::string& json_text,
@@ -73,19 +91,20 @@ Result<ExcitationDesign> excitation_from_json(const std::string& json_text,
     return make_error(where, "expected a JSON object");
   ExcitationDesign d;
   for (const auto& [key, v] : j.items()) {
-    if (key == "rms") {
+    if (key == "rms" || key == "low_rms") {
       if (!v.is_array() || v.empty())
-        return make_error(where, "rms must be a non-empty array of numbers");
-      d.rms.clear();
+        return make_error(where, key + " must be a non-empty array of numbers");
+      std::vector<double>& dst = key == "rms" ? d.rms : d.low_rms;
+      dst.clear();
       for (const auto& e : v) {
         if (!e.is_number() || e.get<double>() < 0)
-          return make_error(where, "rms entries must be numbers >= 0");
-        d.rms.push_back(e.get<double>());
+          return make_error(where, key + " entries must be numbers >= 0");
+        dst.push_back(e.get<double>());
       }
-    } else if (key == "bandwidth_hz") {
+    } else if (key == "bandwidth_hz" || key == "low_bandwidth_hz") {
       if (!v.is_number() || !(v.get<double>() > 0))
-        return make_error(where, "bandwidth_hz must be a number > 0");
-      d.bandwidth_hz = v.get<double>();
+        return make_error(where, key + " must be a number > 0");
+      (key == "bandwidth_hz" ? d.bandwidth_hz : d.low_bandwidth_hz) = v.get<double>();
     } else if (key == "filter_order") {
       if (!v.is_number_integer())
         return make_error(where, "filter_order must be an even integer 2 .. 8");
@@ -114,20 +133,23 @@ Result<Eigen::MatrixXd> band_limited_excitation(const ExcitationDesign& d, Eigen
     return make_error("excitation", "filter_order must be an even integer 2 .. 8");
   if (samples < 2)
     return make_error("excitation", "need at least 2 samples");
-  const auto channels = static_cast<Eigen::Index>(d.rms.size());
-  Eigen::MatrixXd e(samples, channels);
-  Normal normal(d.seed);
-  for (Eigen::Index t = 0; t < samples; ++t) {
-    for (Eigen::Index c = 0; c < channels; ++c)
-      e(t, c) = normal();
+  if (!d.low_rms.empty()) {
+    if (d.low_rms.size() != d.rms.size())
+      return make_error("excitation", "low_rms needs one entry per channel of rms");
+    if (!(d.low_bandwidth_hz > 0.0) || !(d.low_bandwidth_hz < 0.5 / Ts))
+      return make_error("excitation", "low_bandwidth_hz must lie in (0, Nyquist)");
   }
-  for (Eigen::Index c = 0; c < channels; ++c) {
-    const double target = d.rms[static_cast<std::size_t>(c)];
-    if (!(target >= 0.0))
-      return make_error("excitation", "rms must be >= 0");
-    butterworth(e.col(c), d.bandwidth_hz, Ts, d.filter_order);
-    const double rms = std::sqrt(e.col(c).squaredNorm() / static_cast<double>(samples));
-    e.col(c) *= rms > 0.0 ? target / rms : 0.0;
+  for (const auto* v : {&d.rms, &d.low_rms}) {
+    for (const double r : *v) {
+      if (!(r >= 0.0))
+        return make_error("excitation", "rms must be >= 0");
+    }
+  }
+  Eigen::MatrixXd e = filtered_noise(d.rms, d.bandwidth_hz, d.filter_order, d.seed, samples, Ts);
+  if (!d.low_rms.empty()) {
+    // Its own stream: the broadband component is the same with or without the low band.
+    e += filtered_noise(d.low_rms, d.low_bandwidth_hz, d.filter_order,
+                        d.seed ^ 0x9e3779b97f4a7c15ULL, samples, Ts);
   }
   return e;
 }

@@ -22,10 +22,17 @@ struct ExcitationDesign {
   double bandwidth_hz = 12.0;  // -3 dB frequency of the low-pass
   int filter_order = 2;        // Butterworth order, even, 2 .. 8
   std::uint64_t seed = 1;
+  // Optional second, independent component per channel through its own low-pass at
+  // low_bandwidth_hz (same filter order), added to the first: more energy where the rigid
+  // body responds (turbulence competes there) without raising the surface rates, which the
+  // high band sets. Empty = none; otherwise one entry per channel.
+  std::vector<double> low_rms;
+  double low_bandwidth_hz = 1.0;
 };
 
-// JSON object {"rms": [...], "bandwidth_hz": f, "filter_order": k, "seed": s}; missing keys keep
-// the defaults, bad values are errors naming `where` and the key.
+// JSON object {"rms": [...], "bandwidth_hz": f, "filter_order": k, "seed": s, "low_rms": [...],
+// "low_bandwidth_hz": f}; missing keys keep the defaults, bad values are errors naming `where`
+// and the key.
 Result<ExcitationDesign> excitation_from_json(const std::string& json_text,
                                               const std::string& where);
 

@@ -1,13 +1,13 @@
 midaas_gtest(NAME test_ssid LABEL unit
              SOURCES slicot_example_test.cpp daisy_test.cpp hankel_correlation_test.cpp
-                     synthetic_test.cpp bad_input_test.cpp
+                     synthetic_test.cpp bad_input_test.cpp excitation_test.cpp
              DEPS midaas::ssid midaas::lti TIMEOUT 120)
 # Aircraft acceptance (plant_sim flights, fcs SAS in lockstep; seeds 1-3 each, ~8 s): the
-# problem modes within 1 % / 0.01 open and closed loop pass (seeds 1-7 checked) and are
-# registered. The rigid-body assertions do not pass yet (short period 3.5-25 %, roll
-# subsidence up to 22 % off depending on the seed; see aircraft_test.cpp): behind
+# problem modes within 1 % / 0.01 open and closed loop pass (seeds 1-14 checked) and are
+# registered. The rigid-body assertions pass on seeds 1-7 but not on all of seeds 8-14 (roll
+# subsidence 12-24 % off on 5 of 14 flights; adapt/ssid/README.md): behind
 # MIDAAS_SSID_AIRCRAFT_RIGID_TESTS (OFF).
-option(MIDAAS_SSID_AIRCRAFT_RIGID_TESTS "Also assert the rigid-body poles of the aircraft identification (not yet passing)" OFF)
+option(MIDAAS_SSID_AIRCRAFT_RIGID_TESTS "Also assert the rigid-body poles of the aircraft identification (not robust over seeds yet)" OFF)
 if(TARGET midaas::plant AND TARGET midaas::fcs)
   midaas_gtest(NAME test_ssid_aircraft LABEL adaptation SOURCES aircraft_test.cpp
                DEPS midaas::ssid midaas::lti midaas::plant midaas::fcs

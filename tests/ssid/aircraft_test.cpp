@@ -2,9 +2,9 @@
 // identification.json: pilot tracking task, light turbulence, sensor noise) with the
 // identification experiment of plant_sim/scenarios/identification_experiment.json: band-limited
 // random excitation generated on the flight-computer side and added at the three surface
-// commands (stabilator RMS twice aileron and rudder). The identified 30th-order model must carry
-// the three problem modes (5.6 A, 8.0 A, 9.8 S Hz) within 1 % in frequency and 0.01 in damping
-// ratio and the rigid-body poles (paper Figure 9), open loop and with the fcs SAS closed in
+// commands (broadband to 10.5 Hz plus a 1.5 Hz low band). The identified 30th-order model must
+// carry the three problem modes (5.6 A, 8.0 A, 9.8 S Hz) within 1 % in frequency and 0.01 in
+// damping ratio and the rigid-body poles (paper Figure 9), open loop and with the fcs SAS closed in
 // lockstep (closed-loop data: the excitation record is the instrument).
 #include <gtest/gtest.h>
 
@@ -262,14 +262,9 @@ void check_problem_modes(const Case& c) {
 #ifdef MIDAAS_SSID_RIGID_BODY_TESTS
 // Every rigid-body pole of the truth has an identified pole near it: within 10 %, or, for a
 // pole slower than one cycle over the record (phugoid, spiral), within the record's frequency
-// resolution 2 pi / T. Not yet met, behind MIDAAS_SSID_AIRCRAFT_RIGID_TESTS: over seeds 1-7,
-// open and closed loop, the short period comes out 3.5-25 % off (6 of 14 flights beyond 10 %)
-// and the roll subsidence up to 22 % (4 beyond 10 %, at times as a complex pair). Part of it
-// is the experiment: at 0.02 rad RMS the stabilator sits at its 0.7 rad/s rate limit in ~30 %
-// of the samples (printed per flight), where the surface does not follow the command u. At
-// 0.010 rad (~6 %; aileron and rudder 0.015) the short period is within 5 % on 13 of 14
-// flights, but the 9.8 Hz symmetric mode, reached only through the stabilator, then fails its
-// bounds on 4 of 14 and the roll subsidence / Dutch roll still miss 10 % on 4.
+// resolution 2 pi / T. Passes on seeds 1-7, open and closed loop, but on seeds 8-14 the roll
+// subsidence misses 10 % in 5 of 14 flights (12-24 %; short period, Dutch roll within 6 %
+// there too), so it stays behind MIDAAS_SSID_AIRCRAFT_RIGID_TESTS (adapt/ssid/README.md).
 void check_rigid_body(const Case& c) {
   const auto& ac = truth_model();
   const std::string label = label_of(c);
@@ -315,9 +310,8 @@ INSTANTIATE_TEST_SUITE_P(Flights, AircraftIdentification, testing::ValuesIn(all_
 #ifdef MIDAAS_SSID_HAVE_SYNTHESIS
 // Paper Figure 10: MIDAAS gains synthesised on the identified (open-loop) model, applied to the
 // truth, damp the three problem modes to zeta >= 0.08 and leave the rigid body unchanged. Not
-// yet met: on the identified models of seeds 1-3 the K/L iteration converges for none of the
-// three modes (8.0 and 9.8 Hz alone neither; fixed rho 1e-2 .. 1e2, kl_tolerance up to 1e-2, 400
-// passes, exact_dc alpha, D = 0, the unreduced 50-state model: same), so synthesize fails first.
+// yet met: synthesize fails first, its K/L iteration converging for none of the three modes on
+// the identified model (adapt/ssid/README.md lists the synthesis options tried).
 TEST(AircraftFigure10, GainsDesignedOnTheIdentifiedModelDampTheTruth) {
   const auto& ac = truth_model();
   const auto& id = flight(Case{false, 1}).id;
