@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <sstream>
 
 #include "adapt/synthesis/output_blend.hpp"
@@ -37,24 +38,33 @@ struct Iterate {
 // Everything of one mode that does not change with K or rho.
 class ModeProblem {
  public:
+  // isolated: the modal-filter blends (BlendRule::modal_filter); unset: the least-squares fit.
   ModeProblem(const lti::StateSpace& sys, const RigidBodySplit& split, OutputFeedbackLqr lqr,
-              Eigen::Index k, const OutputBlend& blend, const SynthesisOptions& options)
+              Eigen::Index k, const OutputBlend& blend, const std::optional<BlendPair>& isolated,
+              const SynthesisOptions& options)
       : sys_(sys), split_(split), lqr_(std::move(lqr)), k_(k), options_(options) {
     const Eigenbasis& eb = lqr_.basis();
     yB_ = lqr_.modal_B().row(k_);
     const Eigen::RowVectorXcd y_full = eb.Y.row(k_) * split.W.transpose().cast<cd>();
     Lr_ = blend.fit(y_full.real());
     Li_ = blend.fit(y_full.imag());
+    y_norm_ = y_full.norm();
+    observability_ = std::max((Lr_ * sys.C).norm(), (Li_ * sys.C).norm()) / y_norm_;
+    if (isolated) {
+      // Re(alpha y) = Re(alpha) Re(y) - Im(alpha) Im(y): the same combination as the fit.
+      Lr_ = isolated->for_one;
+      Li_ = -isolated->for_j;
+    }
     LCr_ = Lr_ * sys.C;
     LCi_ = Li_ * sys.C;
-    y_norm_ = y_full.norm();
   }
 
   const OutputFeedbackLqr& lqr() const { return lqr_; }
   Eigen::Index index() const { return k_; }
   cd pole() const { return lqr_.basis().lambda(k_); }
   const Eigen::RowVectorXcd& yB() const { return yB_; }
-  double observability() const { return std::max(LCr_.norm(), LCi_.norm()) / y_norm_; }
+  // Of the least-squares fit (either rule): the target's visibility in the admissible blends.
+  double observability() const { return observability_; }
 
   Result<Blend> blend_for(const Eigen::VectorXd& K) const {
     const cd yb = (yB_ * K.cast<cd>()).value();
@@ -153,6 +163,7 @@ class ModeProblem {
   Eigen::RowVectorXcd yB_;
   Eigen::RowVectorXd Lr_, Li_, LCr_, LCi_;
   double y_norm_ = 1.0;
+  double observability_ = 0.0;
 };
 
 }  // namespace
@@ -167,6 +178,19 @@ Result<ModeDesign> design_mode(const lti::StateSpace& sys, const std::vector<Eig
                                const std::vector<std::complex<double>>& track,
                                const SynthesisOptions& options) {
   const std::string where = "mode " + hz(target);
+  if (options.blend_rule == BlendRule::automatic) {
+    SynthesisOptions o = options;
+    o.blend_rule = BlendRule::fit;
+    auto fitted = design_mode(sys, inputs, split, target, track, o);
+    if (fitted.ok())
+      return fitted;
+    o.blend_rule = BlendRule::modal_filter;
+    auto filtered = design_mode(sys, inputs, split, target, track, o);
+    if (filtered.ok())
+      return filtered;
+    return make_error(
+        where, fitted.error().message + "; with the modal filter: " + filtered.error().message);
+  }
   const Eigen::MatrixXd Ar = split.W.transpose() * sys.A * split.W;
   if (inputs.empty())
     return make_error(where, "no synthesis input");
@@ -206,7 +230,18 @@ Result<ModeDesign> design_mode(const lti::StateSpace& sys, const std::vector<Eig
   if (!blend.ok())
     return make_error(where, blend.error().message);
 
-  ModeProblem mode(sys, split, std::move(lqr.value()), k, blend.value(), options);
+  std::optional<BlendPair> isolated;
+  if (options.blend_rule == BlendRule::modal_filter) {
+    // Leakage weight of each other mode: its modal controllability |y_j B| (scale-free with x_j).
+    const Eigenbasis& b = lqr->basis();
+    const Eigen::VectorXd weight = lqr->modal_B().rowwise().norm();
+    auto pair = blend->isolate(split.W.cast<cd>() * b.X, k, b.partner[size_t(k)], weight,
+                               options.blend_ridge);
+    if (!pair.ok())
+      return make_error(where, pair.error().message);
+    isolated = pair.value();
+  }
+  ModeProblem mode(sys, split, std::move(lqr.value()), k, blend.value(), isolated, options);
   eb_ptr = &mode.lqr().basis();
   const Eigenbasis& eb = *eb_ptr;
   const Eigen::RowVectorXcd& yB = mode.yB();
@@ -227,6 +262,7 @@ Result<ModeDesign> design_mode(const lti::StateSpace& sys, const std::vector<Eig
   const Eigen::VectorXd K0 = svd.matrixV().col(0);
 
   ModeDesign out;
+  out.blend = options.blend_rule;
   out.pole_open = mode.pole();
   out.lyapunov_path = mode.lqr().path();
   out.eigenvector_condition = eb.condition;

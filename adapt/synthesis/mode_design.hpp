@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "adapt/lti/state_space.hpp"
+#include "adapt/synthesis/output_blend.hpp"
 #include "adapt/synthesis/output_feedback_lqr.hpp"
 #include "adapt/synthesis/rigid_body.hpp"
 #include "adapt/synthesis/synthesis_options.hpp"
@@ -22,6 +23,7 @@ struct ModeDesign {
   Eigen::RowVectorXd L;              // 1 x p, ||L C||_2 = 1
   double rho = 0.0;
   bool rho_automatic = false;
+  BlendRule blend = BlendRule::fit;  // the blend used (fit or modal_filter)
   int kl_iterations = 0;
   int lqr_iterations = 0;  // summed over every LQR solve of this mode
   int lqr_solves = 0;

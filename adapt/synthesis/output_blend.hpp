@@ -12,6 +12,17 @@
 namespace midaas::synthesis {
 
 enum class AlphaRule { zero_at_origin, exact_dc };
+// fit: least-squares fit of Re(alpha y) (section 2). modal_filter: fix the target's content
+// L C x_k = alpha / 2 and minimise the other modes' residues sum_j |y_j B|^2 |L C x_j|^2 (plus a
+// small ridge) -- isolates a mode whose sensor signature is weak next to its neighbours'.
+// automatic: the fit, and the modal filter for a mode the fit cannot damp to the goal.
+enum class BlendRule { fit, modal_filter, automatic };
+
+// Blends for alpha = 1 and alpha = j (not normalised): the blend for any alpha is
+// Re(alpha) for_one + Im(alpha) for_j.
+struct BlendPair {
+  Eigen::RowVectorXd for_one, for_j;
+};
 
 class OutputBlend {
  public:
@@ -22,6 +33,11 @@ class OutputBlend {
 
   // Minimum-norm constrained fit (not normalised): L with L C ~ w.
   Eigen::RowVectorXd fit(const Eigen::RowVectorXd& w) const;
+  // Modal filter (BlendRule::modal_filter). X: right eigenvectors (n x r, full coordinates) of the
+  // non-rigid modes, k the target column, partner its conjugate's column, weight_j = |y_j B|;
+  // ridge relative to the mean leakage weight. Error if the target is unobservable.
+  Result<BlendPair> isolate(const Eigen::MatrixXcd& X, Eigen::Index k, Eigen::Index partner,
+                            const Eigen::VectorXd& weight, double ridge) const;
   // Number of independent blends left after the constraints (p - rank N).
   Eigen::Index free_dimension() const { return Z_.cols(); }
   const Eigen::MatrixXd& C() const { return C_; }
@@ -31,6 +47,8 @@ class OutputBlend {
   Eigen::VectorXd row_scale_;  // 1 / norm of each sensor row of [C, D]: rank decisions unit-free
   Eigen::MatrixXd Z_;          // p x k
   Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod_;  // of (Z' C)' (n x k)
+  Eigen::MatrixXd range_;     // r x n orthonormal rows spanning every admissible L C (scaled)
+  Eigen::MatrixXd to_blend_;  // k x r: z of the blend whose L C is a row of range_
 };
 
 // alpha = -j sgn(Im p) (p / |p|) conj(y b) / |y b|: puts the zero of the ideally isolated blended

@@ -40,6 +40,18 @@ Status unknown_keys(const json& j, const std::set<std::string>& known, const std
 
 }  // namespace
 
+const char* blend_rule_name(BlendRule rule) {
+  switch (rule) {
+    case BlendRule::modal_filter:
+      return "modal_filter";
+    case BlendRule::automatic:
+      return "auto";
+    case BlendRule::fit:
+      break;
+  }
+  return "fit";
+}
+
 Result<SynthesisOptions> options_from_json(const json& j, const std::string& where) {
   SynthesisOptions o;
   if (!j.is_object())
@@ -71,6 +83,19 @@ Result<SynthesisOptions> options_from_json(const json& j, const std::string& whe
     return make_error(
         where, "field 'alpha_rule': expected zero_at_origin or exact_dc, got '" + alpha + "'");
   }
+  std::string blend_rule = blend_rule_name(o.blend_rule);
+  MIDAAS_READ(j, "blend_rule", blend_rule);
+  if (blend_rule == "fit") {
+    o.blend_rule = BlendRule::fit;
+  } else if (blend_rule == "modal_filter") {
+    o.blend_rule = BlendRule::modal_filter;
+  } else if (blend_rule == "auto") {
+    o.blend_rule = BlendRule::automatic;
+  } else {
+    return make_error(
+        where, "field 'blend_rule': expected fit, modal_filter or auto, got '" + blend_rule + "'");
+  }
+  MIDAAS_READ(j, "blend_ridge", o.blend_ridge);
   MIDAAS_READ(j, "rank_tolerance", o.rank_tolerance);
   MIDAAS_READ(j, "reachability_tolerance", o.reachability_tolerance);
   MIDAAS_READ(j, "kl_max_iterations", o.kl_max_iterations);
@@ -153,6 +178,8 @@ Result<SynthesisOptions> options_from_json(const json& j, const std::string& whe
   }
   if (o.rho && !(*o.rho > 0.0))
     return make_error(where, "rho must be positive");
+  if (!(o.blend_ridge > 0.0))
+    return make_error(where, "blend_ridge must be positive");
   if (!(o.targets.min_relative_peak >= 0.0 && o.targets.min_relative_peak <= 1.0)) {
     return make_error(where, "targets: min_relative_peak must be in [0, 1]");
   }
@@ -189,6 +216,8 @@ json options_to_json(const SynthesisOptions& o) {
   j["rho_ratio_tolerance"] = o.rho_ratio_tolerance;
   j["max_mode_gain"] = o.max_mode_gain;
   j["alpha_rule"] = o.alpha_rule == AlphaRule::exact_dc ? "exact_dc" : "zero_at_origin";
+  j["blend_rule"] = blend_rule_name(o.blend_rule);
+  j["blend_ridge"] = o.blend_ridge;
   j["rank_tolerance"] = o.rank_tolerance;
   j["reachability_tolerance"] = o.reachability_tolerance;
   j["kl_max_iterations"] = o.kl_max_iterations;

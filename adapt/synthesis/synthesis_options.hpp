@@ -52,6 +52,8 @@ struct SynthesisOptions {
   double rho_ratio_tolerance = 1.02;  // bisection on log rho stops at hi/lo below this
   double max_mode_gain = 1e3;         // ||K_i|| bound in the rho search
   AlphaRule alpha_rule = AlphaRule::zero_at_origin;
+  BlendRule blend_rule = BlendRule::fit;
+  double blend_ridge = 1e-8;             // modal filter: ridge relative to the mean leakage weight
   double rank_tolerance = 1e-10;         // pseudo-inverse / null space (relative)
   double reachability_tolerance = 1e-8;  // |y B| / (||y|| ||B||) below: unreachable mode
   int kl_max_iterations = 60;
@@ -61,6 +63,7 @@ struct SynthesisOptions {
   ValidationOptions validation;
 };
 
+const char* blend_rule_name(BlendRule rule);  // JSON spelling: fit, modal_filter, auto
 Result<SynthesisOptions> options_from_json(const nlohmann::json& j, const std::string& where);
 Result<SynthesisOptions> load_options(const std::filesystem::path& file);
 nlohmann::json options_to_json(const SynthesisOptions& options);

@@ -98,6 +98,11 @@ TEST(BadInput, ConfigErrorsNameTheField) {
   EXPECT_NE(r.error().message.find("max_iterations"), std::string::npos) << r.error().message;
   r = options_from_json(nlohmann::json{{"alpha_rule", "printed"}}, "cfg.json");
   ASSERT_FALSE(r.ok());
+  r = options_from_json(nlohmann::json{{"blend_rule", "isolate"}}, "cfg.json");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("blend_rule"), std::string::npos) << r.error().message;
+  r = options_from_json(nlohmann::json{{"blend_ridge", 0.0}}, "cfg.json");
+  ASSERT_FALSE(r.ok());
   auto ok = options_from_json(nlohmann::json{{"rho", 0.5}, {"targets", {{"band_max_hz", 25.0}}}},
                               "cfg.json");
   ASSERT_TRUE(ok.ok()) << ok.error().message;

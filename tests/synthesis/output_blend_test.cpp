@@ -135,6 +135,62 @@ TEST(OutputBlend, ExactDcAlphaKeepsSign) {
   EXPECT_NEAR(a.real() * 2.0 - a.imag() * -1.0, 0.0, 1e-15);
 }
 
+// Weighted leakage sum_j |y_j B|^2 |c x_j|^2 over the non-rigid modes other than k and partner.
+double leakage(const Eigen::RowVectorXd& LC, const Eigen::MatrixXcd& X, const Eigen::VectorXd& w,
+               Eigen::Index k, Eigen::Index partner) {
+  const Eigen::RowVectorXcd cx = LC.cast<cd>() * X;
+  double s = 0.0;
+  for (Eigen::Index j = 0; j < cx.size(); ++j) {
+    if (j != k && j != partner)
+      s += w(j) * w(j) * std::norm(cx(j));
+  }
+  return s;
+}
+
+TEST(OutputBlend, ModalFilterFixesTheTargetAndLeaksLeast) {
+  // Few sensors: the least-squares fit cannot isolate the 8 Hz mode.
+  test::SyntheticSpec spec;
+  spec.sensors = 16;
+  const auto d = mode_data(test::make_aeroelastic_model(spec), 8.0);
+  const Eigen::MatrixXd D = d.sys.D;
+  auto blend = OutputBlend::create(d.sys.C, D, d.split.V, 1e-10);
+  ASSERT_TRUE(blend.ok()) << blend.error().message;
+  const Eigen::MatrixXcd X = d.split.W.cast<cd>() * d.basis.X;
+  const Eigen::VectorXd w = (d.basis.Y * d.Br.cast<cd>()).rowwise().norm();
+  const Eigen::Index partner = d.basis.partner[size_t(d.k)];
+  auto pair = blend->isolate(X, d.k, partner, w, 1e-12);
+  ASSERT_TRUE(pair.ok()) << pair.error().message;
+  for (const Eigen::RowVectorXd* L : {&pair->for_one, &pair->for_j}) {
+    const double scale = L->norm() * d.sys.C.norm();
+    EXPECT_LT((*L * D).norm(), 1e-10 * scale);
+    EXPECT_LT((*L * d.sys.C * d.split.V).norm(), 1e-10 * scale);
+  }
+  // Target content: alpha = a + j b gives L C x_k = alpha / 2.
+  const cd one = ((pair->for_one * d.sys.C).cast<cd>() * X.col(d.k)).value();
+  const cd jay = ((pair->for_j * d.sys.C).cast<cd>() * X.col(d.k)).value();
+  EXPECT_LT(std::abs(one - 0.5), 1e-9);
+  EXPECT_LT(std::abs(jay - cd(0.0, 0.5)), 1e-9);
+  // A competitor with the same target content, built from the least-squares fits of Re y and
+  // Im y (c = a Re-fit - b Im-fit, (a, b) solving c x_k = 1/2), leaks at least as much.
+  const Eigen::RowVectorXd Fr = blend->fit(d.y_full.real()) * d.sys.C;
+  const Eigen::RowVectorXd Fi = blend->fit(d.y_full.imag()) * d.sys.C;
+  const cd gr = (Fr.cast<cd>() * X.col(d.k)).value(), gi = (Fi.cast<cd>() * X.col(d.k)).value();
+  Eigen::Matrix2d M;
+  M << gr.real(), -gi.real(), gr.imag(), -gi.imag();
+  const Eigen::Vector2d ab = M.fullPivLu().solve(Eigen::Vector2d(0.5, 0.0));
+  const Eigen::RowVectorXd competitor = ab(0) * Fr - ab(1) * Fi;
+  ASSERT_LT(std::abs((competitor.cast<cd>() * X.col(d.k)).value() - 0.5), 1e-9);
+  const Eigen::RowVectorXd mine_LC = pair->for_one * d.sys.C;
+  const double mine = leakage(mine_LC, X, w, d.k, partner);
+  const double theirs = leakage(competitor, X, w, d.k, partner);
+  EXPECT_LT(mine, theirs) << "modal filter " << mine << ", fit " << theirs;
+  // Minimum along the feasible line through both (same target content everywhere on it).
+  for (double eps : {-0.5, -0.01, 0.01, 0.5}) {
+    const Eigen::RowVectorXd mix = mine_LC + eps * (competitor - mine_LC);
+    EXPECT_GE(leakage(mix, X, w, d.k, partner), mine * (1.0 - 1e-9)) << "eps " << eps;
+  }
+}
+
 TEST(OutputBlend, RejectsWhenConstraintsUseEverySensor) {
   const Eigen::MatrixXd C = Eigen::MatrixXd::Identity(2, 4);
   const Eigen::MatrixXd D = Eigen::MatrixXd::Identity(2, 2);

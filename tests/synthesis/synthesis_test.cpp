@@ -113,6 +113,35 @@ TEST(Synthesis, DeterministicAndExactDcOption) {
   EXPECT_TRUE(v.valid) << v.failures();
 }
 
+TEST(Synthesis, ModalFilterBlendIsValid) {
+  const lti::StateSpace sys = test::make_aeroelastic_model({});
+  SynthesisOptions o;
+  o.targets.frequencies_hz = {5.6, 8.0, 9.8};
+  o.blend_rule = BlendRule::modal_filter;
+  auto gains = synthesize(sys, o);
+  ASSERT_TRUE(gains.ok()) << gains.error().message;
+  const Verdict v = validate(sys, gains.value(), o);
+  EXPECT_TRUE(v.valid) << v.failures();
+  EXPECT_LT(v.rigid_max_relative_change, 1e-9);
+  int targets = 0;
+  for (const TrackedMode& t : v.structural) {
+    if (t.target) {
+      ++targets;
+      EXPECT_GE(damping_of(t.closed), 0.10);
+    }
+  }
+  EXPECT_EQ(targets, 3);
+  // auto keeps the least-squares fit wherever the fit reaches the goal (here: every mode).
+  o.blend_rule = BlendRule::automatic;
+  auto automatic = synthesize(sys, o);
+  o.blend_rule = BlendRule::fit;
+  auto fitted = synthesize(sys, o);
+  ASSERT_TRUE(automatic.ok() && fitted.ok());
+  EXPECT_EQ((automatic->G - fitted->G).norm(), 0.0);
+  for (const ModeGain& m : automatic->modes)
+    EXPECT_EQ(m.design.blend, BlendRule::fit);
+}
+
 TEST(Synthesis, ExplicitFrequenciesPickNearestLightlyDampedMode) {
   const lti::StateSpace sys = test::make_aeroelastic_model({});
   auto targets = select_targets(sys, [] {
