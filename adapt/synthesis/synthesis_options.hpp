@@ -52,7 +52,7 @@ struct SynthesisOptions {
   double rho_ratio_tolerance = 1.02;  // bisection on log rho stops at hi/lo below this
   double max_mode_gain = 1e3;         // ||K_i|| bound in the rho search
   AlphaRule alpha_rule = AlphaRule::zero_at_origin;
-  BlendRule blend_rule = BlendRule::fit;
+  BlendRule blend_rule = BlendRule::automatic;  // the fit; the modal filter where it falls short
   double blend_ridge = 1e-8;             // modal filter: ridge relative to the mean leakage weight
   double rank_tolerance = 1e-10;         // pseudo-inverse / null space (relative)
   double reachability_tolerance = 1e-8;  // |y B| / (||y|| ||B||) below: unreachable mode
