@@ -10,9 +10,10 @@ if(TARGET midaas::plant)
   midaas_gtest(NAME test_synthesis_aircraft_targets LABEL unit SOURCES aircraft_targets_test.cpp
                DEPS midaas::synthesis midaas::plant)
 endif()
-# Not yet passing (issue 4 stays open): on the reference aircraft the 8.01 Hz mode does not reach
-# zeta 0.10 (its blend leaks into the actuator modes) and every closure lowers some other
-# structural mode's damping by ~1e-3 (30, 36 Hz), so the acceptance is off until it passes.
+# Not yet passing (issue 4 stays open): on the reference aircraft the three problem modes reach
+# zeta 0.10 (8.01 Hz through the modal-filter fallback), but other structural modes lose
+# damping (actuator pole 11.94 Hz 0.70 -> 0.59, 12.6 Hz 0.031 -> 0.010) and the stabilator phase
+# margin is 26 deg, so the acceptance is off until it passes (adapt/synthesis/README.md).
 option(MIDAAS_SYNTHESIS_AIRCRAFT_TESTS "Register the aircraft synthesis acceptance (not yet passing)"
        OFF)
 if(MIDAAS_SYNTHESIS_AIRCRAFT_TESTS AND TARGET midaas::plant)

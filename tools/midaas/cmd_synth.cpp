@@ -228,6 +228,8 @@ void run(const SynthCli& cli) {
       }
     }
     std::string notes = m.design.rho_automatic ? "rho auto" : "rho fixed";
+    if (m.design.blend == syn::BlendRule::modal_filter)
+      notes += ", modal filter";
     if (m.design.sign_cycle)
       notes += ", sign cycle (poorly isolated)";
     if (m.design.lyapunov_path == syn::LyapunovPath::bartels_stewart)
