@@ -1,9 +1,14 @@
-// Synthesis time on the reference aircraft (plant_sim, 106 states, 81 outputs), single thread.
+// Synthesis and validation time on the reference aircraft (plant_sim, 106 states, 3 surface
+// inputs, 81 outputs), single thread.
 // Run: OPENBLAS_NUM_THREADS=1 build/bin/bench_synthesis
+// Counters: the synthesis stage times of the last iteration (ms), the LQR solve count per mode.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -19,14 +24,30 @@ const midaas::lti::StateSpace& model() {
   return midaas::plant::reference_aircraft().continuous;
 }
 
-// rho unset: chosen per mode (the default); set: the fixed-weight path alone.
-void run(benchmark::State& state, std::vector<double> modes,
-         std::optional<double> rho = std::nullopt) {
-  Eigen::setNbThreads(1);
+// modes empty: the automatic target selection (the defaults); rho unset: chosen per mode.
+syn::SynthesisOptions options(std::vector<double> modes, std::optional<double> rho) {
   syn::SynthesisOptions o;
   o.targets.frequencies_hz = std::move(modes);
   o.rho = rho;
+  return o;
+}
+
+void report(benchmark::State& state, const syn::GainSet& g) {
+  for (const syn::StageTime& t : g.times)
+    state.counters[t.stage + " [ms]"] = 1e3 * t.seconds;
+  for (const syn::ModeGain& m : g.modes) {
+    state.counters["LQR solves " +
+                   std::to_string(std::lround(100.0 * m.target.frequency_hz) / 100.0).substr(0, 4) +
+                   " Hz"] = m.design.lqr_solves;
+  }
+}
+
+void synthesis(benchmark::State& state, std::vector<double> modes,
+               std::optional<double> rho = std::nullopt) {
+  Eigen::setNbThreads(1);
+  const syn::SynthesisOptions o = options(std::move(modes), rho);
   const auto& sys = model();
+  std::optional<syn::GainSet> last;
   for (auto _ : state) {
     auto g = syn::synthesize(sys, o);
     if (!g.ok()) {
@@ -34,44 +55,54 @@ void run(benchmark::State& state, std::vector<double> modes,
       return;
     }
     benchmark::DoNotOptimize(g->G.data());
+    last = std::move(g.value());
   }
-  state.counters["states"] = static_cast<double>(sys.A.rows());
-  state.counters["modes"] = static_cast<double>(o.targets.frequencies_hz.size());
+  report(state, *last);
 }
 
-void BM_SynthesisOneMode(benchmark::State& state) {
-  run(state, {8.0});
-}
-void BM_SynthesisThreeModes(benchmark::State& state) {
-  run(state, {5.6, 8.0, 9.8});
-}
-
-void BM_SynthesisFixedRhoOneMode(benchmark::State& state) {
-  run(state, {8.0}, 1.0);
-}
-
-void BM_ValidationThreeModes(benchmark::State& state) {
+void validation(benchmark::State& state, std::vector<double> modes) {
   Eigen::setNbThreads(1);
-  syn::SynthesisOptions o;
-  o.targets.frequencies_hz = {5.6, 8.0, 9.8};
+  const syn::SynthesisOptions o = options(std::move(modes), std::nullopt);
   const auto& sys = model();
   auto g = syn::synthesize(sys, o);
   if (!g.ok()) {
     state.SkipWithError(g.error().message.c_str());
     return;
   }
+  bool valid = false;
   for (auto _ : state) {
     const syn::Verdict v = syn::validate(sys, g.value(), o);
     benchmark::DoNotOptimize(v.valid);
+    valid = v.valid;
   }
+  state.counters["valid"] = valid ? 1.0 : 0.0;
+}
+
+// The 5.58 Hz mode (the one the default targets can design today).
+void BM_SynthesisOneMode(benchmark::State& state) {
+  synthesis(state, {5.6});
+}
+void BM_SynthesisFixedRhoOneMode(benchmark::State& state) {
+  synthesis(state, {5.6}, 1.0);
+}
+// The default targets (5.58, 8.01, 9.80 Hz on this aircraft); reports the design error if any.
+void BM_SynthesisDefaultTargets(benchmark::State& state) {
+  synthesis(state, {});
+}
+void BM_ValidationOneMode(benchmark::State& state) {
+  validation(state, {5.6});
+}
+void BM_ValidationDefaultTargets(benchmark::State& state) {
+  validation(state, {});
 }
 
 }  // namespace
 
 BENCHMARK(BM_SynthesisOneMode)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_SynthesisThreeModes)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SynthesisFixedRhoOneMode)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_ValidationThreeModes)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SynthesisDefaultTargets)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ValidationOneMode)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ValidationDefaultTargets)->Unit(benchmark::kMillisecond);
 
 int main(int argc, char** argv) {
   setenv("OPENBLAS_NUM_THREADS", "1", 0);  // before the first BLAS call
