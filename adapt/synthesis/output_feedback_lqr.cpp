@@ -1,6 +1,9 @@
 #include "adapt/synthesis/output_feedback_lqr.hpp"
 
+#include <lapacke.h>
+
 #include <cmath>
+#include <vector>
 
 #include "adapt/synthesis/output_feedback_problem.hpp"
 #include "adapt/synthesis/shift_continuation.hpp"
@@ -54,6 +57,7 @@ Result<OutputFeedbackLqr> OutputFeedbackLqr::create(const Eigen::MatrixXd& A,
   lqr.B_ = B;
   lqr.options_ = options;
   lqr.basis_ = std::move(basis.value());
+  lqr.pairs_ = ConjugatePairs(lqr.basis_.partner);
   lqr.path_ = lqr.basis_.condition <= options.max_eigenvector_condition
                   ? LyapunovPath::eigenbasis
                   : LyapunovPath::bartels_stewart;
@@ -85,10 +89,21 @@ CostEvaluation OutputFeedbackLqr::evaluate_fast(const Eigen::VectorXcd& g, const
   const Eigen::VectorXcd d = Eigen::VectorXcd::Ones(n) - (*Cm) * gf;
   Eigen::MatrixXcd M = -(g.asDiagonal() * (*Cm) * f.asDiagonal());
   M.diagonal() += d;
-  const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(M);
+  // M and the right-hand sides have the conjugate-pair structure: solve in the real form
+  // R = U M U^H (M^T v = b is R^T (U conj(v)) = U conj(b)).
+  Eigen::MatrixXd R;
+  pairs_.to_real(M, R);
+  const lapack_int nn = static_cast<lapack_int>(n);
+  std::vector<lapack_int> pivots(static_cast<size_t>(n));
+  if (LAPACKE_dgetrf_work(LAPACK_COL_MAJOR, nn, nn, R.data(), nn, pivots.data()) != 0)
+    return e;
   const Eigen::VectorXcd Hg = (*H) * g;
-  const Eigen::VectorXcd u = lu.solve(g.cwiseProduct(d - Eigen::VectorXcd::Ones(n)));
-  const Eigen::VectorXcd v = lu.transpose().solve(-Hg);
+  Eigen::VectorXd ur = pairs_.to_real(g.cwiseProduct(d - Eigen::VectorXcd::Ones(n)));
+  Eigen::VectorXd vr = pairs_.to_real(Hg.conjugate());
+  LAPACKE_dgetrs_work(LAPACK_COL_MAJOR, 'N', nn, 1, R.data(), nn, pivots.data(), ur.data(), nn);
+  LAPACKE_dgetrs_work(LAPACK_COL_MAJOR, 'T', nn, 1, R.data(), nn, pivots.data(), vr.data(), nn);
+  const Eigen::VectorXcd u = pairs_.from_real(ur);
+  const Eigen::VectorXcd v = -pairs_.from_real(vr).conjugate();
   if (!u.allFinite() || !v.allFinite())
     return e;
 
@@ -98,10 +113,12 @@ CostEvaluation OutputFeedbackLqr::evaluate_fast(const Eigen::VectorXcd& g, const
     const Eigen::Index pj = eb.partner[static_cast<size_t>(j)];
     for (Eigen::Index i = j; i < n; ++i) {
       Sh(i, j) = (f(i) * v(pj) + v(i) * f(pj) - E_(i, pj)) * (*Cm)(i, pj);
+      Sh(j, i) = std::conj(Sh(i, j));
     }
   }
-  const Eigen::LLT<Eigen::MatrixXcd, Eigen::Lower> llt(Sh);
-  if (llt.info() != Eigen::Success)
+  // Hermitian with the pair structure: its real form U S^ U^H is real symmetric, same inertia.
+  pairs_.to_real(Sh, R);
+  if (LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'L', nn, R.data(), nn) != 0)
     return e;
 
   const double scale = 1.0 + rho * K.squaredNorm();

@@ -9,12 +9,15 @@
 //   S~_ij = (f_i v_j + v_i f_j - E_ij) / (l_i + l_j),    v = S~ g,
 // with f = X^-1 B K, g = (c X)', E = X^-1 X^-T. Both u and v come from the same LU (the two
 // matrices are transposes). Stability: S is positive definite iff A_c is Hurwitz (inertia, X0 = I),
-// tested by a Cholesky of the Hermitian form S~ Pi. When the eigenvectors are poorly conditioned
-// the solver falls back to Bartels-Stewart on balanced states (output_feedback_problem.hpp).
+// tested by a Cholesky of the Hermitian form S~ Pi. Both factorizations run on the real forms of
+// the conjugate-pair structured matrices (conjugate_pairs.hpp). When the eigenvectors are poorly
+// conditioned the solver falls back to Bartels-Stewart on balanced states
+// (output_feedback_problem.hpp).
 
 #include <Eigen/Dense>
 #include <optional>
 
+#include "adapt/synthesis/conjugate_pairs.hpp"
 #include "adapt/synthesis/descent.hpp"
 #include "adapt/synthesis/eigenbasis.hpp"
 #include "platform/core/result.hpp"
@@ -70,6 +73,7 @@ class OutputFeedbackLqr {
   Eigen::MatrixXd A_, B_;
   LqrOptions options_;
   Eigenbasis basis_;
+  ConjugatePairs pairs_;
   LyapunovPath path_ = LyapunovPath::eigenbasis;
   Eigen::MatrixXcd Fb_;      // X^-1 B
   Eigen::MatrixXcd E_;       // X^-1 X^-T
