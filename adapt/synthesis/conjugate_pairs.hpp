@@ -6,6 +6,8 @@
 // so a complex solve or Cholesky of size n becomes a real one (a quarter of the flops).
 
 #include <Eigen/Dense>
+#include <complex>
+#include <numbers>
 #include <vector>
 
 namespace midaas::synthesis {
@@ -17,13 +19,51 @@ class ConjugatePairs {
 
   Eigen::VectorXd to_real(const Eigen::VectorXcd& z) const;    // U z
   Eigen::VectorXcd from_real(const Eigen::VectorXd& r) const;  // U^H r
-  // U M U^H into R (n x n, resized).
-  void to_real(const Eigen::MatrixXcd& M, Eigen::MatrixXd& R) const;
+  // U M U^H into R (n x n, resized), M given by its entries entry(i, j) (only the first row of
+  // each pair is read).
+  template <class Entry>
+  void to_real(const Entry& entry, Eigen::MatrixXd& R) const;
+  void to_real(const Eigen::MatrixXcd& M, Eigen::MatrixXd& R) const {
+    to_real([&M](Eigen::Index i, Eigen::Index j) { return M(i, j); }, R);
+  }
 
  private:
   std::vector<Eigen::Index> first_;  // for each block: its first index
   std::vector<bool> pair_;           // block is a conjugate pair (first_, first_ + 1)
   Eigen::Index n_ = 0;
 };
+
+template <class Entry>
+void ConjugatePairs::to_real(const Entry& entry, Eigen::MatrixXd& R) const {
+  R.resize(n_, n_);
+  // Block (I, J) of U M U^H from the rows a (pair: a, a + 1) and columns c (pair: c, c + 1) of M;
+  // only the first row and column of a pair are needed (the second are their conjugates).
+  for (size_t kc = 0; kc < first_.size(); ++kc) {
+    const Eigen::Index c = first_[kc];
+    for (size_t kr = 0; kr < first_.size(); ++kr) {
+      const Eigen::Index a = first_[kr];
+      if (!pair_[kr] && !pair_[kc]) {
+        R(a, c) = entry(a, c).real();
+      } else if (pair_[kr] && !pair_[kc]) {
+        // U rows on (M_ac, conj M_ac): sqrt2 (Re, Im).
+        const std::complex<double> x = entry(a, c);
+        R(a, c) = std::numbers::sqrt2 * x.real();
+        R(a + 1, c) = std::numbers::sqrt2 * x.imag();
+      } else if (!pair_[kr] && pair_[kc]) {
+        // U^H columns on (M_ac, conj M_ac): sqrt2 (Re, -Im).
+        const std::complex<double> x = entry(a, c);
+        R(a, c) = std::numbers::sqrt2 * x.real();
+        R(a, c + 1) = -std::numbers::sqrt2 * x.imag();
+      } else {
+        // M block [[x, y], [conj y, conj x]], x = M_ac, y = M_a,c+1.
+        const std::complex<double> x = entry(a, c), y = entry(a, c + 1);
+        R(a, c) = x.real() + y.real();
+        R(a, c + 1) = y.imag() - x.imag();
+        R(a + 1, c) = x.imag() + y.imag();
+        R(a + 1, c + 1) = x.real() - y.real();
+      }
+    }
+  }
+}
 
 }  // namespace midaas::synthesis

@@ -6,10 +6,11 @@
 namespace midaas::synthesis {
 
 Result<DescentResult> moerder_calise_descent(const CostFunction& cost, const Eigen::MatrixXd& K0,
-                                             const DescentOptions& options) {
+                                             const DescentOptions& options,
+                                             const CostEvaluation* at_K0) {
   DescentResult out;
   out.K = K0;
-  CostEvaluation current = cost(K0);
+  CostEvaluation current = at_K0 ? *at_K0 : cost(K0);
   ++out.evaluations;
   if (!current.stable || !std::isfinite(current.cost)) {
     return make_error("output-feedback LQR", "starting gain does not stabilise the closed loop");

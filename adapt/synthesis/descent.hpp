@@ -42,8 +42,10 @@ struct DescentResult {
 };
 
 // Fails (with the reason) when K0 is not stabilising or a cost evaluation breaks down. A run that
-// exhausts max_iterations returns converged = false with the message.
+// exhausts max_iterations returns converged = false with the message. at_K0: cost(K0) when the
+// caller already has it (saves that evaluation).
 Result<DescentResult> moerder_calise_descent(const CostFunction& cost, const Eigen::MatrixXd& K0,
-                                             const DescentOptions& options);
+                                             const DescentOptions& options,
+                                             const CostEvaluation* at_K0 = nullptr);
 
 }  // namespace midaas::synthesis

@@ -87,12 +87,15 @@ CostEvaluation OutputFeedbackLqr::evaluate_fast(const Eigen::VectorXcd& g, const
   const Eigen::VectorXcd f = Fb_ * K.cast<cd>();
   const Eigen::VectorXcd gf = g.cwiseProduct(f);
   const Eigen::VectorXcd d = Eigen::VectorXcd::Ones(n) - (*Cm) * gf;
-  Eigen::MatrixXcd M = -(g.asDiagonal() * (*Cm) * f.asDiagonal());
-  M.diagonal() += d;
-  // M and the right-hand sides have the conjugate-pair structure: solve in the real form
-  // R = U M U^H (M^T v = b is R^T (U conj(v)) = U conj(b)).
+  // M = diag(d) - diag(g) C diag(f) and the right-hand sides have the conjugate-pair structure:
+  // solve in the real form R = U M U^H (M^T v = b is R^T (U conj(v)) = U conj(b)).
   Eigen::MatrixXd R;
-  pairs_.to_real(M, R);
+  pairs_.to_real(
+      [&](Eigen::Index i, Eigen::Index j) {
+        const cd m = -g(i) * (*Cm)(i, j) * f(j);
+        return i == j ? m + d(i) : m;
+      },
+      R);
   const lapack_int nn = static_cast<lapack_int>(n);
   std::vector<lapack_int> pivots(static_cast<size_t>(n));
   if (LAPACKE_dgetrf_work(LAPACK_COL_MAJOR, nn, nn, R.data(), nn, pivots.data()) != 0)
@@ -108,16 +111,13 @@ CostEvaluation OutputFeedbackLqr::evaluate_fast(const Eigen::VectorXcd& g, const
     return e;
 
   // Stability by inertia: S^ = X^-1 S X^-H = S~ Pi (conj(X) = X Pi) must be positive definite.
-  Eigen::MatrixXcd Sh(n, n);
-  for (Eigen::Index j = 0; j < n; ++j) {
-    const Eigen::Index pj = eb.partner[static_cast<size_t>(j)];
-    for (Eigen::Index i = j; i < n; ++i) {
-      Sh(i, j) = (f(i) * v(pj) + v(i) * f(pj) - E_(i, pj)) * (*Cm)(i, pj);
-      Sh(j, i) = std::conj(Sh(i, j));
-    }
-  }
   // Hermitian with the pair structure: its real form U S^ U^H is real symmetric, same inertia.
-  pairs_.to_real(Sh, R);
+  pairs_.to_real(
+      [&](Eigen::Index i, Eigen::Index j) {
+        const Eigen::Index pj = eb.partner[static_cast<size_t>(j)];
+        return (f(i) * v(pj) + v(i) * f(pj) - E_(i, pj)) * (*Cm)(i, pj);
+      },
+      R);
   if (LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'L', nn, R.data(), nn) != 0)
     return e;
 
@@ -173,9 +173,13 @@ Result<LqrSolution> OutputFeedbackLqr::solve(const Eigen::RowVectorXd& c, double
   LqrSolution sol;
   Eigen::VectorXd start = Eigen::VectorXd::Zero(m);
   bool have_start = false;
-  if (warm && warm->size() == m && cost_at(0.0)(*warm).stable) {
-    start = *warm;
-    have_start = true;
+  CostEvaluation at_warm;
+  if (warm && warm->size() == m) {
+    at_warm = cost_at(0.0)(*warm);
+    if (at_warm.stable) {
+      start = *warm;
+      have_start = true;
+    }
   }
   const double open_abscissa = spectral_abscissa(basis_.lambda);
   if (!have_start && open_abscissa >= 0.0) {
@@ -196,7 +200,7 @@ Result<LqrSolution> OutputFeedbackLqr::solve(const Eigen::RowVectorXd& c, double
     start = path->K.col(0);
     sol.shift_steps = path->steps;
   }
-  auto r = moerder_calise_descent(cost_at(0.0), start, descent);
+  auto r = moerder_calise_descent(cost_at(0.0), start, descent, have_start ? &at_warm : nullptr);
   if (!r.ok())
     return r.error();
   sol.K = r->K.col(0);
