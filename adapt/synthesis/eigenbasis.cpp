@@ -2,6 +2,7 @@
 
 #include <lapacke.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -56,6 +57,26 @@ Result<Eigenbasis> compute_eigenbasis(const Eigen::MatrixXd& A) {
   if (!out.Y.allFinite())
     return make_error("eigenbasis", "eigenvector matrix is singular");
   out.condition = out.X.norm() * out.Y.norm() / static_cast<double>(n);
+  return out;
+}
+
+Result<Eigen::VectorXcd> eigenvalues_of(const Eigen::MatrixXd& A) {
+  const Eigen::Index n = A.rows();
+  if (n != A.cols())
+    return make_error("eigenvalues", "matrix is not square");
+  if (!A.allFinite())
+    return make_error("eigenvalues", "matrix has non-finite entries");
+  Eigen::MatrixXd a = A;  // column major, overwritten
+  Eigen::VectorXd wr(n), wi(n);
+  double v_dummy = 0.0;
+  const lapack_int nn = static_cast<lapack_int>(n);
+  const lapack_int info = LAPACKE_dgeev(LAPACK_COL_MAJOR, 'N', 'N', nn, a.data(), std::max(nn, 1),
+                                        wr.data(), wi.data(), &v_dummy, 1, &v_dummy, 1);
+  if (info != 0)
+    return make_error("eigenvalues", "LAPACK dgeev failed (info " + std::to_string(info) + ")");
+  Eigen::VectorXcd out(n);
+  for (Eigen::Index i = 0; i < n; ++i)
+    out(i) = {wr(i), wi(i)};
   return out;
 }
 

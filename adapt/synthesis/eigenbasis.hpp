@@ -20,6 +20,9 @@ struct Eigenbasis {
 
 Result<Eigenbasis> compute_eigenbasis(const Eigen::MatrixXd& A);
 
+// Eigenvalues alone (LAPACK dgeev with balancing, no vectors): the dense pole checks.
+Result<Eigen::VectorXcd> eigenvalues_of(const Eigen::MatrixXd& A);
+
 // Largest real part of the eigenvalues.
 double spectral_abscissa(const Eigen::VectorXcd& lambda);
 

@@ -55,6 +55,27 @@ cd FrequencyResponse::entry(Eigen::Index output, Eigen::Index input, double w) c
   return column(input, w)(output);
 }
 
+std::vector<cd> FrequencyResponse::row_response(const Eigen::RowVectorXd& r, Eigen::Index input,
+                                                const std::vector<double>& w) const {
+  std::vector<cd> out(w.size());
+  const Eigen::RowVectorXcd rc = r.cast<cd>();
+  if (!modal_) {
+    for (size_t i = 0; i < w.size(); ++i)
+      out[i] = (rc * column(input, w[i])).value();
+    return out;
+  }
+  const Eigen::RowVectorXcd rCX = rc * CX_;
+  const cd rD = (rc * sys_.D.col(input).cast<cd>()).value();
+  for (size_t k = 0; k < w.size(); ++k) {
+    const cd s{0.0, w[k]};
+    cd acc = rD;
+    for (Eigen::Index i = 0; i < lambda_.size(); ++i)
+      acc += rCX(i) * YB_(i, input) / (s - lambda_(i));
+    out[k] = acc;
+  }
+  return out;
+}
+
 std::vector<double> log_grid(double w_min, double w_max, int points) {
   std::vector<double> w(static_cast<size_t>(std::max(points, 2)));
   const double a = std::log(w_min), b = std::log(w_max);
@@ -113,10 +134,7 @@ Result<LoopMargins> input_loop_margins(const lti::StateSpace& sys, const Eigen::
   auto fr = FrequencyResponse::create(cl.value());
   if (!fr.ok())
     return fr.error();
-  std::vector<cd> L(w.size());
-  const Eigen::RowVectorXcd gk = G.row(k).cast<cd>();
-  for (size_t i = 0; i < w.size(); ++i)
-    L[i] = (gk * fr->column(k, w[i])).value();
+  const std::vector<cd> L = fr->row_response(G.row(k), k, w);
   if (response)
     *response = L;
   return loop_margins(w, L);

@@ -18,6 +18,9 @@ class FrequencyResponse {
   // Response from `input` to every output at w (rad/s).
   Eigen::VectorXcd column(Eigen::Index input, double w) const;
   std::complex<double> entry(Eigen::Index output, Eigen::Index input, double w) const;
+  // r H(jw)(:, input) at each w: O(n) per frequency in the modal form.
+  std::vector<std::complex<double>> row_response(const Eigen::RowVectorXd& r, Eigen::Index input,
+                                                 const std::vector<double>& w) const;
 
  private:
   lti::StateSpace sys_;

@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "adapt/synthesis/closed_loop.hpp"
+#include "adapt/synthesis/eigenbasis.hpp"
 
 namespace midaas::synthesis {
 namespace {
@@ -79,7 +80,10 @@ Result<std::vector<std::complex<double>>> track_poles_dense(
     auto cl = close_loop(sys, kappa * G);
     if (!cl.ok())
       return cl.error();
-    const Eigen::VectorXcd eig = cl->A.eigenvalues();
+    auto poles = eigenvalues_of(cl->A);
+    if (!poles.ok())
+      return make_error("pole tracking", poles.error().message);
+    const Eigen::VectorXcd& eig = poles.value();
     std::vector<bool> used(static_cast<size_t>(eig.size()), false);
     for (cd& pole : current) {
       Eigen::Index best = -1;

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "adapt/synthesis/closed_loop.hpp"
+#include "adapt/synthesis/eigenbasis.hpp"
 #include "adapt/synthesis/mode_design.hpp"
 #include "adapt/synthesis/pole_tracking.hpp"
 
@@ -61,8 +62,15 @@ Verdict validate(const lti::StateSpace& sys, const GainSet& gains,
     add(v, "closed loop", false, 0, 0, cl.error().message);
     return v;
   }
-  const Eigen::VectorXcd open = sys.A.eigenvalues();
-  const Eigen::VectorXcd closed = cl->A.eigenvalues();
+  auto open_poles = eigenvalues_of(sys.A);
+  auto closed_poles = eigenvalues_of(cl->A);
+  if (!open_poles.ok() || !closed_poles.ok()) {
+    add(v, "closed loop", false, 0, 0,
+        (open_poles.ok() ? closed_poles : open_poles).error().message);
+    return v;
+  }
+  const Eigen::VectorXcd& open = open_poles.value();
+  const Eigen::VectorXcd& closed = closed_poles.value();
 
   // Rigid-body poles: each open-loop rigid pole against its nearest unused closed-loop pole.
   std::vector<bool> used(static_cast<size_t>(closed.size()), false);
