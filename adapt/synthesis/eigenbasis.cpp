@@ -52,8 +52,20 @@ Result<Eigenbasis> compute_eigenbasis(const Eigen::MatrixXd& A) {
       return make_error("eigenbasis", "unexpected eigenvalue ordering from dgeevx");
     }
   }
-  const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(out.X);
-  out.Y = lu.inverse();
+  // X = vr T with T = [1 1; i -i] on each pair, so Y = T^-1 vr^-1: one real inversion (a quarter
+  // of the complex flops) and rows of a pair exactly conjugate.
+  const Eigen::MatrixXd Z = Eigen::PartialPivLU<Eigen::MatrixXd>(vr).inverse();
+  out.Y.resize(n, n);
+  const std::complex<double> half_i{0.0, 0.5};
+  for (Eigen::Index j = 0; j < n; ++j) {
+    if (out.partner[static_cast<size_t>(j)] == j) {
+      out.Y.row(j) = Z.row(j).cast<std::complex<double>>();
+    } else {
+      out.Y.row(j) = 0.5 * Z.row(j).cast<std::complex<double>>() - half_i * Z.row(j + 1);
+      out.Y.row(j + 1) = out.Y.row(j).conjugate();
+      ++j;
+    }
+  }
   if (!out.Y.allFinite())
     return make_error("eigenbasis", "eigenvector matrix is singular");
   out.condition = out.X.norm() * out.Y.norm() / static_cast<double>(n);
