@@ -60,9 +60,10 @@ void synthesis(benchmark::State& state, std::vector<double> modes,
   report(state, *last);
 }
 
-void validation(benchmark::State& state, std::vector<double> modes) {
+void validation(benchmark::State& state, std::vector<double> modes,
+                std::optional<double> rho = std::nullopt) {
   Eigen::setNbThreads(1);
-  const syn::SynthesisOptions o = options(std::move(modes), std::nullopt);
+  const syn::SynthesisOptions o = options(std::move(modes), rho);
   const auto& sys = model();
   auto g = syn::synthesize(sys, o);
   if (!g.ok()) {
@@ -89,11 +90,19 @@ void BM_SynthesisFixedRhoOneMode(benchmark::State& state) {
 void BM_SynthesisDefaultTargets(benchmark::State& state) {
   synthesis(state, {});
 }
+// The default targets at a fixed rho = 1: every design completes (the 8.01 Hz mode is not damped
+// to the goal, so the verdict is invalid; the time is still the three-mode time).
+void BM_SynthesisDefaultTargetsFixedRho(benchmark::State& state) {
+  synthesis(state, {}, 1.0);
+}
 void BM_ValidationOneMode(benchmark::State& state) {
   validation(state, {5.6});
 }
 void BM_ValidationDefaultTargets(benchmark::State& state) {
   validation(state, {});
+}
+void BM_ValidationDefaultTargetsFixedRho(benchmark::State& state) {
+  validation(state, {}, 1.0);
 }
 
 }  // namespace
@@ -101,8 +110,10 @@ void BM_ValidationDefaultTargets(benchmark::State& state) {
 BENCHMARK(BM_SynthesisOneMode)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SynthesisFixedRhoOneMode)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SynthesisDefaultTargets)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SynthesisDefaultTargetsFixedRho)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ValidationOneMode)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ValidationDefaultTargets)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ValidationDefaultTargetsFixedRho)->Unit(benchmark::kMillisecond);
 
 int main(int argc, char** argv) {
   setenv("OPENBLAS_NUM_THREADS", "1", 0);  // before the first BLAS call
