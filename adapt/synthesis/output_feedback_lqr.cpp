@@ -3,6 +3,7 @@
 #include <lapacke.h>
 
 #include <cmath>
+#include <memory>
 #include <vector>
 
 #include "adapt/synthesis/output_feedback_problem.hpp"
@@ -69,21 +70,27 @@ Result<OutputFeedbackLqr> OutputFeedbackLqr::create(const Eigen::MatrixXd& A,
   return lqr;
 }
 
-CostEvaluation OutputFeedbackLqr::evaluate_fast(const Eigen::VectorXcd& g, const Eigen::VectorXd& K,
-                                                double rho, double shift) const {
+OutputFeedbackLqr::FastTerms OutputFeedbackLqr::fast_terms(const Eigen::RowVectorXd& c,
+                                                           double shift) const {
+  FastTerms t;
+  t.shift = shift;
+  if (shift != 0.0) {
+    t.cauchy_shifted = cauchy_matrix(basis_.lambda, shift);
+    t.H_shifted = t.cauchy_shifted.cwiseProduct(E_);
+  }
+  t.g = (c.cast<cd>() * basis_.X).transpose();
+  t.Hg = (shift != 0.0 ? t.H_shifted : H_) * t.g;
+  return t;
+}
+
+CostEvaluation OutputFeedbackLqr::evaluate_fast(const FastTerms& t, const Eigen::VectorXd& K,
+                                                double rho) const {
   CostEvaluation e;
+  const Eigen::VectorXcd& g = t.g;
+  const Eigen::VectorXcd& Hg = t.Hg;
   const Eigen::Index n = g.size();
   const Eigenbasis& eb = basis_;
-  Eigen::MatrixXcd cauchy_shifted;
-  Eigen::MatrixXcd H_shifted;
-  const Eigen::MatrixXcd* Cm = &cauchy_;
-  const Eigen::MatrixXcd* H = &H_;
-  if (shift != 0.0) {
-    cauchy_shifted = cauchy_matrix(eb.lambda, shift);
-    H_shifted = cauchy_shifted.cwiseProduct(E_);
-    Cm = &cauchy_shifted;
-    H = &H_shifted;
-  }
+  const Eigen::MatrixXcd* Cm = t.shift != 0.0 ? &t.cauchy_shifted : &cauchy_;
   const Eigen::VectorXcd f = Fb_ * K.cast<cd>();
   const Eigen::VectorXcd gf = g.cwiseProduct(f);
   const Eigen::VectorXcd d = Eigen::VectorXcd::Ones(n) - (*Cm) * gf;
@@ -100,7 +107,6 @@ CostEvaluation OutputFeedbackLqr::evaluate_fast(const Eigen::VectorXcd& g, const
   std::vector<lapack_int> pivots(static_cast<size_t>(n));
   if (LAPACKE_dgetrf_work(LAPACK_COL_MAJOR, nn, nn, R.data(), nn, pivots.data()) != 0)
     return e;
-  const Eigen::VectorXcd Hg = (*H) * g;
   Eigen::VectorXd ur = pairs_.to_real(g.cwiseProduct(d - Eigen::VectorXcd::Ones(n)));
   Eigen::VectorXd vr = pairs_.to_real(Hg.conjugate());
   LAPACKE_dgetrs_work(LAPACK_COL_MAJOR, 'N', nn, 1, R.data(), nn, pivots.data(), ur.data(), nn);
@@ -142,8 +148,7 @@ CostEvaluation OutputFeedbackLqr::evaluate(const Eigen::RowVectorXd& c, const Ei
   if (path == LyapunovPath::bartels_stewart) {
     return evaluate_dense(dense_problem(A_, B_, c, rho), K, shift);
   }
-  const Eigen::VectorXcd g = (c.cast<cd>() * basis_.X).transpose();
-  return evaluate_fast(g, K, rho, shift);
+  return evaluate_fast(fast_terms(c, shift), K, rho);
 }
 
 Result<LqrSolution> OutputFeedbackLqr::solve(const Eigen::RowVectorXd& c, double rho,
@@ -160,14 +165,14 @@ Result<LqrSolution> OutputFeedbackLqr::solve(const Eigen::RowVectorXd& c, double
     return make_error("output-feedback LQR", "rho must be positive and finite");
   }
   const Eigen::Index m = B_.cols();
-  const Eigen::VectorXcd g = (c.cast<cd>() * basis_.X).transpose();
   const OutputFeedbackProblem dense = dense_problem(A_, B_, c, rho);
   auto cost_at = [&](double shift) -> CostFunction {
     if (path_ == LyapunovPath::bartels_stewart) {
       return [&dense, shift](const Eigen::MatrixXd& K) { return evaluate_dense(dense, K, shift); };
     }
-    return [this, &g, rho, shift](const Eigen::MatrixXd& K) {
-      return evaluate_fast(g, K.col(0), rho, shift);
+    auto terms = std::make_shared<const FastTerms>(fast_terms(c, shift));
+    return [this, terms, rho](const Eigen::MatrixXd& K) {
+      return evaluate_fast(*terms, K.col(0), rho);
     };
   };
   LqrSolution sol;

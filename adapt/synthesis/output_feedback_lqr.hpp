@@ -67,8 +67,15 @@ class OutputFeedbackLqr {
   const Eigen::MatrixXcd& modal_B() const { return Fb_; }
 
  private:
-  CostEvaluation evaluate_fast(const Eigen::VectorXcd& g, const Eigen::VectorXd& K, double rho,
-                               double shift) const;
+  // What the fast path needs of one output row at one shift; fixed during a descent.
+  struct FastTerms {
+    double shift = 0.0;
+    Eigen::MatrixXcd cauchy_shifted, H_shifted;  // empty at shift 0 (cauchy_, H_ instead)
+    Eigen::VectorXcd g;                          // (c X)'
+    Eigen::VectorXcd Hg;                         // H g
+  };
+  FastTerms fast_terms(const Eigen::RowVectorXd& c, double shift) const;
+  CostEvaluation evaluate_fast(const FastTerms& t, const Eigen::VectorXd& K, double rho) const;
 
   Eigen::MatrixXd A_, B_;
   LqrOptions options_;
