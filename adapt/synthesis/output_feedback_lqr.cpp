@@ -1,6 +1,10 @@
 #include "adapt/synthesis/output_feedback_lqr.hpp"
 
+#include <lapacke.h>
+
 #include <cmath>
+#include <memory>
+#include <vector>
 
 #include "adapt/synthesis/output_feedback_problem.hpp"
 #include "adapt/synthesis/shift_continuation.hpp"
@@ -54,6 +58,7 @@ Result<OutputFeedbackLqr> OutputFeedbackLqr::create(const Eigen::MatrixXd& A,
   lqr.B_ = B;
   lqr.options_ = options;
   lqr.basis_ = std::move(basis.value());
+  lqr.pairs_ = ConjugatePairs(lqr.basis_.partner);
   lqr.path_ = lqr.basis_.condition <= options.max_eigenvector_condition
                   ? LyapunovPath::eigenbasis
                   : LyapunovPath::bartels_stewart;
@@ -65,43 +70,61 @@ Result<OutputFeedbackLqr> OutputFeedbackLqr::create(const Eigen::MatrixXd& A,
   return lqr;
 }
 
-CostEvaluation OutputFeedbackLqr::evaluate_fast(const Eigen::VectorXcd& g, const Eigen::VectorXd& K,
-                                                double rho, double shift) const {
+OutputFeedbackLqr::FastTerms OutputFeedbackLqr::fast_terms(const Eigen::RowVectorXd& c,
+                                                           double shift) const {
+  FastTerms t;
+  t.shift = shift;
+  if (shift != 0.0) {
+    t.cauchy_shifted = cauchy_matrix(basis_.lambda, shift);
+    t.H_shifted = t.cauchy_shifted.cwiseProduct(E_);
+  }
+  t.g = (c.cast<cd>() * basis_.X).transpose();
+  t.Hg = (shift != 0.0 ? t.H_shifted : H_) * t.g;
+  return t;
+}
+
+CostEvaluation OutputFeedbackLqr::evaluate_fast(const FastTerms& t, const Eigen::VectorXd& K,
+                                                double rho) const {
   CostEvaluation e;
+  const Eigen::VectorXcd& g = t.g;
+  const Eigen::VectorXcd& Hg = t.Hg;
   const Eigen::Index n = g.size();
   const Eigenbasis& eb = basis_;
-  Eigen::MatrixXcd cauchy_shifted;
-  Eigen::MatrixXcd H_shifted;
-  const Eigen::MatrixXcd* Cm = &cauchy_;
-  const Eigen::MatrixXcd* H = &H_;
-  if (shift != 0.0) {
-    cauchy_shifted = cauchy_matrix(eb.lambda, shift);
-    H_shifted = cauchy_shifted.cwiseProduct(E_);
-    Cm = &cauchy_shifted;
-    H = &H_shifted;
-  }
+  const Eigen::MatrixXcd* Cm = t.shift != 0.0 ? &t.cauchy_shifted : &cauchy_;
   const Eigen::VectorXcd f = Fb_ * K.cast<cd>();
   const Eigen::VectorXcd gf = g.cwiseProduct(f);
   const Eigen::VectorXcd d = Eigen::VectorXcd::Ones(n) - (*Cm) * gf;
-  Eigen::MatrixXcd M = -(g.asDiagonal() * (*Cm) * f.asDiagonal());
-  M.diagonal() += d;
-  const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(M);
-  const Eigen::VectorXcd Hg = (*H) * g;
-  const Eigen::VectorXcd u = lu.solve(g.cwiseProduct(d - Eigen::VectorXcd::Ones(n)));
-  const Eigen::VectorXcd v = lu.transpose().solve(-Hg);
+  // M = diag(d) - diag(g) C diag(f) and the right-hand sides have the conjugate-pair structure:
+  // solve in the real form R = U M U^H (M^T v = b is R^T (U conj(v)) = U conj(b)).
+  Eigen::MatrixXd R;
+  pairs_.to_real(
+      [&](Eigen::Index i, Eigen::Index j) {
+        const cd m = -g(i) * (*Cm)(i, j) * f(j);
+        return i == j ? m + d(i) : m;
+      },
+      R);
+  const lapack_int nn = static_cast<lapack_int>(n);
+  std::vector<lapack_int> pivots(static_cast<size_t>(n));
+  if (LAPACKE_dgetrf_work(LAPACK_COL_MAJOR, nn, nn, R.data(), nn, pivots.data()) != 0)
+    return e;
+  Eigen::VectorXd ur = pairs_.to_real(g.cwiseProduct(d - Eigen::VectorXcd::Ones(n)));
+  Eigen::VectorXd vr = pairs_.to_real(Hg.conjugate());
+  LAPACKE_dgetrs_work(LAPACK_COL_MAJOR, 'N', nn, 1, R.data(), nn, pivots.data(), ur.data(), nn);
+  LAPACKE_dgetrs_work(LAPACK_COL_MAJOR, 'T', nn, 1, R.data(), nn, pivots.data(), vr.data(), nn);
+  const Eigen::VectorXcd u = pairs_.from_real(ur);
+  const Eigen::VectorXcd v = -pairs_.from_real(vr).conjugate();
   if (!u.allFinite() || !v.allFinite())
     return e;
 
   // Stability by inertia: S^ = X^-1 S X^-H = S~ Pi (conj(X) = X Pi) must be positive definite.
-  Eigen::MatrixXcd Sh(n, n);
-  for (Eigen::Index j = 0; j < n; ++j) {
-    const Eigen::Index pj = eb.partner[static_cast<size_t>(j)];
-    for (Eigen::Index i = j; i < n; ++i) {
-      Sh(i, j) = (f(i) * v(pj) + v(i) * f(pj) - E_(i, pj)) * (*Cm)(i, pj);
-    }
-  }
-  const Eigen::LLT<Eigen::MatrixXcd, Eigen::Lower> llt(Sh);
-  if (llt.info() != Eigen::Success)
+  // Hermitian with the pair structure: its real form U S^ U^H is real symmetric, same inertia.
+  pairs_.to_real(
+      [&](Eigen::Index i, Eigen::Index j) {
+        const Eigen::Index pj = eb.partner[static_cast<size_t>(j)];
+        return (f(i) * v(pj) + v(i) * f(pj) - E_(i, pj)) * (*Cm)(i, pj);
+      },
+      R);
+  if (LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'L', nn, R.data(), nn) != 0)
     return e;
 
   const double scale = 1.0 + rho * K.squaredNorm();
@@ -125,8 +148,7 @@ CostEvaluation OutputFeedbackLqr::evaluate(const Eigen::RowVectorXd& c, const Ei
   if (path == LyapunovPath::bartels_stewart) {
     return evaluate_dense(dense_problem(A_, B_, c, rho), K, shift);
   }
-  const Eigen::VectorXcd g = (c.cast<cd>() * basis_.X).transpose();
-  return evaluate_fast(g, K, rho, shift);
+  return evaluate_fast(fast_terms(c, shift), K, rho);
 }
 
 Result<LqrSolution> OutputFeedbackLqr::solve(const Eigen::RowVectorXd& c, double rho,
@@ -143,22 +165,26 @@ Result<LqrSolution> OutputFeedbackLqr::solve(const Eigen::RowVectorXd& c, double
     return make_error("output-feedback LQR", "rho must be positive and finite");
   }
   const Eigen::Index m = B_.cols();
-  const Eigen::VectorXcd g = (c.cast<cd>() * basis_.X).transpose();
   const OutputFeedbackProblem dense = dense_problem(A_, B_, c, rho);
   auto cost_at = [&](double shift) -> CostFunction {
     if (path_ == LyapunovPath::bartels_stewart) {
       return [&dense, shift](const Eigen::MatrixXd& K) { return evaluate_dense(dense, K, shift); };
     }
-    return [this, &g, rho, shift](const Eigen::MatrixXd& K) {
-      return evaluate_fast(g, K.col(0), rho, shift);
+    auto terms = std::make_shared<const FastTerms>(fast_terms(c, shift));
+    return [this, terms, rho](const Eigen::MatrixXd& K) {
+      return evaluate_fast(*terms, K.col(0), rho);
     };
   };
   LqrSolution sol;
   Eigen::VectorXd start = Eigen::VectorXd::Zero(m);
   bool have_start = false;
-  if (warm && warm->size() == m && cost_at(0.0)(*warm).stable) {
-    start = *warm;
-    have_start = true;
+  CostEvaluation at_warm;
+  if (warm && warm->size() == m) {
+    at_warm = cost_at(0.0)(*warm);
+    if (at_warm.stable) {
+      start = *warm;
+      have_start = true;
+    }
   }
   const double open_abscissa = spectral_abscissa(basis_.lambda);
   if (!have_start && open_abscissa >= 0.0) {
@@ -179,7 +205,7 @@ Result<LqrSolution> OutputFeedbackLqr::solve(const Eigen::RowVectorXd& c, double
     start = path->K.col(0);
     sol.shift_steps = path->steps;
   }
-  auto r = moerder_calise_descent(cost_at(0.0), start, descent);
+  auto r = moerder_calise_descent(cost_at(0.0), start, descent, have_start ? &at_warm : nullptr);
   if (!r.ok())
     return r.error();
   sol.K = r->K.col(0);
