@@ -22,3 +22,8 @@ if(MIDAAS_SYNTHESIS_AIRCRAFT_TESTS AND TARGET midaas::plant)
 endif()
 midaas_gtest(NAME test_baseline LABEL unit SOURCES baseline_test.cpp
              DEPS midaas::baseline midaas::synthesis)
+# `midaas synth` takes the discrete model `midaas identify` writes (converted to continuous time).
+add_test(NAME synth_identified_model
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/synth_identified_model.sh $<TARGET_FILE:midaas>
+                 ${PROJECT_SOURCE_DIR}/plant_sim/scenarios ${CMAKE_CURRENT_BINARY_DIR}/synth_identified)
+set_tests_properties(synth_identified_model PROPERTIES LABELS integration TIMEOUT 120)

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "adapt/baseline/comparison.hpp"
+#include "adapt/lti/discretize.hpp"
 #include "adapt/lti/model_file.hpp"
 #include "adapt/synthesis/closed_loop.hpp"
 #include "adapt/synthesis/frequency_response.hpp"
@@ -180,6 +181,17 @@ void run(const SynthCli& cli) {
   auto sys = lti::read_model(cli.model);
   if (!sys.ok())
     fail(sys.error().message, 2);
+  if (sys->Ts > 0.0) {
+    // An identified model is discrete; synthesis works in continuous time (ALGORITHM.md 7).
+    auto cont = lti::d2c(sys.value());
+    if (!cont.ok())
+      fail(cli.model + ": discrete model (Ts = " + std::to_string(sys->Ts) +
+               " s) has no continuous equivalent: " + cont.error().message,
+           2);
+    std::cout << cli.model << ": discrete (Ts = " << sys->Ts
+              << " s), converted to continuous time (inverse ZOH) for synthesis\n";
+    sys = std::move(cont);
+  }
   syn::SynthesisOptions options;
   if (!cli.config.empty()) {
     auto o = syn::load_options(cli.config);
