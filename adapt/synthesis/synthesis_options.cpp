@@ -32,6 +32,52 @@ Status unknown_keys(const json& j, const std::set<std::string>& known, const std
   return {};
 }
 
+// The JSON spellings of an option with a fixed set of values.
+template <class E>
+struct Choice {
+  const char* name;
+  E value;
+};
+constexpr Choice<AlphaRule> kAlphaRules[] = {{"zero_at_origin", AlphaRule::zero_at_origin},
+                                             {"exact_dc", AlphaRule::exact_dc}};
+constexpr Choice<BlendRule> kBlendRules[] = {{"fit", BlendRule::fit},
+                                             {"modal_filter", BlendRule::modal_filter},
+                                             {"auto", BlendRule::automatic}};
+
+template <class E, std::size_t N>
+const char* name_of(const Choice<E> (&choices)[N], E value) {
+  for (const auto& c : choices) {
+    if (c.value == value)
+      return c.name;
+  }
+  return choices[0].name;
+}
+
+// Reads j[key] (one of the names of `choices`) into value when present.
+template <class E, std::size_t N>
+Status read_choice(const json& j, const char* key, E& value, const Choice<E> (&choices)[N],
+                   std::set<std::string>& known, const std::string& where) {
+  std::string name = name_of(choices, value);
+  if (auto s = read(j, key, name, known, where); !s.ok())
+    return s;
+  std::string expected;
+  for (std::size_t i = 0; i < N; ++i) {
+    if (name == choices[i].name) {
+      value = choices[i].value;
+      return {};
+    }
+    expected += (i == 0 ? "" : i + 1 == N ? " or " : ", ") + std::string(choices[i].name);
+  }
+  return make_error(
+      where, std::string("field '") + key + "': expected " + expected + ", got '" + name + "'");
+}
+
+#define MIDAAS_READ_CHOICE(obj, key, field, choices)                           \
+  do {                                                                         \
+    if (auto s = read_choice(obj, key, field, choices, known, where); !s.ok()) \
+      return s.error();                                                        \
+  } while (0)
+
 #define MIDAAS_READ(obj, key, field)                           \
   do {                                                         \
     if (auto s = read(obj, key, field, known, where); !s.ok()) \
@@ -41,15 +87,7 @@ Status unknown_keys(const json& j, const std::set<std::string>& known, const std
 }  // namespace
 
 const char* blend_rule_name(BlendRule rule) {
-  switch (rule) {
-    case BlendRule::modal_filter:
-      return "modal_filter";
-    case BlendRule::automatic:
-      return "auto";
-    case BlendRule::fit:
-      break;
-  }
-  return "fit";
+  return name_of(kBlendRules, rule);
 }
 
 Result<SynthesisOptions> options_from_json(const json& j, const std::string& where) {
@@ -73,28 +111,8 @@ Result<SynthesisOptions> options_from_json(const json& j, const std::string& whe
   MIDAAS_READ(j, "rho_initial", o.rho_initial);
   MIDAAS_READ(j, "rho_ratio_tolerance", o.rho_ratio_tolerance);
   MIDAAS_READ(j, "max_mode_gain", o.max_mode_gain);
-  std::string alpha = o.alpha_rule == AlphaRule::exact_dc ? "exact_dc" : "zero_at_origin";
-  MIDAAS_READ(j, "alpha_rule", alpha);
-  if (alpha == "zero_at_origin") {
-    o.alpha_rule = AlphaRule::zero_at_origin;
-  } else if (alpha == "exact_dc") {
-    o.alpha_rule = AlphaRule::exact_dc;
-  } else {
-    return make_error(
-        where, "field 'alpha_rule': expected zero_at_origin or exact_dc, got '" + alpha + "'");
-  }
-  std::string blend_rule = blend_rule_name(o.blend_rule);
-  MIDAAS_READ(j, "blend_rule", blend_rule);
-  if (blend_rule == "fit") {
-    o.blend_rule = BlendRule::fit;
-  } else if (blend_rule == "modal_filter") {
-    o.blend_rule = BlendRule::modal_filter;
-  } else if (blend_rule == "auto") {
-    o.blend_rule = BlendRule::automatic;
-  } else {
-    return make_error(
-        where, "field 'blend_rule': expected fit, modal_filter or auto, got '" + blend_rule + "'");
-  }
+  MIDAAS_READ_CHOICE(j, "alpha_rule", o.alpha_rule, kAlphaRules);
+  MIDAAS_READ_CHOICE(j, "blend_rule", o.blend_rule, kBlendRules);
   MIDAAS_READ(j, "blend_ridge", o.blend_ridge);
   MIDAAS_READ(j, "rank_tolerance", o.rank_tolerance);
   MIDAAS_READ(j, "reachability_tolerance", o.reachability_tolerance);
@@ -215,7 +233,7 @@ json options_to_json(const SynthesisOptions& o) {
   j["rho_initial"] = o.rho_initial;
   j["rho_ratio_tolerance"] = o.rho_ratio_tolerance;
   j["max_mode_gain"] = o.max_mode_gain;
-  j["alpha_rule"] = o.alpha_rule == AlphaRule::exact_dc ? "exact_dc" : "zero_at_origin";
+  j["alpha_rule"] = name_of(kAlphaRules, o.alpha_rule);
   j["blend_rule"] = blend_rule_name(o.blend_rule);
   j["blend_ridge"] = o.blend_ridge;
   j["rank_tolerance"] = o.rank_tolerance;
