@@ -45,23 +45,27 @@ Result<OutputBlend> OutputBlend::create(const Eigen::MatrixXd& C, const Eigen::M
   const Eigen::MatrixXd M = (out.Z_.transpose() * Cs).transpose();  // n x k
   out.cod_.setThreshold(rank_tolerance);
   out.cod_.compute(M);
-  // Admissible L C = z Z' Cs: an orthonormal basis of that row space, from Z' Cs = V S U' (the
-  // SVD of M = (Z' Cs)'); the minimum-norm z for L C = t U' is z = t S^-1 V'.
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(M, Eigen::ComputeThinU | Eigen::ComputeThinV);
-  const Eigen::VectorXd& s = svd.singularValues();
-  Eigen::Index r = 0;
-  while (r < s.size() && s(r) > rank_tolerance * s(0))
-    ++r;
-  out.range_ = svd.matrixU().leftCols(r).transpose();
-  out.to_blend_ = svd.matrixV().leftCols(r) * s.head(r).cwiseInverse().asDiagonal();
+  out.rank_tolerance_ = rank_tolerance;
   return out;
 }
 
 Result<BlendPair> OutputBlend::isolate(const Eigen::MatrixXcd& X, Eigen::Index k,
                                        Eigen::Index partner, const Eigen::VectorXd& weight,
                                        double ridge) const {
-  const Eigen::Index r = range_.rows();
-  const Eigen::MatrixXcd H = range_.cast<std::complex<double>>() * X;  // c x_j = t H_j
+  // Admissible L C = z Z' Cs: an orthonormal basis of that row space, from Z' Cs = V S U' (the
+  // SVD of M = (Z' Cs)'); the minimum-norm z for L C = t U' is z = t S^-1 V'. Only this rule
+  // needs it, so the fit does not pay for it.
+  const Eigen::MatrixXd Cs = row_scale_.asDiagonal() * C_;
+  const Eigen::MatrixXd M = (Z_.transpose() * Cs).transpose();
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(M, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  const Eigen::VectorXd& s = svd.singularValues();
+  Eigen::Index r = 0;
+  while (r < s.size() && s(r) > rank_tolerance_ * s(0))
+    ++r;
+  const Eigen::MatrixXd range = svd.matrixU().leftCols(r).transpose();  // r x n
+  const Eigen::MatrixXd to_blend =
+      svd.matrixV().leftCols(r) * s.head(r).cwiseInverse().asDiagonal();
+  const Eigen::MatrixXcd H = range.cast<std::complex<double>>() * X;  // c x_j = t H_j
   Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(r, r);
   double total = 0.0;
   for (Eigen::Index j = 0; j < H.cols(); ++j) {
@@ -83,12 +87,12 @@ Result<BlendPair> OutputBlend::isolate(const Eigen::MatrixXcd& X, Eigen::Index k
   const Eigen::FullPivLU<Eigen::Matrix2d> lu(S);
   if (r == 0 || !lu.isInvertible() || !(std::abs(S.determinant()) > 0.0))
     return make_error("output blend", "target mode is unobservable in the admissible blends");
-  // min t G t' subject to t E = rhs: t = rhs S^-1 (G^-1 E)'. alpha = a + j b puts c x_k = alpha
-  // / 2.
+  // min t G t' subject to t E = rhs: t = rhs S^-1 (G^-1 E)'; alpha = a + j b puts
+  // c x_k = alpha / 2.
   auto blend_of = [&](double a, double b) {
     const Eigen::RowVector2d rhs(0.5 * a, 0.5 * b);
     const Eigen::RowVectorXd t = (rhs * lu.inverse()) * GiE.transpose();
-    const Eigen::VectorXd z = to_blend_ * t.transpose();
+    const Eigen::VectorXd z = to_blend * t.transpose();
     return Eigen::RowVectorXd((Z_ * z).cwiseProduct(row_scale_).transpose());
   };
   return BlendPair{blend_of(1.0, 0.0), blend_of(0.0, 1.0)};

@@ -47,8 +47,7 @@ class OutputBlend {
   Eigen::VectorXd row_scale_;  // 1 / norm of each sensor row of [C, D]: rank decisions unit-free
   Eigen::MatrixXd Z_;          // p x k
   Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod_;  // of (Z' C)' (n x k)
-  Eigen::MatrixXd range_;     // r x n orthonormal rows spanning every admissible L C (scaled)
-  Eigen::MatrixXd to_blend_;  // k x r: z of the blend whose L C is a row of range_
+  double rank_tolerance_ = 0.0;
 };
 
 // alpha = -j sgn(Im p) (p / |p|) conj(y b) / |y b|: puts the zero of the ideally isolated blended
