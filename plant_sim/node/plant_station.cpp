@@ -38,7 +38,7 @@ PlantStation::PlantStation(ScenarioRunner runner, PilotTask pilot, StationOption
       accel_rows_.push_back(static_cast<int>(i));
     }
   }
-  for (std::size_t k = 0; k < m.modes.size(); ++k) {
+  for (std::size_t k = 0; k < m.modes.size(); ++k) {  // three per mode, in mode order
     flex_states_.push_back(m.layout.eta(static_cast<int>(k)));
     flex_states_.push_back(m.layout.eta_dot(static_cast<int>(k)));
     flex_states_.push_back(m.layout.aero_lag(static_cast<int>(k)));
@@ -178,28 +178,25 @@ void PlantStation::advance() {
   const Eigen::MatrixXd& C = sim.model().continuous.C;
   double flex = 0.0;
   double flex_peak = 0.0;
+  const double per_row = accel_rows_.empty() ? 0.0 : 1.0 / static_cast<double>(accel_rows_.size());
   for (const int row : accel_rows_) {
     double a = 0.0;
-    for (const int j : flex_states_) {
-      a += C(row, j) * x(j);
+    for (std::size_t m = 0; m < mode_accel_sq_.size(); ++m) {
+      double own = 0.0;  // this mode's share: its eta, eta_dot and aero-lag states
+      for (std::size_t i = 3 * m; i < 3 * m + 3; ++i) {
+        const double term = C(row, flex_states_[i]) * x(flex_states_[i]);
+        a += term;
+        own += term;
+      }
+      mode_accel_sq_[m] += own * own * per_row;
     }
     flex += a * a;
     flex_peak = std::max(flex_peak, std::fabs(a));
   }
   flex_sq_ += accel_rows_.empty() ? 0.0 : flex / static_cast<double>(accel_rows_.size());
-  const StateLayout& L = sim.model().layout;
-  const double per_row = accel_rows_.empty() ? 0.0 : 1.0 / static_cast<double>(accel_rows_.size());
   for (std::size_t m = 0; m < mode_sq_.size(); ++m) {
-    const int k = static_cast<int>(m);
-    const double v = sim.modal_velocity(k);
+    const double v = sim.modal_velocity(static_cast<int>(m));
     mode_sq_[m] += v * v;
-    double sq = 0.0;
-    for (const int row : accel_rows_) {
-      const double a = C(row, L.eta(k)) * x(L.eta(k)) + C(row, L.eta_dot(k)) * x(L.eta_dot(k)) +
-                       C(row, L.aero_lag(k)) * x(L.aero_lag(k));
-      sq += a * a;
-    }
-    mode_accel_sq_[m] += sq * per_row;
   }
   if (options_.pilot_model == PilotModel::attitude) {
     const double e_theta = target_[0] - x(StateLayout::theta);

@@ -134,7 +134,7 @@ class PlantStation {
   std::uint64_t commands_ = 0;
   // Truth accumulators.
   std::vector<int> accel_rows_;
-  std::vector<int> flex_states_;
+  std::vector<int> flex_states_;  // eta, eta_dot, aero lag of each structural mode, in order
   double flex_sq_ = 0.0;
   std::vector<double> mode_sq_;
   std::vector<double> mode_accel_sq_;
