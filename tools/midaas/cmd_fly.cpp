@@ -302,22 +302,23 @@ void run(const FlyOptions& o) {
     j["tracking_rms"] = truth.tracking_rms;
     j["compute_p99_us"] = compute.percentile(0.99).count() * 1e-3;
     nlohmann::json modes = nlohmann::json::array();
+    // The flight's truth for mode i; the problem modes also carry their damping.
+    auto mode_json = [&](std::size_t i) {
+      return nlohmann::json{{"label", model.modes[i].label},
+                            {"hz", model.modes[i].hz},
+                            {"eta_dot_rms", truth.mode_velocity_rms[i]},
+                            {"accel_rms", truth.mode_accel_rms[i]}};
+    };
     for (std::size_t i : problem) {
-      modes.push_back({{"label", model.modes[i].label},
-                       {"hz", model.modes[i].hz},
-                       {"zeta_open", damping_of(open[i])},
-                       {"zeta_closed", damping_of(closed[i])},
-                       {"eta_dot_rms", truth.mode_velocity_rms[i]},
-                       {"accel_rms", truth.mode_accel_rms[i]}});
+      nlohmann::json m = mode_json(i);
+      m["zeta_open"] = damping_of(open[i]);
+      m["zeta_closed"] = damping_of(closed[i]);
+      modes.push_back(m);
     }
     j["modes"] = modes;
     nlohmann::json all = nlohmann::json::array();
-    for (std::size_t i = 0; i < model.modes.size(); ++i) {
-      all.push_back({{"label", model.modes[i].label},
-                     {"hz", model.modes[i].hz},
-                     {"eta_dot_rms", truth.mode_velocity_rms[i]},
-                     {"accel_rms", truth.mode_accel_rms[i]}});
-    }
+    for (std::size_t i = 0; i < model.modes.size(); ++i)
+      all.push_back(mode_json(i));
     j["all_modes"] = all;
     nlohmann::json flags = nlohmann::json::array();
     for (std::size_t i = 0; i < fcs::kSurfaces; ++i) {
