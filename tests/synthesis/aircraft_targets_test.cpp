@@ -3,7 +3,9 @@
 // order, and no other structural mode of the band comes close to the threshold.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <numbers>
 
 #include "adapt/synthesis/eigenbasis.hpp"
@@ -14,17 +16,19 @@
 namespace midaas::synthesis {
 namespace {
 
+// The three problem modes of the full-stores aircraft (plant_sim/docs/fa18c_model.md).
+constexpr double kProblemHz[] = {5.576, 8.009, 9.802};
+constexpr double kProblemZeta[] = {0.0244, 0.0187, 0.0179};
+
 TEST(ReferenceAircraftTargets, DefaultSelectionPicksTheThreeProblemModes) {
   const lti::StateSpace& sys = plant::reference_aircraft().continuous;
   const SynthesisOptions options{};
   auto chosen = select_targets(sys, options);
   ASSERT_TRUE(chosen.ok()) << chosen.error().message;
   ASSERT_EQ(chosen->size(), 3u);
-  const double want_hz[] = {5.576, 8.009, 9.802};
-  const double want_zeta[] = {0.0244, 0.0187, 0.0179};
   for (size_t i = 0; i < 3; ++i) {
-    EXPECT_NEAR((*chosen)[i].frequency_hz, want_hz[i], 0.005);
-    EXPECT_NEAR((*chosen)[i].damping, want_zeta[i], 0.0005);
+    EXPECT_NEAR((*chosen)[i].frequency_hz, kProblemHz[i], 0.005);
+    EXPECT_NEAR((*chosen)[i].damping, kProblemZeta[i], 0.0005);
   }
 }
 
@@ -40,8 +44,8 @@ TEST(ReferenceAircraftTargets, OtherModesInTheBandAreClearlyAboveTheThreshold) {
     if (p.imag() <= 0.0 || hz < options.targets.band_min_hz || hz > options.targets.band_max_hz)
       continue;
     ++in_band;
-    const bool problem =
-        std::abs(hz - 5.576) < 0.01 || std::abs(hz - 8.009) < 0.01 || std::abs(hz - 9.802) < 0.01;
+    const bool problem = std::any_of(std::begin(kProblemHz), std::end(kProblemHz),
+                                     [&](double f) { return std::abs(hz - f) < 0.01; });
     if (problem)
       EXPECT_LT(damping_of(p), options.targets.damping_threshold) << hz << " Hz";
     else
