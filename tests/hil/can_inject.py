@@ -1,8 +1,12 @@
 #!/usr/bin/env python3
-"""Injects controller error frames on a vcan (which has no real bus errors) at given times:
-   can_inject.py IFACE (busoff|restart|passive) T [(busoff|restart|passive) T ...]
-T counts from the first command frame (0x100) seen on the bus, so a slow start of the flight
-computer (seconds in the UML guest) cannot make the injection miss its socket.
+"""Drives the flight computer's CAN socket through bus-off and recovery on a vcan (which has no
+real bus errors) by injecting controller error frames:
+   can_inject.py IFACE STEP_HZ BUSOFF_AT_S RESTART_AFTER_S
+Bus-off comes at BUSOFF_AT_S of flight time, counted in the flight computer's command frames
+(0x100, one per step at STEP_HZ), so it lands at the same point of the flight whatever the
+clock: in lockstep a flight of simulated seconds can take more or less wall time than that.
+The restart comes RESTART_AFTER_S of wall time later: with the bus off no command frames flow,
+and a real controller's restart timer runs on wall time too.
 Error frames carry CAN_ERR_FLAG in the identifier (linux/can/error.h); the flight computer's
 socket subscribes to them and its bus-state machine follows."""
 import socket
@@ -11,37 +15,33 @@ import sys
 import time
 
 CAN_ERR_FLAG = 0x20000000
-CAN_ERR_CRTL = 0x00000004
 CAN_ERR_BUSOFF = 0x00000040
 CAN_ERR_RESTARTED = 0x00000100
-CAN_ERR_CRTL_TX_PASSIVE = 0x20
+COMMAND_ID = 0x100
+CAN_SFF_MASK = 0x7FF
 
-FRAMES = {
-    "busoff": (CAN_ERR_FLAG | CAN_ERR_BUSOFF, bytes(8)),
-    "restart": (CAN_ERR_FLAG | CAN_ERR_RESTARTED, bytes(8)),
-    "passive": (CAN_ERR_FLAG | CAN_ERR_CRTL, bytes([0, CAN_ERR_CRTL_TX_PASSIVE, 0, 0, 0, 0, 140, 0])),
-}
+
+def send_error(s, kind, bits):
+    s.send(struct.pack("=IB3x8s", CAN_ERR_FLAG | bits, 8, bytes(8)))
+    print(f"injected {kind}", flush=True)
 
 
 def main():
     iface = sys.argv[1]
-    plan = [(sys.argv[i], float(sys.argv[i + 1])) for i in range(2, len(sys.argv), 2)]
+    step_hz, busoff_at, restart_after = (float(a) for a in sys.argv[2:5])
     s = socket.socket(socket.AF_CAN, socket.SOCK_RAW, socket.CAN_RAW)
+    # Only the command frames reach this socket: the kernel drops the rest before Python sees them.
+    s.setsockopt(socket.SOL_CAN_RAW, socket.CAN_RAW_FILTER,
+                 struct.pack("=II", COMMAND_ID, socket.CAN_EFF_FLAG | socket.CAN_RTR_FLAG | CAN_SFF_MASK))
     s.bind((iface,))
     s.settimeout(60.0)
-    while True:
-        can_id = struct.unpack("=I", s.recv(16)[:4])[0]
-        if can_id == 0x100:
-            break
-    start = time.monotonic()
-    print("first command frame seen", flush=True)
-    for kind, at in plan:
-        delay = at - (time.monotonic() - start)
-        if delay > 0:
-            time.sleep(delay)
-        can_id, data = FRAMES[kind]
-        s.send(struct.pack("=IB3x8s", can_id, 8, data))
-        print(f"injected {kind} at {time.monotonic() - start:.3f} s", flush=True)
+    frames_due = round(busoff_at * step_hz)
+    for _ in range(frames_due):
+        s.recv(16)
+    print(f"{frames_due} command frames seen", flush=True)
+    send_error(s, "busoff", CAN_ERR_BUSOFF)
+    time.sleep(restart_after)
+    send_error(s, "restart", CAN_ERR_RESTARTED)
 
 
 if __name__ == "__main__":

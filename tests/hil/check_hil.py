@@ -170,9 +170,17 @@ if fcs["busoff"]:
     bus = fcs["busoff"]["bus"]
     rows = telemetry("busoff")
     t_off = first_flag(rows, "flags_stab", 8)
-    check("bus-off detected and reported", bus["bus_off_events"] >= 1 and t_off is not None,
+    try:
+        with open(f"{work}/busoff.inject.log") as f:
+            injector = " / ".join(f.read().split("\n")).strip(" /")
+    except OSError as e:
+        injector = str(e)
+    # The injector sends bus-off after 5 s of flight (1250 command frames).
+    check("bus-off detected and reported within 100 ms",
+          bus["bus_off_events"] >= 1 and t_off is not None and 5.0 <= t_off <= 5.1,
           f"bus-off events {bus['bus_off_events']}, error frames {bus['error_frames']}, "
-          f"commands suppressed {bus['tx_suppressed']}")
+          f"commands suppressed {bus['tx_suppressed']}, flagged at "
+          f"{'never' if t_off is None else f'{t_off:.3f} s'} (injector: {injector})")
     check("bus recovers after the restart", bus["restarts"] >= 1 and bus["state"] == "error-active",
           f"restarts {bus['restarts']}, final state {bus['state']}")
 

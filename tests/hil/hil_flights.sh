@@ -43,6 +43,8 @@ fly() {
     timeout 60 candump -n 4000 -L vcan0 >"$out/candump.log" 2>/dev/null &
     dump_pid=$!
   fi
+  # The injector listens before the flight computer starts, so it counts every command frame.
+  [ -n "$inject" ] && { $inject >"$out/$name.inject.log" 2>&1 & }
   $rt_plant "$bin/midaas-plant" $plant_clock --duration $plant_secs --dds-loopback \
     --dds-domain $dom --can vcan0 --summary "$out/$name.plant.json" $plant_flags \
     >"$out/$name.plant.log" 2>&1 &
@@ -52,9 +54,6 @@ fly() {
     --dds-domain $dom --can vcan0 --summary "$out/$name.fcs.json" --telemetry "$out/$name.csv" \
     $fcs_flags >"$out/$name.fcs.log" 2>&1 &
   local fcs_pid=$!
-  if [ -n "$inject" ]; then
-    $inject >"$out/$name.inject.log" 2>&1 &
-  fi
   wait $fcs_pid
   echo "fcs exit $?" >>"$out/$name.fcs.log"
   wait $plant_pid
@@ -84,7 +83,7 @@ for f in "${flights[@]}"; do
     midaas) fly midaas "" "--gains $gains" ;;
     frozen) fly frozen "--freeze aileron:5.0 --scenario $scenarios/tracking_task_surface_exercise.json" "$g" ;;
     unplug) fly unplug "--unplug rudder:5.0" "$g" ;;
-    busoff) fly busoff "" "$g" "python3 $here/can_inject.py vcan0 busoff 5.0 restart 7.0" ;;
+    busoff) fly busoff "" "$g" "python3 $here/can_inject.py vcan0 250 5.0 2.0" ;;
     *)
       echo "unknown flight $f"
       exit 2
