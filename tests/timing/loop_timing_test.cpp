@@ -8,7 +8,8 @@
 // and assert only what the code controls:
 //   - no heap allocation in the loop thread;
 //   - every missed period counted and followed by a clean resume (two overruns of 2.5 periods
-//     are forced in every slice, one on its last step, besides what the host causes): TickAudit
+//     are forced in every slice, one on its last step unless a host stall already skipped it,
+//     besides what the host causes): TickAudit
 //     over every tick
 //     (deadline on the grid, never early, step gap == 1 + missed, no catch-up step), the
 //     timer's counters equal to the audit's, the loop's counters equal to what it was given;
@@ -139,7 +140,7 @@ struct LoopSliceResult {
   std::uint64_t audit_violations = 0;
   bool audit_agrees = false;
   std::uint64_t allocations = 0;
-  std::uint64_t forced_overruns = 0;
+  bool forced_mid = false, forced_last = false;      // the two forced overruns happened
   std::uint64_t first_missed = 0, final_missed = 0;  // skips before the first / by the last tick
   std::uint64_t loop_steps = 0, loop_missed = 0, loop_last_step = 0;
   std::uint64_t first_run_step = 0, last_run_step = 0;
@@ -295,7 +296,7 @@ LoopSliceResult loop_slice(double period_s, std::int64_t slice_ns) {
         const std::int64_t until = tick.woke.count() + 5 * period.count() / 2;
         while (now_ns() < until) {
         }
-        ++out.forced_overruns;
+        (last ? out.forced_last : out.forced_mid) = true;
       }
     }
     out.allocations = check.allocations();
@@ -338,11 +339,12 @@ void check_slice(const LoopSliceResult& r, int slice) {
   SCOPED_TRACE("slice " + std::to_string(slice));
   EXPECT_EQ(r.allocations, 0u) << "the loop thread allocated";
   // The forced overruns (2.5 periods each: at least 2 periods missed) were counted, the last one
-  // by the tick that ended the slice.
-  EXPECT_EQ(r.forced_overruns, 2u);
+  // by the tick that ended the slice. A host stall can skip the slice's last step before it
+  // runs (the next tick is already past the end): then that tick counts the host's skip.
+  EXPECT_TRUE(r.forced_mid);
   EXPECT_GE(r.overruns, 2u);
   EXPECT_GE(r.missed_in_run, 2u);
-  EXPECT_GE(r.final_missed, 2u);
+  EXPECT_GE(r.final_missed, r.forced_last ? 2u : 1u) << (r.forced_last ? "forced" : "host skip");
   // Timer: every tick on the grid, never early, gaps == 1 + counted misses, no catch-up step;
   // its counters tell the same story as the ticks it handed out.
   EXPECT_EQ(r.audit_violations, 0u);
