@@ -10,7 +10,9 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <ostream>
@@ -182,8 +184,20 @@ struct Flight {
 };
 
 // Every check runs on three noise realisations (turbulence, sensor noise, pilot and excitation
-// seeds) per loop type, so a pass is not one lucky record.
-constexpr std::uint64_t kSeeds[] = {1, 2, 3};
+// seeds) per loop type, so a pass is not one lucky record. MIDAAS_SSID_SEEDS=first-last flies
+// another range (the README's seeds 1-14 and 15-28 runs).
+std::vector<std::uint64_t> seeds() {
+  std::uint64_t first = 1, last = 3;
+  if (const char* env = std::getenv("MIDAAS_SSID_SEEDS")) {
+    unsigned long a = 0, b = 0;
+    if (std::sscanf(env, "%lu-%lu", &a, &b) == 2 && a >= 1 && a <= b)
+      first = a, last = b;
+  }
+  std::vector<std::uint64_t> out;
+  for (std::uint64_t k = first; k <= last; ++k)
+    out.push_back(k);
+  return out;
+}
 
 struct Case {
   bool closed_loop = false;
@@ -202,7 +216,7 @@ std::string case_name(const testing::TestParamInfo<Case>& info) {
 std::vector<Case> all_cases() {
   std::vector<Case> out;
   for (const bool closed : {false, true}) {
-    for (const std::uint64_t seed : kSeeds)
+    for (const std::uint64_t seed : seeds())
       out.push_back({closed, seed});
   }
   return out;
@@ -262,9 +276,8 @@ void check_problem_modes(const Case& c) {
 #ifdef MIDAAS_SSID_RIGID_BODY_TESTS
 // Every rigid-body pole of the truth has an identified pole near it: within 10 %, or, for a
 // pole slower than one cycle over the record (phugoid, spiral), within the record's frequency
-// resolution 2 pi / T. Passes on seeds 1-7, open and closed loop, but on seeds 8-14 the roll
-// subsidence misses 10 % in 5 of 14 flights (12-24 %; short period, Dutch roll within 6 %
-// there too), so it stays behind MIDAAS_SSID_AIRCRAFT_RIGID_TESTS (adapt/ssid/README.md).
+// resolution 2 pi / T. Each line also prints the nearest pole of the unreduced (subspace-order)
+// model: a miss there is the subspace step's, not the reduction's.
 void check_rigid_body(const Case& c) {
   const auto& ac = truth_model();
   const std::string label = label_of(c);
@@ -280,9 +293,18 @@ void check_rigid_body(const Case& c) {
     const auto mm = match_modes({t}, rows);
     const double rel = std::abs(mm[0].identified.pole - rb.pole) / std::abs(rb.pole);
     const double miss = std::abs(mm[0].identified.pole - rb.pole);
-    std::printf("[%s] rigid %-22s truth %9.4f%+9.4fi | id %9.4f%+9.4fi | rel %.3f\n", label.c_str(),
-                rb.name.c_str(), rb.pole.real(), rb.pole.imag(), mm[0].identified.pole.real(),
-                mm[0].identified.pole.imag(), rel);
+    std::complex<double> unreduced(std::numeric_limits<double>::infinity());
+    for (const auto z : f.id->unconstrained_poles) {
+      const std::complex<double> sz = std::log(z) / f.record.ts;
+      if (std::abs(sz - rb.pole) < std::abs(unreduced - rb.pole))
+        unreduced = sz;
+    }
+    std::printf(
+        "[%s] rigid %-22s truth %9.4f%+9.4fi | id %9.4f%+9.4fi | rel %.3f | order %ld: "
+        "%9.4f%+9.4fi\n",
+        label.c_str(), rb.name.c_str(), rb.pole.real(), rb.pole.imag(),
+        mm[0].identified.pole.real(), mm[0].identified.pole.imag(), rel,
+        static_cast<long>(f.id->svd_order), unreduced.real(), unreduced.imag());
     if (std::abs(rb.pole) * record_s < 2 * M_PI) {
       EXPECT_LT(miss, 2 * M_PI / record_s) << "rigid " << rb.name;
     } else {
