@@ -2,7 +2,7 @@
 // identification.json: pilot tracking task, light turbulence, sensor noise) with the
 // identification experiment of plant_sim/scenarios/identification_experiment.json: band-limited
 // random excitation generated on the flight-computer side and added at the three surface
-// commands (broadband to 10.5 Hz plus a 1.5 Hz low band). The identified 30th-order model must
+// commands (broadband to 10.5 Hz plus a 0.6 Hz low band). The identified 30th-order model must
 // carry the three problem modes (5.6 A, 8.0 A, 9.8 S Hz) within 1 % in frequency and 0.01 in
 // damping ratio and the rigid-body poles (paper Figure 9), open loop and with the fcs SAS closed in
 // lockstep (closed-loop data: the excitation record is the instrument).
