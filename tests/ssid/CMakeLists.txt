@@ -3,18 +3,13 @@ midaas_gtest(NAME test_ssid LABEL unit
                      synthetic_test.cpp bad_input_test.cpp excitation_test.cpp
              DEPS midaas::ssid midaas::lti TIMEOUT 120)
 # Aircraft acceptance (plant_sim flights, fcs SAS in lockstep; seeds 1-3 each, ~8 s): the
-# problem modes within 1 % / 0.01 open and closed loop pass (seeds 1-14 checked) and are
-# registered. The rigid-body assertions pass on seeds 1-7 but not on all of seeds 8-14 (roll
-# subsidence 12-24 % off on 5 of 14 flights; adapt/ssid/README.md): behind
-# MIDAAS_SSID_AIRCRAFT_RIGID_TESTS (OFF).
-option(MIDAAS_SSID_AIRCRAFT_RIGID_TESTS "Also assert the rigid-body poles of the aircraft identification (not robust over seeds yet)" OFF)
+# problem modes within 1 % / 0.01 and the rigid-body poles within 10 %, open and closed loop.
+# Seeds 1-14 pass both; on seeds 15-42 the roll subsidence misses 10 % on 7 of 56 flights
+# (adapt/ssid/README.md, Aircraft acceptance).
 if(TARGET midaas::plant AND TARGET midaas::fcs)
   midaas_gtest(NAME test_ssid_aircraft LABEL adaptation SOURCES aircraft_test.cpp
                DEPS midaas::ssid midaas::lti midaas::plant midaas::fcs
                     nlohmann_json::nlohmann_json TIMEOUT 120)
-  if(MIDAAS_SSID_AIRCRAFT_RIGID_TESTS)
-    target_compile_definitions(test_ssid_aircraft PRIVATE MIDAAS_SSID_RIGID_BODY_TESTS)
-  endif()
   # Paper Figure 10 (gains synthesised on the identified model damp the truth): compiles, fails
   # in synthesize (the K/L iteration converges for none of the three modes on the identified
   # model); behind MIDAAS_SSID_WITH_SYNTHESIS (OFF).

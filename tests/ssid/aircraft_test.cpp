@@ -273,7 +273,6 @@ void check_problem_modes(const Case& c) {
   }
 }
 
-#ifdef MIDAAS_SSID_RIGID_BODY_TESTS
 // Every rigid-body pole of the truth has an identified pole near it: within 10 %, or, for a
 // pole slower than one cycle over the record (phugoid, spiral), within the record's frequency
 // resolution 2 pi / T. Each line also prints the nearest pole of the unreduced (subspace-order)
@@ -312,7 +311,6 @@ void check_rigid_body(const Case& c) {
     }
   }
 }
-#endif
 
 class AircraftIdentification : public testing::TestWithParam<Case> {};
 
@@ -320,11 +318,9 @@ TEST_P(AircraftIdentification, ThirtyStatesCarryTheProblemModes) {
   check_problem_modes(GetParam());
 }
 
-#ifdef MIDAAS_SSID_RIGID_BODY_TESTS
 TEST_P(AircraftIdentification, RigidBodyPolesIdentified) {
   check_rigid_body(GetParam());
 }
-#endif
 
 INSTANTIATE_TEST_SUITE_P(Flights, AircraftIdentification, testing::ValuesIn(all_cases()),
                          case_name);
