@@ -3,10 +3,9 @@ midaas_gtest(NAME test_ssid LABEL unit
                      synthetic_test.cpp bad_input_test.cpp excitation_test.cpp
              DEPS midaas::ssid midaas::lti TIMEOUT 120)
 # Aircraft acceptance (plant_sim flights, fcs SAS in lockstep; seeds 1-3 each; 12 ctest cases,
-# 12-15 s): the
-# problem modes within 1 % / 0.01 and the rigid-body poles within 10 %, open and closed loop.
-# Seeds 1-14 pass both; on seeds 15-42 the roll subsidence misses 10 % on 7 of 56 flights
-# (adapt/ssid/README.md, Aircraft acceptance).
+# 12-15 s): the problem modes within 1 % / 0.01 and the rigid-body poles within 10 %, open and
+# closed loop. Seeds 1-14 pass both; on seeds 15-42 the roll subsidence misses 10 % on 7 of 56
+# flights (adapt/ssid/README.md, Aircraft acceptance).
 if(TARGET midaas::plant AND TARGET midaas::fcs)
   midaas_gtest(NAME test_ssid_aircraft LABEL adaptation SOURCES aircraft_test.cpp
                DEPS midaas::ssid midaas::lti midaas::plant midaas::fcs
