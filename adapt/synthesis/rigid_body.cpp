@@ -40,6 +40,7 @@ Result<RigidBodySplit> split_rigid_body(const Eigen::MatrixXd& A, double rigid_m
   const Eigen::Index r = sdim;
   out.V = q.leftCols(r);
   out.W = q.rightCols(n - r);
+  out.schur = std::move(t);
   out.rigid_poles.resize(r);
   out.nonrigid_poles.resize(n - r);
   for (Eigen::Index i = 0; i < n; ++i) {

@@ -16,6 +16,7 @@ struct RigidBodySplit {
   Eigen::MatrixXd W;                // n x (n - r), orthonormal, W' A V = 0
   Eigen::VectorXcd rigid_poles;     // the r poles inside the rigid-body radius
   Eigen::VectorXcd nonrigid_poles;  // the others
+  Eigen::MatrixXd schur;            // [V W]' A [V W], quasi upper triangular, rigid block first
 };
 
 Result<RigidBodySplit> split_rigid_body(const Eigen::MatrixXd& A, double rigid_max_rad_s);

@@ -43,6 +43,9 @@ constexpr Choice<AlphaRule> kAlphaRules[] = {{"zero_at_origin", AlphaRule::zero_
 constexpr Choice<BlendRule> kBlendRules[] = {{"fit", BlendRule::fit},
                                              {"modal_filter", BlendRule::modal_filter},
                                              {"auto", BlendRule::automatic}};
+constexpr Choice<StateBasis> kStateBases[] = {{"model", StateBasis::model},
+                                              {"modal_inputs", StateBasis::modal_inputs},
+                                              {"modal_balanced", StateBasis::modal_balanced}};
 
 template <class E, std::size_t N>
 const char* name_of(const Choice<E> (&choices)[N], E value) {
@@ -113,6 +116,7 @@ Result<SynthesisOptions> options_from_json(const json& j, const std::string& whe
   MIDAAS_READ(j, "max_mode_gain", o.max_mode_gain);
   MIDAAS_READ_CHOICE(j, "alpha_rule", o.alpha_rule, kAlphaRules);
   MIDAAS_READ_CHOICE(j, "blend_rule", o.blend_rule, kBlendRules);
+  MIDAAS_READ_CHOICE(j, "state_basis", o.state_basis, kStateBases);
   MIDAAS_READ(j, "blend_ridge", o.blend_ridge);
   MIDAAS_READ(j, "rank_tolerance", o.rank_tolerance);
   MIDAAS_READ(j, "reachability_tolerance", o.reachability_tolerance);
@@ -235,6 +239,7 @@ json options_to_json(const SynthesisOptions& o) {
   j["max_mode_gain"] = o.max_mode_gain;
   j["alpha_rule"] = name_of(kAlphaRules, o.alpha_rule);
   j["blend_rule"] = blend_rule_name(o.blend_rule);
+  j["state_basis"] = name_of(kStateBases, o.state_basis);
   j["blend_ridge"] = o.blend_ridge;
   j["rank_tolerance"] = o.rank_tolerance;
   j["reachability_tolerance"] = o.reachability_tolerance;

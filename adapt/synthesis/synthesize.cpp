@@ -6,6 +6,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "adapt/synthesis/canonical_basis.hpp"
 #include "adapt/synthesis/closed_loop.hpp"
 #include "adapt/synthesis/eigenbasis.hpp"
 #include "adapt/synthesis/rigid_body.hpp"
@@ -156,11 +157,24 @@ Result<GainSet> synthesize(const lti::StateSpace& sys, const SynthesisOptions& o
   if (!used.ok())
     return used.error();
   out.synthesis_inputs = used.value();
-  lti::StateSpace current = sys;  // nested closed loop, all inputs
-  auto split = split_rigid_body(sys.A, options.rigid_max_rad_s);
+  // In a canonical basis the design no longer depends on the model's state coordinates; G is
+  // over the model's inputs and outputs, which a state transformation leaves alone.
+  Result<CanonicalModel> canonical = make_error("canonical basis", "not used");
+  if (options.state_basis != StateBasis::model) {
+    canonical = canonical_basis(sys, out.synthesis_inputs, options.rigid_max_rad_s,
+                                options.rank_tolerance, options.state_basis);
+    if (!canonical.ok())
+      return canonical.error();
+    out.times.push_back({"canonical basis", seconds_since(t0)});
+    t0 = Clock::now();
+  }
+  const lti::StateSpace& model = canonical.ok() ? canonical->sys : sys;
+  lti::StateSpace current = model;  // nested closed loop, all inputs
+  auto split = canonical.ok() ? Result<RigidBodySplit>(canonical->split)
+                              : split_rigid_body(sys.A, options.rigid_max_rad_s);
   if (!split.ok())
     return split.error();
-  auto targets = select_targets(sys, options);
+  auto targets = select_targets(model, options);
   if (!targets.ok())
     return targets.error();
   out.times.push_back({"modal analysis + targets", seconds_since(t0)});

@@ -2,9 +2,11 @@
 // validation verdict, G C invariance to sensor units, flutter, sign cycles, determinism.
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 
 #include "adapt/synthesis/closed_loop.hpp"
+#include "adapt/synthesis/eigenbasis.hpp"
 #include "adapt/synthesis/mode_design.hpp"
 #include "adapt/synthesis/synthesize.hpp"
 #include "adapt/synthesis/validation.hpp"
@@ -190,6 +192,94 @@ TEST(Synthesis, SignCycleIsDetectedAndConverges) {
   auto fine = synthesize(good, o);
   ASSERT_TRUE(fine.ok()) << fine.error().message;
   EXPECT_FALSE(fine->modes[0].design.sign_cycle);
+}
+
+// The same model in other state coordinates x = T z: (T^-1 A T, T^-1 B, C T, D).
+lti::StateSpace in_coordinates(const lti::StateSpace& sys, const Eigen::MatrixXd& T) {
+  const Eigen::PartialPivLU<Eigen::MatrixXd> lu(T);
+  lti::StateSpace out = sys;
+  out.A = lu.solve(sys.A * T);
+  out.B = lu.solve(sys.B);
+  out.C = sys.C * T;
+  return out;
+}
+
+// Largest distance from a pole of a to the nearest pole of b, relative to |pole| (>= 1 rad/s).
+double pole_mismatch(const Eigen::VectorXcd& a, const Eigen::VectorXcd& b) {
+  double worst = 0.0;
+  for (Eigen::Index i = 0; i < a.size(); ++i) {
+    double d = std::numeric_limits<double>::infinity();
+    for (Eigen::Index j = 0; j < b.size(); ++j)
+      d = std::min(d, std::abs(a(i) - b(j)));
+    worst = std::max(worst, d / std::max(1.0, std::abs(a(i))));
+  }
+  return worst;
+}
+
+// G is m x p: a property of the input-output system. In a canonical basis the design finds the
+// same G and the same closed loop whatever state coordinates the model comes in; in the model's
+// own basis (the old behaviour) a badly scaled basis changes the design.
+TEST(Synthesis, CanonicalBasisMakesGainIndependentOfStateCoordinates) {
+  const lti::StateSpace sys = test::make_aeroelastic_model({});
+  const Eigen::Index n = sys.A.rows();
+  std::mt19937 rng(23);
+  std::normal_distribution<double> N(0.0, 1.0);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  auto orthogonal = [&] {
+    const Eigen::MatrixXd M = Eigen::MatrixXd::NullaryExpr(n, n, [&] { return N(rng); });
+    return Eigen::MatrixXd(Eigen::HouseholderQR<Eigen::MatrixXd>(M).householderQ());
+  };
+  // Well conditioned (condition number <= 10) and full: Q1 diag(10^[-0.5, 0.5]) Q2.
+  Eigen::VectorXd spread(n), bad(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    spread(i) = std::pow(10.0, 0.5 * U(rng));
+    bad(i) = std::pow(10.0, 3.0 * U(rng));  // badly scaled: 1e-3 .. 1e3
+  }
+  const Eigen::MatrixXd full = orthogonal() * spread.asDiagonal() * orthogonal();
+  const Eigen::MatrixXd diagonal = bad.asDiagonal();
+  struct Case {
+    StateBasis basis;
+    bool automatic_rho;
+  };
+  for (const Case c :
+       {Case{StateBasis::modal_balanced, true}, Case{StateBasis::modal_balanced, false},
+        Case{StateBasis::modal_inputs, true}}) {
+    SynthesisOptions o;
+    o.state_basis = c.basis;
+    if (!c.automatic_rho)
+      o.rho = 0.05;
+    o.targets.frequencies_hz = {5.6, 8.0, 9.8};
+    o.targets.damping_threshold = 0.05;  // 9.8 Hz has zeta 0.025: not on the edge of the rule
+    auto ref = synthesize(sys, o);
+    ASSERT_TRUE(ref.ok()) << ref.error().message;
+    auto ref_poles = eigenvalues_of(close_loop(sys, ref->G)->A);
+    ASSERT_TRUE(ref_poles.ok());
+    for (const Eigen::MatrixXd* T : {&full, &diagonal}) {
+      const std::string what = std::string(T == &full ? "full T" : "diagonal T") + ", " +
+                               (c.basis == StateBasis::modal_inputs ? "inputs" : "balanced") +
+                               (c.automatic_rho ? ", auto rho" : ", fixed rho");
+      const lti::StateSpace moved = in_coordinates(sys, *T);
+      auto gains = synthesize(moved, o);
+      ASSERT_TRUE(gains.ok()) << what << ": " << gains.error().message;
+      EXPECT_LT((gains->G - ref->G).norm(), 1e-6 * ref->G.norm()) << what;
+      auto poles = eigenvalues_of(close_loop(moved, gains->G)->A);
+      ASSERT_TRUE(poles.ok());
+      EXPECT_LT(pole_mismatch(ref_poles.value(), poles.value()), 1e-8) << what;
+      EXPECT_LT(pole_mismatch(poles.value(), ref_poles.value()), 1e-8) << what;
+    }
+  }
+  // The model's own basis: the same diagonal scaling moves G by far more than that.
+  SynthesisOptions o;
+  o.state_basis = StateBasis::model;
+  o.rho = 0.05;
+  o.targets.frequencies_hz = {5.6, 8.0, 9.8};
+  o.targets.damping_threshold = 0.05;
+  auto a = synthesize(sys, o);
+  auto b = synthesize(in_coordinates(sys, diagonal), o);
+  ASSERT_TRUE(a.ok()) << a.error().message;
+  if (b.ok()) {
+    EXPECT_GT((b->G - a->G).norm(), 1e-3 * a->G.norm());
+  }
 }
 
 }  // namespace
