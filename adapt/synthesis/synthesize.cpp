@@ -174,7 +174,7 @@ Result<GainSet> synthesize(const lti::StateSpace& sys, const SynthesisOptions& o
                               : split_rigid_body(sys.A, options.rigid_max_rad_s);
   if (!split.ok())
     return split.error();
-  auto targets = select_targets(model, options);
+  auto targets = select_targets(sys, options);  // poles do not depend on the basis
   if (!targets.ok())
     return targets.error();
   out.times.push_back({"modal analysis + targets", seconds_since(t0)});

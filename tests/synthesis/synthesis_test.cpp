@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <limits>
+#include <numbers>
 #include <random>
+#include <string>
+#include <utility>
 
 #include "adapt/synthesis/closed_loop.hpp"
 #include "adapt/synthesis/eigenbasis.hpp"
@@ -204,10 +207,14 @@ lti::StateSpace in_coordinates(const lti::StateSpace& sys, const Eigen::MatrixXd
   return out;
 }
 
-// Largest distance from a pole of a to the nearest pole of b, relative to |pole| (>= 1 rad/s).
-double pole_mismatch(const Eigen::VectorXcd& a, const Eigen::VectorXcd& b) {
+// Largest distance from a pole of a to the nearest pole of b, relative to |pole| (>= 1 rad/s),
+// over the poles of a with |pole| in [from, to).
+double pole_mismatch(const Eigen::VectorXcd& a, const Eigen::VectorXcd& b, double from = 0.0,
+                     double to = std::numeric_limits<double>::infinity()) {
   double worst = 0.0;
   for (Eigen::Index i = 0; i < a.size(); ++i) {
+    if (std::abs(a(i)) < from || std::abs(a(i)) >= to)
+      continue;
     double d = std::numeric_limits<double>::infinity();
     for (Eigen::Index j = 0; j < b.size(); ++j)
       d = std::min(d, std::abs(a(i) - b(j)));
@@ -216,70 +223,111 @@ double pole_mismatch(const Eigen::VectorXcd& a, const Eigen::VectorXcd& b) {
   return worst;
 }
 
-// G is m x p: a property of the input-output system. In a canonical basis the design finds the
-// same G and the same closed loop whatever state coordinates the model comes in; in the model's
-// own basis (the old behaviour) a badly scaled basis changes the design.
-TEST(Synthesis, CanonicalBasisMakesGainIndependentOfStateCoordinates) {
-  const lti::StateSpace sys = test::make_aeroelastic_model({});
-  const Eigen::Index n = sys.A.rows();
-  std::mt19937 rng(23);
+// A random well-conditioned T (Q1 diag(10^[-0.5, 0.5]) Q2, condition number <= 10) and a badly
+// scaled diagonal one (1e-3 .. 1e3).
+std::pair<Eigen::MatrixXd, Eigen::MatrixXd> state_transformations(Eigen::Index n, unsigned seed) {
+  std::mt19937 rng(seed);
   std::normal_distribution<double> N(0.0, 1.0);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
   auto orthogonal = [&] {
     const Eigen::MatrixXd M = Eigen::MatrixXd::NullaryExpr(n, n, [&] { return N(rng); });
     return Eigen::MatrixXd(Eigen::HouseholderQR<Eigen::MatrixXd>(M).householderQ());
   };
-  // Well conditioned (condition number <= 10) and full: Q1 diag(10^[-0.5, 0.5]) Q2.
   Eigen::VectorXd spread(n), bad(n);
   for (Eigen::Index i = 0; i < n; ++i) {
     spread(i) = std::pow(10.0, 0.5 * U(rng));
-    bad(i) = std::pow(10.0, 3.0 * U(rng));  // badly scaled: 1e-3 .. 1e3
+    bad(i) = std::pow(10.0, 3.0 * U(rng));
   }
-  const Eigen::MatrixXd full = orthogonal() * spread.asDiagonal() * orthogonal();
-  const Eigen::MatrixXd diagonal = bad.asDiagonal();
-  struct Case {
-    StateBasis basis;
-    bool automatic_rho;
-  };
-  for (const Case c :
-       {Case{StateBasis::modal_balanced, true}, Case{StateBasis::modal_balanced, false},
-        Case{StateBasis::modal_inputs, true}}) {
-    SynthesisOptions o;
-    o.state_basis = c.basis;
-    if (!c.automatic_rho)
-      o.rho = 0.05;
-    o.targets.frequencies_hz = {5.6, 8.0, 9.8};
-    o.targets.damping_threshold = 0.05;  // 9.8 Hz has zeta 0.025: not on the edge of the rule
-    auto ref = synthesize(sys, o);
-    ASSERT_TRUE(ref.ok()) << ref.error().message;
-    auto ref_poles = eigenvalues_of(close_loop(sys, ref->G)->A);
-    ASSERT_TRUE(ref_poles.ok());
-    for (const Eigen::MatrixXd* T : {&full, &diagonal}) {
-      const std::string what = std::string(T == &full ? "full T" : "diagonal T") + ", " +
-                               (c.basis == StateBasis::modal_inputs ? "inputs" : "balanced") +
-                               (c.automatic_rho ? ", auto rho" : ", fixed rho");
-      const lti::StateSpace moved = in_coordinates(sys, *T);
-      auto gains = synthesize(moved, o);
-      ASSERT_TRUE(gains.ok()) << what << ": " << gains.error().message;
-      EXPECT_LT((gains->G - ref->G).norm(), 1e-6 * ref->G.norm()) << what;
-      auto poles = eigenvalues_of(close_loop(moved, gains->G)->A);
-      ASSERT_TRUE(poles.ok());
-      EXPECT_LT(pole_mismatch(ref_poles.value(), poles.value()), 1e-8) << what;
-      EXPECT_LT(pole_mismatch(poles.value(), ref_poles.value()), 1e-8) << what;
-    }
+  return {orthogonal() * spread.asDiagonal() * orthogonal(), Eigen::MatrixXd(bad.asDiagonal())};
+}
+
+// The design on sys and on sys in the coordinates of each T: same G (relative 1e-6) and same
+// closed-loop poles (relative 1e-8; inside the rigid-body radius 1e-5, since a double pole at the
+// origin moves by the square root of the roundoff).
+void expect_same_design(const lti::StateSpace& sys, const SynthesisOptions& o,
+                        const std::string& what, unsigned seed) {
+  auto ref = synthesize(sys, o);
+  ASSERT_TRUE(ref.ok()) << what << ": " << ref.error().message;
+  auto ref_poles = eigenvalues_of(close_loop(sys, ref->G)->A);
+  ASSERT_TRUE(ref_poles.ok());
+  const auto [full, diagonal] = state_transformations(sys.A.rows(), seed);
+  for (const Eigen::MatrixXd* T : {&full, &diagonal}) {
+    const std::string where = what + (T == &full ? ", full T" : ", diagonal T");
+    const lti::StateSpace moved = in_coordinates(sys, *T);
+    auto gains = synthesize(moved, o);
+    ASSERT_TRUE(gains.ok()) << where << ": " << gains.error().message;
+    EXPECT_LT((gains->G - ref->G).norm(), 1e-6 * ref->G.norm()) << where;
+    auto poles = eigenvalues_of(close_loop(moved, gains->G)->A);
+    ASSERT_TRUE(poles.ok());
+    const double rigid = o.rigid_max_rad_s;
+    EXPECT_LT(pole_mismatch(ref_poles.value(), poles.value(), rigid), 1e-8) << where;
+    EXPECT_LT(pole_mismatch(poles.value(), ref_poles.value(), rigid), 1e-8) << where;
+    EXPECT_LT(pole_mismatch(ref_poles.value(), poles.value(), 0.0, rigid), 1e-5) << where;
+    EXPECT_LT(pole_mismatch(poles.value(), ref_poles.value(), 0.0, rigid), 1e-5) << where;
   }
-  // The model's own basis: the same diagonal scaling moves G by far more than that.
+}
+
+SynthesisOptions three_targets(StateBasis basis) {
   SynthesisOptions o;
-  o.state_basis = StateBasis::model;
-  o.rho = 0.05;
+  o.state_basis = basis;
   o.targets.frequencies_hz = {5.6, 8.0, 9.8};
-  o.targets.damping_threshold = 0.05;
+  o.targets.damping_threshold = 0.05;  // 9.8 Hz has zeta 0.025: not on the edge of the rule
+  return o;
+}
+
+// G is m x p: a property of the input-output system. In a canonical basis the design finds the
+// same G and the same closed loop whatever state coordinates the model comes in; in the model's
+// own basis a badly scaled basis changes the design.
+TEST(Synthesis, CanonicalBasisMakesGainIndependentOfStateCoordinates) {
+  const lti::StateSpace sys = test::make_aeroelastic_model({});
+  SynthesisOptions fixed = three_targets(StateBasis::modal_inputs);
+  fixed.rho = 0.05;
+  expect_same_design(sys, three_targets(StateBasis::modal_inputs), "inputs, auto rho", 23);
+  expect_same_design(sys, fixed, "inputs, fixed rho", 29);
+  expect_same_design(sys, three_targets(StateBasis::modal_balanced), "balanced, auto rho", 31);
+
+  SynthesisOptions o = three_targets(StateBasis::model);
+  o.rho = 0.05;
   auto a = synthesize(sys, o);
-  auto b = synthesize(in_coordinates(sys, diagonal), o);
+  auto b = synthesize(in_coordinates(sys, state_transformations(sys.A.rows(), 23).second), o);
   ASSERT_TRUE(a.ok()) << a.error().message;
   if (b.ok()) {
     EXPECT_GT((b->G - a->G).norm(), 1e-3 * a->G.norm());
   }
+}
+
+// What a modal form alone does not fix: a defective double integrator at the origin (rigid
+// block), two identical actuator-like pairs (a repeated pole: any basis of its eigenspace is an
+// eigenbasis) and a mode the surfaces cannot reach. (Not covered: a sensor that sees only
+// rigid-body states; its scale stays basis-dependent, README "State basis".)
+TEST(Synthesis, CanonicalBasisHandlesIntegratorsRepeatedPolesAndUnreachableModes) {
+  const lti::StateSpace base = test::make_aeroelastic_model({});
+  const Eigen::Index n0 = base.A.rows(), n = n0 + 8, p = base.C.rows() + 3;
+  lti::StateSpace sys = base;
+  sys.A = Eigen::MatrixXd::Zero(n, n);
+  sys.A.topLeftCorner(n0, n0) = base.A;
+  sys.A(n0, n0 + 1) = 1.0;  // h' = v, v' = 0.3 q (q: short-period rate state)
+  sys.A(n0 + 1, 1) = 0.3;
+  const double wa = 2 * std::numbers::pi * 12.0, wu = 2 * std::numbers::pi * 30.0;
+  for (Eigen::Index k = 0; k < 2; ++k)  // identical actuators driven by stabilator, aileron
+    sys.A.block(n0 + 2 + 2 * k, n0 + 2 + 2 * k, 2, 2) << 0, 1, -wa * wa, -2 * 0.7 * wa;
+  sys.A.block(n0 + 6, n0 + 6, 2, 2) << 0, 1, -wu * wu, -2 * 0.03 * wu;  // not driven
+  sys.B = Eigen::MatrixXd::Zero(n, 4);
+  sys.B.topRows(n0) = base.B;
+  sys.B(n0 + 3, 0) = wa * wa;
+  sys.B(n0 + 5, 1) = wa * wa;
+  sys.C = Eigen::MatrixXd::Zero(p, n);
+  sys.C.topLeftCorner(base.C.rows(), n0) = base.C;
+  sys.C(p - 3, n0) = 1.0;  // altitude, mounted where it also feels the structure
+  sys.C.row(p - 3).head(n0) = 0.1 * base.C.row(1);
+  sys.C.block(p - 2, n0 + 2, 1, 4) << 1, 0, 1, 0;  // sum of the actuator positions
+  sys.C(p - 1, n0 + 7) = 1.0;                      // the unreachable mode's rate
+  sys.C.row(p - 1).head(n0) = 0.1 * base.C.row(0);
+  sys.D = Eigen::MatrixXd::Zero(p, 4);
+  sys.D.topRows(base.C.rows()) = base.D;
+  for (const char* name : {"altitude", "actuators", "unreachable_rate"})
+    sys.output_names.push_back(name);
+  expect_same_design(sys, three_targets(StateBasis::modal_inputs), "augmented, inputs", 37);
 }
 
 }  // namespace
