@@ -9,7 +9,9 @@
 // a rotation within a pair, that X0 = I and 2-norms do not see; they are fixed anyway). The
 // design never weighs the rigid block's states (L C V = 0, the LQR runs on the non-rigid block),
 // but the blend's sensor-row norms include its columns of C, so it gets coordinates in which the
-// normalised sensors see it through orthonormal columns.
+// normalised sensors see it through orthonormal columns. A diagonal balancing (exact) comes first,
+// and a repeated pole (identical actuators) gets the eigenspace basis with orthonormal input
+// couplings. Left basis-dependent: the scale of a sensor that sees only rigid-body states.
 
 #include <Eigen/Dense>
 #include <vector>
@@ -22,7 +24,7 @@ namespace midaas::synthesis {
 
 // model: the model's own coordinates (the design depends on them). modal_inputs: each mode scaled
 // to unit input coupling |y_j B| = 1. modal_balanced: |C_s x_j| = |y_j B|, with C_s the sensor
-// rows normalised by each sensor's modal residue norm (unit-free and basis-free).
+// rows normalised by each sensor's residue norm over the eigenspaces (unit-free and basis-free).
 enum class StateBasis { model, modal_inputs, modal_balanced };
 
 struct CanonicalModel {

@@ -54,7 +54,7 @@ struct SynthesisOptions {
   double max_mode_gain = 1e3;         // ||K_i|| bound in the rho search
   AlphaRule alpha_rule = AlphaRule::zero_at_origin;
   BlendRule blend_rule = BlendRule::automatic;  // the fit; the modal filter where it falls short
-  StateBasis state_basis = StateBasis::model;   // coordinates the design weighs states in
+  StateBasis state_basis = StateBasis::modal_inputs;  // canonical coordinates (README)
   double blend_ridge = 1e-8;             // modal filter: ridge relative to the mean leakage weight
   double rank_tolerance = 1e-10;         // pseudo-inverse / null space (relative)
   double reachability_tolerance = 1e-8;  // |y B| / (||y|| ||B||) below: unreachable mode
