@@ -8,6 +8,7 @@
 #include <string>
 #include <utility>
 
+#include "adapt/synthesis/canonical_basis.hpp"
 #include "adapt/synthesis/closed_loop.hpp"
 #include "adapt/synthesis/eigenbasis.hpp"
 #include "adapt/synthesis/mode_design.hpp"
@@ -328,6 +329,36 @@ TEST(Synthesis, CanonicalBasisHandlesIntegratorsRepeatedPolesAndUnreachableModes
   for (const char* name : {"altitude", "actuators", "unreachable_rate"})
     sys.output_names.push_back(name);
   expect_same_design(sys, three_targets(StateBasis::modal_inputs), "augmented, inputs", 37);
+}
+
+// The canonical model is the same system: T_inv T = I, (T_inv A T, T_inv B, C T), the rigid and
+// non-rigid blocks decoupled, and the non-rigid block a real modal form (2x2 blocks).
+TEST(Synthesis, CanonicalModelIsASimilarityTransformInModalForm) {
+  const lti::StateSpace sys = test::make_aeroelastic_model({});
+  const SynthesisOptions o;
+  auto used = synthesis_inputs(sys, o);
+  ASSERT_TRUE(used.ok());
+  auto c = canonical_basis(sys, used.value(), o.rigid_max_rad_s, o.rank_tolerance,
+                           StateBasis::modal_inputs);
+  ASSERT_TRUE(c.ok()) << c.error().message;
+  const Eigen::Index n = sys.A.rows(), r = c->split.V.cols();
+  EXPECT_EQ(r, 8);  // short period, Dutch roll, phugoid pairs, roll and spiral
+  EXPECT_LT((c->T_inv * c->T - Eigen::MatrixXd::Identity(n, n)).norm(), 1e-10);
+  EXPECT_LT((c->T_inv * sys.A * c->T - c->sys.A).norm(), 1e-10 * sys.A.norm());
+  EXPECT_LT((c->T_inv * sys.B - c->sys.B).norm(), 1e-10 * sys.B.norm());
+  EXPECT_LT((sys.C * c->T - c->sys.C).norm(), 1e-10 * c->sys.C.norm());
+  // Beyond the first off-diagonals (the 2x2 blocks of the pairs) the non-rigid block is zero.
+  const Eigen::MatrixXd An = c->sys.A.bottomRightCorner(n - r, n - r);
+  double outside = 0.0;
+  for (Eigen::Index i = 0; i < An.rows(); ++i) {
+    for (Eigen::Index j = 0; j < An.cols(); ++j) {
+      if (std::abs(i - j) > 1)
+        outside = std::max(outside, std::abs(An(i, j)));
+    }
+  }
+  EXPECT_LT(outside, 1e-9 * An.norm());
+  EXPECT_EQ(c->sys.A.topRightCorner(r, n - r).norm(), 0.0);
+  EXPECT_EQ(c->sys.A.bottomLeftCorner(n - r, r).norm(), 0.0);
 }
 
 }  // namespace
