@@ -4,6 +4,12 @@
 #include <sstream>
 
 namespace midaas::synthesis {
+namespace {
+
+// Relative change of J below which the cost evaluation cannot tell a decrease from roundoff.
+constexpr double kCostResolution = 1e-13;
+
+}  // namespace
 
 Result<DescentResult> moerder_calise_descent(const CostFunction& cost, const Eigen::MatrixXd& K0,
                                              const DescentOptions& options,
@@ -54,6 +60,10 @@ Result<DescentResult> moerder_calise_descent(const CostFunction& cost, const Eig
     CostEvaluation trial;
     bool accepted = false;
     for (int h = 0; h <= options.max_halvings; ++h, t *= 0.5) {
+      // Once the full step fails, a predicted decrease below what J resolves is not worth an
+      // evaluation: further halvings would only accept roundoff (the floor below ends the descent).
+      if (h > 0 && -slope * t < kCostResolution * std::abs(current.cost))
+        break;
       trial = cost(out.K + t * d);
       ++out.evaluations;
       if (trial.stable && std::isfinite(trial.cost) &&
@@ -64,7 +74,7 @@ Result<DescentResult> moerder_calise_descent(const CostFunction& cost, const Eig
     }
     if (!accepted) {
       // Roundoff floor: the predicted decrease is below what J can resolve.
-      if (-slope * t < 1e-13 * std::abs(current.cost)) {
+      if (-slope * t < kCostResolution * std::abs(current.cost)) {
         out.converged = true;
         out.message = "converged (decrease below cost resolution)";
         break;
