@@ -6,6 +6,7 @@
 #include <optional>
 #include <sstream>
 
+#include "adapt/synthesis/crossing_search.hpp"
 #include "adapt/synthesis/output_blend.hpp"
 #include "adapt/synthesis/pole_tracking.hpp"
 
@@ -276,16 +277,19 @@ Result<ModeDesign> design_mode(const lti::StateSpace& sys, const std::vector<Eig
     out.rho = *options.rho;
   } else {
     // Largest rho (least effort) whose damping reaches the goal: bracket by decades, then
-    // bisect on log rho. Each K/L iteration starts from the previous answer.
+    // narrow the crossing on log rho (crossing_search.hpp). Each K/L iteration starts from the
+    // previous answer.
     out.rho_automatic = true;
     const double goal = options.target_damping + options.damping_margin;
     Eigen::VectorXd K_warm = K0;
     bool warm_is_lqr = false;
+    std::vector<CrossingSample> samples;  // every rho tried, in order
     auto run = [&](double rho) -> Result<Iterate> {
       auto it = mode.iterate(rho, K_warm, warm_is_lqr, lqr_iterations, lqr_solves);
       if (it.ok()) {
         K_warm = it->K;
         warm_is_lqr = true;
+        samples.push_back({rho, it->damping - goal});
       }
       return it;
     };
@@ -346,18 +350,26 @@ Result<ModeDesign> design_mode(const lti::StateSpace& sys, const std::vector<Eig
       }
     }
     if (hi > 0.0) {
-      while (hi / lo > options.rho_ratio_tolerance) {
-        const double mid = std::sqrt(lo * hi);
-        auto it = run(mid);
-        if (!it.ok())
-          return it.error();
-        if (it->damping >= goal) {
-          lo = mid;
-          at_lo = it.value();
-        } else {
-          hi = mid;
-        }
-      }
+      // The bracket ends are the last two samples; the one before them (if any) is outside.
+      const size_t n = samples.size();
+      const CrossingSample& a = samples[n - 1];
+      const CrossingSample& b = samples[n - 2];
+      CrossingBracket bracket{a.value >= 0.0 ? a : b, a.value >= 0.0 ? b : a};
+      std::optional<CrossingSample> prior;
+      if (n >= 3)
+        prior = samples[n - 3];
+      auto narrowed = narrow_crossing(bracket, prior, options.rho_ratio_tolerance,
+                                      [&](double r) -> Result<double> {
+                                        auto it = run(r);
+                                        if (!it.ok())
+                                          return it.error();
+                                        if (it->damping >= goal)
+                                          at_lo = it.value();
+                                        return it->damping - goal;
+                                      });
+      if (!narrowed.ok())
+        return narrowed.error();
+      lo = narrowed->lo.rho;
     }
     best = at_lo;
     out.rho = lo;

@@ -2,9 +2,11 @@
 // validation verdict, G C invariance to sensor units, flutter, sign cycles, determinism.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "adapt/synthesis/closed_loop.hpp"
+#include "adapt/synthesis/crossing_search.hpp"
 #include "adapt/synthesis/mode_design.hpp"
 #include "adapt/synthesis/synthesize.hpp"
 #include "adapt/synthesis/validation.hpp"
@@ -190,6 +192,33 @@ TEST(Synthesis, SignCycleIsDetectedAndConverges) {
   auto fine = synthesize(good, o);
   ASSERT_TRUE(fine.ok()) << fine.error().message;
   EXPECT_FALSE(fine->modes[0].design.sign_cycle);
+}
+
+// The rho search's narrowing keeps the bracket property, reaches the ratio tolerance, needs fewer
+// evaluations than bisection (7 from a decade to 1.02) on a smooth crossing, and passes errors on.
+TEST(CrossingSearch, NarrowsADecadeToTheRatioInFewerProbesThanBisection) {
+  // Damping-like: decreasing in rho, curved in log rho; crossing at rho = 2.79.
+  auto f = [](double rho) { return 0.3 / (1.0 + std::sqrt(rho)) - 0.3 / (1.0 + std::sqrt(2.79)); };
+  int evaluations = 0;
+  auto value = [&](double rho) -> Result<double> {
+    ++evaluations;
+    return f(rho);
+  };
+  const CrossingBracket start{{1.0, f(1.0)}, {10.0, f(10.0)}};
+  auto b = narrow_crossing(start, std::nullopt, 1.02, value);
+  ASSERT_TRUE(b.ok()) << b.error().message;
+  EXPECT_GE(b->lo.value, 0.0);
+  EXPECT_LT(b->hi.value, 0.0);
+  EXPECT_LE(b->hi.rho / b->lo.rho, 1.02);
+  EXPECT_GT(b->hi.rho, b->lo.rho);
+  EXPECT_LE(b->lo.rho, 2.79);
+  EXPECT_GT(b->hi.rho, 2.79);
+  EXPECT_LT(evaluations, 7);
+  EXPECT_EQ(b->lo.value, f(b->lo.rho));
+
+  auto failing = narrow_crossing(start, std::nullopt, 1.02,
+                                 [](double) -> Result<double> { return make_error("probe", "x"); });
+  EXPECT_FALSE(failing.ok());
 }
 
 }  // namespace
