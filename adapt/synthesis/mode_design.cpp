@@ -1,5 +1,6 @@
 #include "adapt/synthesis/mode_design.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -20,6 +21,25 @@ std::string hz(cd pole) {
   s.precision(4);
   s << std::abs(pole) / (2.0 * std::numbers::pi) << " Hz";
   return s.str();
+}
+
+// Passes over which the K/L contraction rate is measured (max change per window).
+constexpr int kContractionWindow = 5;
+
+// Passes still needed to bring the pass-to-pass change below tol at the rate of the last window
+// (largest change in it against the window before): infinite when it does not contract, 0 before
+// two windows are complete.
+double passes_to_tolerance(const std::vector<double>& change, double tol) {
+  const size_t w = kContractionWindow, n = change.size();
+  if (n < 2 * w)
+    return 0.0;
+  const double before = *std::max_element(change.end() - 2 * w, change.end() - w);
+  const double last = *std::max_element(change.end() - w, change.end());
+  if (last <= tol)
+    return 0.0;
+  if (!(last < before))
+    return std::numeric_limits<double>::infinity();
+  return std::log(tol / last) / (std::log(last / before) / static_cast<double>(w));
 }
 
 struct Blend {
@@ -115,6 +135,7 @@ class ModeProblem {
     it.blend = blend.value();
     bool have_lqr = K_start_is_lqr;
     const double tol = options_.kl_tolerance;
+    std::vector<double> change;  // relative change of K per pass (up to sign)
     for (it.kl_iterations = 1; it.kl_iterations <= options_.kl_max_iterations; ++it.kl_iterations) {
       auto sol = lqr_.solve(it.blend.c, rho,
                             have_lqr ? std::optional<Eigen::VectorXd>(it.K) : std::nullopt);
@@ -137,6 +158,7 @@ class ModeProblem {
       const bool flipped = (Kn + it.K).norm() <= tol * scale &&
                            (next->L + it.blend.L).norm() <= tol * it.blend.L.norm();
       const bool was_lqr = have_lqr;
+      change.push_back(std::min((Kn - it.K).norm(), (Kn + it.K).norm()) / scale);
       it.K = Kn;
       it.blend = next.value();
       have_lqr = true;
@@ -148,6 +170,16 @@ class ModeProblem {
         it.pole = p.value();
         it.damping = damping_of(it.pole);
         return it;
+      }
+      // Stop as soon as the observed rate cannot converge within kl_max_iterations (a limit
+      // cycle, or a contraction too slow), instead of running the remaining passes.
+      if (it.kl_iterations + passes_to_tolerance(change, tol) > options_.kl_max_iterations) {
+        std::ostringstream msg;
+        msg.precision(3);
+        msg << "K/L iteration would not converge in " << options_.kl_max_iterations
+            << " passes (change " << change.back() << " after " << it.kl_iterations
+            << ", contracting too slowly over the last " << kContractionWindow << ")";
+        return make_error("mode " + hz(pole()), msg.str());
       }
     }
     std::ostringstream msg;
