@@ -60,10 +60,10 @@ struct Iterate {
 class ModeProblem {
  public:
   // isolated: the modal-filter blends (BlendRule::modal_filter); unset: the least-squares fit.
-  ModeProblem(const lti::StateSpace& sys, const RigidBodySplit& split, OutputFeedbackLqr lqr,
+  ModeProblem(const lti::StateSpace& sys, const RigidBodySplit& split, const OutputFeedbackLqr& lqr,
               Eigen::Index k, const OutputBlend& blend, const std::optional<BlendPair>& isolated,
               const SynthesisOptions& options)
-      : sys_(sys), split_(split), lqr_(std::move(lqr)), k_(k), options_(options) {
+      : sys_(sys), split_(split), lqr_(lqr), k_(k), options_(options) {
     const Eigenbasis& eb = lqr_.basis();
     yB_ = lqr_.modal_B().row(k_);
     const Eigen::RowVectorXcd y_full = eb.Y.row(k_) * split.W.transpose().cast<cd>();
@@ -190,7 +190,7 @@ class ModeProblem {
  private:
   const lti::StateSpace& sys_;
   const RigidBodySplit& split_;
-  OutputFeedbackLqr lqr_;
+  const OutputFeedbackLqr& lqr_;
   Eigen::Index k_;
   const SynthesisOptions& options_;
   Eigen::RowVectorXcd yB_;
@@ -206,24 +206,36 @@ double damping_of(std::complex<double> pole) {
   return mag > 0.0 ? -pole.real() / mag : 1.0;
 }
 
-Result<ModeDesign> design_mode(const lti::StateSpace& sys, const std::vector<Eigen::Index>& inputs,
-                               const RigidBodySplit& split, std::complex<double> target,
-                               const std::vector<std::complex<double>>& track,
-                               const SynthesisOptions& options) {
-  const std::string where = "mode " + hz(target);
-  if (options.blend_rule == BlendRule::automatic) {
-    SynthesisOptions o = options;
-    o.blend_rule = BlendRule::fit;
-    auto fitted = design_mode(sys, inputs, split, target, track, o);
-    if (fitted.ok())
-      return fitted;
-    o.blend_rule = BlendRule::modal_filter;
-    auto filtered = design_mode(sys, inputs, split, target, track, o);
-    if (filtered.ok())
-      return filtered;
-    return make_error(
-        where, fitted.error().message + "; with the modal filter: " + filtered.error().message);
+namespace {
+
+// Index of the eigenvalue nearest to p in p's half plane, and its distance.
+std::pair<Eigen::Index, double> nearest_pole(const Eigenbasis& eb, cd p) {
+  Eigen::Index best = 0;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (Eigen::Index i = 0; i < eb.lambda.size(); ++i) {
+    if ((eb.lambda(i).imag() >= 0.0) != (p.imag() >= 0.0))
+      continue;
+    const double d = std::abs(eb.lambda(i) - p);
+    if (d < best_d) {
+      best_d = d;
+      best = i;
+    }
   }
+  return {best, best_d};
+}
+
+// What both blend rules design on: the reduced plant's solver, the target's index, the blend
+// constraints (so blend_rule auto builds them once for the fit and the modal filter).
+struct ModeSetup {
+  Eigen::MatrixXd Br;  // W' B over the synthesis inputs
+  OutputFeedbackLqr lqr;
+  Eigen::Index k = 0;
+  OutputBlend blend;
+};
+
+Result<ModeSetup> set_up_mode(const lti::StateSpace& sys, const std::vector<Eigen::Index>& inputs,
+                              const RigidBodySplit& split, cd target,
+                              const SynthesisOptions& options, const std::string& where) {
   const Eigen::MatrixXd Ar = split.W.transpose() * sys.A * split.W;
   if (inputs.empty())
     return make_error(where, "no synthesis input");
@@ -233,27 +245,11 @@ Result<ModeDesign> design_mode(const lti::StateSpace& sys, const std::vector<Eig
       return make_error(where, "synthesis input index out of range");
     Bs.col(static_cast<Eigen::Index>(j)) = sys.B.col(inputs[j]);
   }
-  const Eigen::MatrixXd Br = split.W.transpose() * Bs;
+  Eigen::MatrixXd Br = split.W.transpose() * Bs;
   auto lqr = OutputFeedbackLqr::create(Ar, Br, options.lqr);
   if (!lqr.ok())
     return make_error(where, lqr.error().message);
-  // Rebound after the solver moves into ModeProblem below.
-  const Eigenbasis* eb_ptr = &lqr->basis();
-  auto nearest = [&](cd p) {
-    Eigen::Index best = 0;
-    double best_d = std::numeric_limits<double>::infinity();
-    for (Eigen::Index i = 0; i < eb_ptr->lambda.size(); ++i) {
-      if ((eb_ptr->lambda(i).imag() >= 0.0) != (p.imag() >= 0.0))
-        continue;
-      const double d = std::abs(eb_ptr->lambda(i) - p);
-      if (d < best_d) {
-        best_d = d;
-        best = i;
-      }
-    }
-    return std::make_pair(best, best_d);
-  };
-  const auto [k, dist] = nearest(target);
+  const auto [k, dist] = nearest_pole(lqr->basis(), target);
   if (dist > 1e-3 * std::max(1.0, std::abs(target))) {
     return make_error(where, "target pole not found among the non-rigid poles");
   }
@@ -262,21 +258,30 @@ Result<ModeDesign> design_mode(const lti::StateSpace& sys, const std::vector<Eig
   auto blend = OutputBlend::create(sys.C, sys.D, split.V, options.rank_tolerance);
   if (!blend.ok())
     return make_error(where, blend.error().message);
+  return ModeSetup{std::move(Br), std::move(lqr.value()), k, std::move(blend.value())};
+}
 
+// One blend rule (fit or modal_filter) on a set-up mode.
+Result<ModeDesign> design_with(const ModeSetup& setup, BlendRule rule, const lti::StateSpace& sys,
+                               const RigidBodySplit& split,
+                               const std::vector<std::complex<double>>& track,
+                               const SynthesisOptions& options, const std::string& where) {
+  const OutputFeedbackLqr& lqr = setup.lqr;
+  const Eigen::Index k = setup.k;
+  const Eigen::MatrixXd& Br = setup.Br;
   std::optional<BlendPair> isolated;
-  if (options.blend_rule == BlendRule::modal_filter) {
+  if (rule == BlendRule::modal_filter) {
     // Leakage weight of each other mode: its modal controllability |y_j B| (scale-free with x_j).
-    const Eigenbasis& b = lqr->basis();
-    const Eigen::VectorXd weight = lqr->modal_B().rowwise().norm();
-    auto pair = blend->isolate(split.W.cast<cd>() * b.X, k, b.partner[size_t(k)], weight,
-                               options.blend_ridge);
+    const Eigenbasis& b = lqr.basis();
+    const Eigen::VectorXd weight = lqr.modal_B().rowwise().norm();
+    auto pair = setup.blend.isolate(split.W.cast<cd>() * b.X, k, b.partner[size_t(k)], weight,
+                                    options.blend_ridge);
     if (!pair.ok())
       return make_error(where, pair.error().message);
     isolated = pair.value();
   }
-  ModeProblem mode(sys, split, std::move(lqr.value()), k, blend.value(), isolated, options);
-  eb_ptr = &mode.lqr().basis();
-  const Eigenbasis& eb = *eb_ptr;
+  ModeProblem mode(sys, split, lqr, k, setup.blend, isolated, options);
+  const Eigenbasis& eb = lqr.basis();
   const Eigen::RowVectorXcd& yB = mode.yB();
   const double reach = yB.norm() / (eb.Y.row(k).norm() * Br.norm());
   if (!(reach > options.reachability_tolerance)) {
@@ -295,7 +300,7 @@ Result<ModeDesign> design_mode(const lti::StateSpace& sys, const std::vector<Eig
   const Eigen::VectorXd K0 = svd.matrixV().col(0);
 
   ModeDesign out;
-  out.blend = options.blend_rule;
+  out.blend = rule;
   out.pole_open = mode.pole();
   out.lyapunov_path = mode.lqr().path();
   out.eigenvector_condition = eb.condition;
@@ -424,7 +429,7 @@ Result<ModeDesign> design_mode(const lti::StateSpace& sys, const std::vector<Eig
   const Eigen::VectorXcd g = (best.blend.c.cast<cd>() * eb.X).transpose();
   const Eigen::VectorXcd q = f.cwiseProduct(g);
   for (cd p : track) {
-    const auto [i, d] = nearest(p);
+    const auto [i, d] = nearest_pole(eb, p);
     if (d > 1e-3 * std::max(1.0, std::abs(p))) {
       return make_error(where, "tracked pole " + hz(p) + " not found among the non-rigid poles");
     }
@@ -434,6 +439,28 @@ Result<ModeDesign> design_mode(const lti::StateSpace& sys, const std::vector<Eig
     out.tracked_closed.push_back(moved.value());
   }
   return out;
+}
+
+}  // namespace
+
+Result<ModeDesign> design_mode(const lti::StateSpace& sys, const std::vector<Eigen::Index>& inputs,
+                               const RigidBodySplit& split, std::complex<double> target,
+                               const std::vector<std::complex<double>>& track,
+                               const SynthesisOptions& options) {
+  const std::string where = "mode " + hz(target);
+  auto setup = set_up_mode(sys, inputs, split, target, options, where);
+  if (!setup.ok())
+    return setup.error();
+  if (options.blend_rule != BlendRule::automatic)
+    return design_with(*setup, options.blend_rule, sys, split, track, options, where);
+  auto fitted = design_with(*setup, BlendRule::fit, sys, split, track, options, where);
+  if (fitted.ok())
+    return fitted;
+  auto filtered = design_with(*setup, BlendRule::modal_filter, sys, split, track, options, where);
+  if (filtered.ok())
+    return filtered;
+  return make_error(
+      where, fitted.error().message + "; with the modal filter: " + filtered.error().message);
 }
 
 }  // namespace midaas::synthesis
