@@ -25,6 +25,11 @@ std::string hz(cd pole) {
 
 // Passes over which the K/L contraction rate is measured (max change per window).
 constexpr int kContractionWindow = 5;
+// K/L extrapolation: only for steps this aligned (cosine) shrinking at a steady rate in this range
+// (faster converges anyway; slower is too uncertain to extrapolate).
+constexpr double kAlignedSteps = 0.99;
+constexpr double kMinExtrapolatedRate = 0.1;
+constexpr double kMaxExtrapolatedRate = 0.9;
 
 // Passes still needed to bring the pass-to-pass change below tol at the rate of the last window
 // (largest change in it against the window before): infinite when it does not contract, 0 before
@@ -135,7 +140,8 @@ class ModeProblem {
     it.blend = blend.value();
     bool have_lqr = K_start_is_lqr;
     const double tol = options_.kl_tolerance;
-    std::vector<double> change;  // relative change of K per pass (up to sign)
+    std::vector<double> change;   // relative change of K per pass (up to sign)
+    Eigen::VectorXd step_before;  // the previous pass's K step (empty: none to extrapolate with)
     for (it.kl_iterations = 1; it.kl_iterations <= options_.kl_max_iterations; ++it.kl_iterations) {
       auto sol = lqr_.solve(it.blend.c, rho,
                             have_lqr ? std::optional<Eigen::VectorXd>(it.K) : std::nullopt);
@@ -159,6 +165,7 @@ class ModeProblem {
                            (next->L + it.blend.L).norm() <= tol * it.blend.L.norm();
       const bool was_lqr = have_lqr;
       change.push_back(std::min((Kn - it.K).norm(), (Kn + it.K).norm()) / scale);
+      const Eigen::VectorXd step = Kn - it.K;
       it.K = Kn;
       it.blend = next.value();
       have_lqr = true;
@@ -181,6 +188,26 @@ class ModeProblem {
             << ", contracting too slowly over the last " << kContractionWindow << ")";
         return make_error("mode " + hz(pole()), msg.str());
       }
+      // Steady linear convergence (two aligned K/L steps, the second r times the first): jump to
+      // the limit K + r / (1 - r) step. The next pass tests the jump like any K, so the answer is
+      // still a K/L fixed point to kl_tolerance; limit cycles and sign flips are not aligned.
+      if (step_before.size()) {
+        const double r = step.norm() / step_before.norm();
+        const double aligned = step.dot(step_before) / (step.norm() * step_before.norm());
+        if (aligned > kAlignedSteps && r >= kMinExtrapolatedRate && r <= kMaxExtrapolatedRate) {
+          const Eigen::VectorXd K_jump = it.K + (r / (1.0 - r)) * step;
+          auto jumped = blend_for(K_jump);
+          if (jumped.ok()) {
+            it.K = K_jump;
+            it.blend = jumped.value();
+            step_before.resize(0);
+            continue;
+          }
+        }
+      }
+      // The first pass's step is the move to this rho, not one of the K/L map.
+      if (it.kl_iterations >= 2 && was_lqr)
+        step_before = step;
     }
     std::ostringstream msg;
     msg << "K/L iteration did not converge in " << options_.kl_max_iterations << " passes";
