@@ -1,6 +1,7 @@
 #include "adapt/synthesis/descent.hpp"
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace midaas::synthesis {
@@ -22,6 +23,7 @@ Result<DescentResult> moerder_calise_descent(const CostFunction& cost, const Eig
     return make_error("output-feedback LQR", "starting gain does not stabilise the closed loop");
   }
   int small_decreases = 0;
+  double last_resolution_step = std::numeric_limits<double>::infinity();
   const Eigen::Index N = K0.size();
   Eigen::MatrixXd H;  // BFGS inverse-Hessian approximation (empty until the first update)
   for (out.iterations = 0; out.iterations < options.max_iterations; ++out.iterations) {
@@ -59,19 +61,32 @@ Result<DescentResult> moerder_calise_descent(const CostFunction& cost, const Eig
     double t = 1.0;
     CostEvaluation trial;
     bool accepted = false;
+    // Below the cost resolution J cannot rank the steps: the full step is taken on stability (and
+    // no increase beyond roundoff) while the Moerder-Calise step keeps shrinking, so K still
+    // converges to step_tolerance instead of stopping wherever roundoff first hides the decrease.
+    const double resolution = kCostResolution * std::abs(current.cost);
+    const bool at_resolution = -slope < resolution;
+    if (at_resolution && !(current.direction.norm() < last_resolution_step)) {
+      out.converged = true;
+      out.message = "converged (step no longer shrinking at the cost resolution)";
+      break;
+    }
     for (int h = 0; h <= options.max_halvings; ++h, t *= 0.5) {
       // Once the full step fails, a predicted decrease below what J resolves is not worth an
       // evaluation: further halvings would only accept roundoff (the floor below ends the descent).
-      if (h > 0 && -slope * t < kCostResolution * std::abs(current.cost))
+      if (h > 0 && -slope * t < resolution)
         break;
       trial = cost(out.K + t * d);
       ++out.evaluations;
       if (trial.stable && std::isfinite(trial.cost) &&
-          trial.cost <= current.cost + options.armijo * t * slope) {
+          (trial.cost <= current.cost + options.armijo * t * slope ||
+           (at_resolution && trial.cost <= current.cost + resolution))) {
         accepted = true;
         break;
       }
     }
+    if (at_resolution)
+      last_resolution_step = current.direction.norm();
     if (!accepted) {
       // Roundoff floor: the predicted decrease is below what J can resolve.
       if (-slope * t < kCostResolution * std::abs(current.cost)) {
@@ -84,7 +99,7 @@ Result<DescentResult> moerder_calise_descent(const CostFunction& cost, const Eig
           << " halvings (J = " << current.cost << ", slope " << slope << ")";
       return make_error("output-feedback LQR", msg.str());
     }
-    if (options.quadratic_refinement) {
+    if (options.quadratic_refinement && !at_resolution) {
       // Quadratic through J(0), J'(0) and J(t): minimiser t* = -J'(0) t^2 / (2 (J(t) - J(0) - J'(0)
       // t)).
       const double curvature = trial.cost - current.cost - slope * t;
@@ -115,7 +130,9 @@ Result<DescentResult> moerder_calise_descent(const CostFunction& cost, const Eig
       }
     }
     current = std::move(trial);
-    if (decrease <= options.cost_tolerance * std::abs(current.cost)) {
+    if (at_resolution) {
+      small_decreases = 0;  // ended by the step rules above, not by the (unresolved) cost
+    } else if (decrease <= options.cost_tolerance * std::abs(current.cost)) {
       if (++small_decreases >= 2) {
         out.converged = true;
         out.message = "converged (cost stationary)";
