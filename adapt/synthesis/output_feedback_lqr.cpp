@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "adapt/synthesis/output_feedback_problem.hpp"
+#include "adapt/synthesis/pair_scaling.hpp"
 #include "adapt/synthesis/shift_continuation.hpp"
 
 namespace midaas::synthesis {
@@ -67,6 +68,8 @@ Result<OutputFeedbackLqr> OutputFeedbackLqr::create(const Eigen::MatrixXd& A,
   lqr.E_ = eb.Y * eb.Y.transpose();
   lqr.cauchy_ = cauchy_matrix(eb.lambda, 0.0);
   lqr.H_ = lqr.cauchy_.cwiseProduct(lqr.E_);
+  lqr.pairs_.to_real(lqr.cauchy_, lqr.cauchy_real_);
+  lqr.pi_real_forms(lqr.cauchy_, lqr.H_, lqr.cauchy_pi_real_, lqr.H_pi_real_);
   return lqr;
 }
 
@@ -80,7 +83,22 @@ OutputFeedbackLqr::FastTerms OutputFeedbackLqr::fast_terms(const Eigen::RowVecto
   }
   t.g = (c.cast<cd>() * basis_.X).transpose();
   t.Hg = (shift != 0.0 ? t.H_shifted : H_) * t.g;
+  if (shift != 0.0) {
+    pairs_.to_real(t.cauchy_shifted, t.g_cauchy_real);
+    pi_real_forms(t.cauchy_shifted, t.H_shifted, t.cauchy_pi_real_shifted, t.H_pi_real_shifted);
+  } else {
+    t.g_cauchy_real = cauchy_real_;
+  }
+  scale_rows_by_pair_diagonal(basis_.partner, t.g, t.g_cauchy_real);
   return t;
+}
+
+void OutputFeedbackLqr::pi_real_forms(const Eigen::MatrixXcd& cauchy, const Eigen::MatrixXcd& H,
+                                      Eigen::MatrixXd& cauchy_pi, Eigen::MatrixXd& H_pi) const {
+  const std::vector<Eigen::Index>& p = basis_.partner;
+  pairs_.to_real([&](Eigen::Index i, Eigen::Index j) { return cauchy(i, p[size_t(j)]); },
+                 cauchy_pi);
+  pairs_.to_real([&](Eigen::Index i, Eigen::Index j) { return H(i, p[size_t(j)]); }, H_pi);
 }
 
 CostEvaluation OutputFeedbackLqr::evaluate_fast(const FastTerms& t, const Eigen::VectorXd& K,
@@ -95,14 +113,12 @@ CostEvaluation OutputFeedbackLqr::evaluate_fast(const FastTerms& t, const Eigen:
   const Eigen::VectorXcd gf = g.cwiseProduct(f);
   const Eigen::VectorXcd d = Eigen::VectorXcd::Ones(n) - (*Cm) * gf;
   // M = diag(d) - diag(g) C diag(f) and the right-hand sides have the conjugate-pair structure:
-  // solve in the real form R = U M U^H (M^T v = b is R^T (U conj(v)) = U conj(b)).
-  Eigen::MatrixXd R;
-  pairs_.to_real(
-      [&](Eigen::Index i, Eigen::Index j) {
-        const cd m = -g(i) * (*Cm)(i, j) * f(j);
-        return i == j ? m + d(i) : m;
-      },
-      R);
+  // solve in the real form R = U M U^H (M^T v = b is R^T (U conj(v)) = U conj(b)), here
+  // D_d - (D_g C_r) D_f with D_g C_r fixed during the descent (pair_scaling.hpp).
+  const std::vector<Eigen::Index>& partner = eb.partner;
+  Eigen::MatrixXd R = -t.g_cauchy_real;
+  scale_cols_by_pair_diagonal(partner, f, R);
+  add_pair_diagonal(partner, d, R);
   const lapack_int nn = static_cast<lapack_int>(n);
   std::vector<lapack_int> pivots(static_cast<size_t>(n));
   if (LAPACKE_dgetrf_work(LAPACK_COL_MAJOR, nn, nn, R.data(), nn, pivots.data()) != 0)
@@ -118,12 +134,14 @@ CostEvaluation OutputFeedbackLqr::evaluate_fast(const FastTerms& t, const Eigen:
 
   // Stability by inertia: S^ = X^-1 S X^-H = S~ Pi (conj(X) = X Pi) must be positive definite.
   // Hermitian with the pair structure: its real form U S^ U^H is real symmetric, same inertia.
-  pairs_.to_real(
-      [&](Eigen::Index i, Eigen::Index j) {
-        const Eigen::Index pj = eb.partner[static_cast<size_t>(j)];
-        return (f(i) * v(pj) + v(i) * f(pj) - E_(i, pj)) * (*Cm)(i, pj);
-      },
-      R);
+  // S^ = T + T^H - H Pi with T = diag(f) (C Pi) diag(conj v) (Pi v = conj v; C Pi is Hermitian),
+  // so the real form is D_f (C Pi)_r D_conj(v) plus its transpose minus (H Pi)_r.
+  const Eigen::MatrixXd& CPi = t.shift != 0.0 ? t.cauchy_pi_real_shifted : cauchy_pi_real_;
+  const Eigen::MatrixXd& HPi = t.shift != 0.0 ? t.H_pi_real_shifted : H_pi_real_;
+  Eigen::MatrixXd T = CPi;
+  scale_rows_by_pair_diagonal(partner, f, T);
+  scale_cols_by_pair_diagonal(partner, v.conjugate(), T);
+  R = T + T.transpose() - HPi;
   if (LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'L', nn, R.data(), nn) != 0)
     return e;
 

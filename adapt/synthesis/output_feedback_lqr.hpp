@@ -71,11 +71,16 @@ class OutputFeedbackLqr {
   struct FastTerms {
     double shift = 0.0;
     Eigen::MatrixXcd cauchy_shifted, H_shifted;  // empty at shift 0 (cauchy_, H_ instead)
-    Eigen::VectorXcd g;                          // (c X)'
-    Eigen::VectorXcd Hg;                         // H g
+    Eigen::MatrixXd cauchy_pi_real_shifted, H_pi_real_shifted;  // likewise
+    Eigen::VectorXcd g;                                         // (c X)'
+    Eigen::VectorXcd Hg;                                        // H g
+    Eigen::MatrixXd g_cauchy_real;                              // real form of diag(g) C
   };
   FastTerms fast_terms(const Eigen::RowVectorXd& c, double shift) const;
   CostEvaluation evaluate_fast(const FastTerms& t, const Eigen::VectorXd& K, double rho) const;
+  // Real forms of C Pi and H Pi for one shift's Cauchy matrix C and H = C .* E.
+  void pi_real_forms(const Eigen::MatrixXcd& cauchy, const Eigen::MatrixXcd& H,
+                     Eigen::MatrixXd& cauchy_pi, Eigen::MatrixXd& H_pi) const;
 
   Eigen::MatrixXd A_, B_;
   LqrOptions options_;
@@ -86,6 +91,8 @@ class OutputFeedbackLqr {
   Eigen::MatrixXcd E_;       // X^-1 X^-T
   Eigen::MatrixXcd cauchy_;  // 1 / (l_i + l_j)
   Eigen::MatrixXcd H_;       // cauchy .* E
+  // Real forms (conjugate_pairs.hpp) of C, C Pi and H Pi (Pi: the pairing permutation).
+  Eigen::MatrixXd cauchy_real_, cauchy_pi_real_, H_pi_real_;
 };
 
 }  // namespace midaas::synthesis
