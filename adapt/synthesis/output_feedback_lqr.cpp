@@ -84,7 +84,8 @@ OutputFeedbackLqr::FastTerms OutputFeedbackLqr::fast_terms(const Eigen::RowVecto
   t.g = (c.cast<cd>() * basis_.X).transpose();
   t.Hg = (shift != 0.0 ? t.H_shifted : H_) * t.g;
   if (shift != 0.0) {
-    pairs_.to_real(t.cauchy_shifted, t.g_cauchy_real);
+    pairs_.to_real(t.cauchy_shifted, t.cauchy_real_shifted);
+    t.g_cauchy_real = t.cauchy_real_shifted;
     pi_real_forms(t.cauchy_shifted, t.H_shifted, t.cauchy_pi_real_shifted, t.H_pi_real_shifted);
   } else {
     t.g_cauchy_real = cauchy_real_;
@@ -108,10 +109,15 @@ CostEvaluation OutputFeedbackLqr::evaluate_fast(const FastTerms& t, const Eigen:
   const Eigen::VectorXcd& Hg = t.Hg;
   const Eigen::Index n = g.size();
   const Eigenbasis& eb = basis_;
-  const Eigen::MatrixXcd* Cm = t.shift != 0.0 ? &t.cauchy_shifted : &cauchy_;
+  // C z for pair-structured z (all three products below) through the real form: U^H C_r U z.
+  const Eigen::MatrixXd& Cr = t.shift != 0.0 ? t.cauchy_real_shifted : cauchy_real_;
+  auto cauchy_times = [&](const Eigen::VectorXcd& z) {
+    const Eigen::VectorXd r = Cr * pairs_.to_real(z);
+    return pairs_.from_real(r);
+  };
   const Eigen::VectorXcd f = Fb_ * K.cast<cd>();
   const Eigen::VectorXcd gf = g.cwiseProduct(f);
-  const Eigen::VectorXcd d = Eigen::VectorXcd::Ones(n) - (*Cm) * gf;
+  const Eigen::VectorXcd d = Eigen::VectorXcd::Ones(n) - cauchy_times(gf);
   // M = diag(d) - diag(g) C diag(f) and the right-hand sides have the conjugate-pair structure:
   // solve in the real form R = U M U^H (M^T v = b is R^T (U conj(v)) = U conj(b)), here
   // D_d - (D_g C_r) D_f with D_g C_r fixed during the descent (pair_scaling.hpp).
@@ -150,9 +156,9 @@ CostEvaluation OutputFeedbackLqr::evaluate_fast(const FastTerms& t, const Eigen:
   const double cSc = (g.transpose() * v).value().real();
   if (!(J1 > 0.0) || !(cSc > 0.0))
     return e;
-  const Eigen::VectorXcd Cgv = (*Cm) * g.cwiseProduct(v);
+  const Eigen::VectorXcd Cgv = cauchy_times(g.cwiseProduct(v));
   const Eigen::VectorXcd w =
-      g.cwiseProduct((*Cm) * u.cwiseProduct(v)) + u.cwiseProduct(Cgv) - g.cwiseProduct(Cgv);
+      g.cwiseProduct(cauchy_times(u.cwiseProduct(v))) + u.cwiseProduct(Cgv) - g.cwiseProduct(Cgv);
   const Eigen::VectorXd BPSc = scale * (Fb_.transpose() * w).real();
   e.stable = true;
   e.cost = scale * J1;
