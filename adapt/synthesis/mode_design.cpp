@@ -30,6 +30,8 @@ constexpr int kContractionWindow = 5;
 constexpr double kAlignedSteps = 0.99;
 constexpr double kMinExtrapolatedRate = 0.1;
 constexpr double kMaxExtrapolatedRate = 0.9;
+// LQR step tolerance of a K/L pass relative to the previous pass's change of K.
+constexpr double kInexactFraction = 1e-4;
 
 // Passes still needed to bring the pass-to-pass change below tol at the rate of the last window
 // (largest change in it against the window before): infinite when it does not contract, 0 before
@@ -143,8 +145,15 @@ class ModeProblem {
     std::vector<double> change;   // relative change of K per pass (up to sign)
     Eigen::VectorXd step_before;  // the previous pass's K step (empty: none to extrapolate with)
     for (it.kl_iterations = 1; it.kl_iterations <= options_.kl_max_iterations; ++it.kl_iterations) {
-      auto sol = lqr_.solve(it.blend.c, rho,
-                            have_lqr ? std::optional<Eigen::VectorXd>(it.K) : std::nullopt);
+      // Inexact passes: each LQR only as accurate as a fraction of the last K/L change (never
+      // looser than needed to resolve kl_tolerance, never tighter than the LQR option).
+      DescentOptions descent = options_.lqr.descent;
+      if (!change.empty()) {
+        descent.step_tolerance =
+            std::max(descent.step_tolerance, kInexactFraction * std::max(change.back(), tol));
+      }
+      auto sol = lqr_.solve(
+          it.blend.c, rho, have_lqr ? std::optional<Eigen::VectorXd>(it.K) : std::nullopt, descent);
       if (!sol.ok()) {
         return make_error("mode " + hz(pole()), sol.error().message);
       }
