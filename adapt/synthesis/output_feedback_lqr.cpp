@@ -189,7 +189,10 @@ Result<LqrSolution> OutputFeedbackLqr::solve(const Eigen::RowVectorXd& c, double
     return make_error("output-feedback LQR", "rho must be positive and finite");
   }
   const Eigen::Index m = B_.cols();
-  const OutputFeedbackProblem dense = dense_problem(A_, B_, c, rho);
+  // The dense problem (n x n Q, X0) only for the Bartels-Stewart path.
+  const OutputFeedbackProblem dense = path_ == LyapunovPath::bartels_stewart
+                                          ? dense_problem(A_, B_, c, rho)
+                                          : OutputFeedbackProblem{};
   auto cost_at = [&](double shift) -> CostFunction {
     if (path_ == LyapunovPath::bartels_stewart) {
       return [&dense, shift](const Eigen::MatrixXd& K) { return evaluate_dense(dense, K, shift); };
