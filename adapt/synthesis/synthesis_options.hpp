@@ -49,7 +49,7 @@ struct SynthesisOptions {
   double rho_min = 1e-8;
   double rho_max = 1e6;
   double rho_initial = 1.0;
-  double rho_ratio_tolerance = 1.02;  // bisection on log rho stops at hi/lo below this
+  double rho_ratio_tolerance = 1.02;  // the rho search stops at hi/lo below this
   double max_mode_gain = 1e3;         // ||K_i|| bound in the rho search
   AlphaRule alpha_rule = AlphaRule::zero_at_origin;
   BlendRule blend_rule = BlendRule::automatic;  // the fit; the modal filter where it falls short
