@@ -1,11 +1,13 @@
 #include "adapt/synthesis/mode_design.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <optional>
 #include <sstream>
 
+#include "adapt/synthesis/crossing_search.hpp"
 #include "adapt/synthesis/output_blend.hpp"
 #include "adapt/synthesis/pole_tracking.hpp"
 
@@ -19,6 +21,32 @@ std::string hz(cd pole) {
   s.precision(4);
   s << std::abs(pole) / (2.0 * std::numbers::pi) << " Hz";
   return s.str();
+}
+
+// Passes over which the K/L contraction rate is measured (max change per window).
+constexpr int kContractionWindow = 5;
+// K/L extrapolation: only for steps this aligned (cosine) shrinking at a steady rate in this range
+// (faster converges anyway; slower is too uncertain to extrapolate).
+constexpr double kAlignedSteps = 0.99;
+constexpr double kMinExtrapolatedRate = 0.1;
+constexpr double kMaxExtrapolatedRate = 0.9;
+// LQR step tolerance of a K/L pass relative to the previous pass's change of K.
+constexpr double kInexactFraction = 1e-4;
+
+// Passes still needed to bring the pass-to-pass change below tol at the rate of the last window
+// (largest change in it against the window before): infinite when it does not contract, 0 before
+// two windows are complete.
+double passes_to_tolerance(const std::vector<double>& change, double tol) {
+  const size_t w = kContractionWindow, n = change.size();
+  if (n < 2 * w)
+    return 0.0;
+  const double before = *std::max_element(change.end() - 2 * w, change.end() - w);
+  const double last = *std::max_element(change.end() - w, change.end());
+  if (last <= tol)
+    return 0.0;
+  if (!(last < before))
+    return std::numeric_limits<double>::infinity();
+  return std::log(tol / last) / (std::log(last / before) / static_cast<double>(w));
 }
 
 struct Blend {
@@ -39,10 +67,10 @@ struct Iterate {
 class ModeProblem {
  public:
   // isolated: the modal-filter blends (BlendRule::modal_filter); unset: the least-squares fit.
-  ModeProblem(const lti::StateSpace& sys, const RigidBodySplit& split, OutputFeedbackLqr lqr,
+  ModeProblem(const lti::StateSpace& sys, const RigidBodySplit& split, const OutputFeedbackLqr& lqr,
               Eigen::Index k, const OutputBlend& blend, const std::optional<BlendPair>& isolated,
               const SynthesisOptions& options)
-      : sys_(sys), split_(split), lqr_(std::move(lqr)), k_(k), options_(options) {
+      : sys_(sys), split_(split), lqr_(lqr), k_(k), options_(options) {
     const Eigenbasis& eb = lqr_.basis();
     yB_ = lqr_.modal_B().row(k_);
     const Eigen::RowVectorXcd y_full = eb.Y.row(k_) * split.W.transpose().cast<cd>();
@@ -114,9 +142,18 @@ class ModeProblem {
     it.blend = blend.value();
     bool have_lqr = K_start_is_lqr;
     const double tol = options_.kl_tolerance;
+    std::vector<double> change;   // relative change of K per pass (up to sign)
+    Eigen::VectorXd step_before;  // the previous pass's K step (empty: none to extrapolate with)
     for (it.kl_iterations = 1; it.kl_iterations <= options_.kl_max_iterations; ++it.kl_iterations) {
-      auto sol = lqr_.solve(it.blend.c, rho,
-                            have_lqr ? std::optional<Eigen::VectorXd>(it.K) : std::nullopt);
+      // Inexact passes: each LQR only as accurate as a fraction of the last K/L change (never
+      // looser than needed to resolve kl_tolerance, never tighter than the LQR option).
+      DescentOptions descent = options_.lqr.descent;
+      if (!change.empty()) {
+        descent.step_tolerance =
+            std::max(descent.step_tolerance, kInexactFraction * std::max(change.back(), tol));
+      }
+      auto sol = lqr_.solve(
+          it.blend.c, rho, have_lqr ? std::optional<Eigen::VectorXd>(it.K) : std::nullopt, descent);
       if (!sol.ok()) {
         return make_error("mode " + hz(pole()), sol.error().message);
       }
@@ -136,6 +173,8 @@ class ModeProblem {
       const bool flipped = (Kn + it.K).norm() <= tol * scale &&
                            (next->L + it.blend.L).norm() <= tol * it.blend.L.norm();
       const bool was_lqr = have_lqr;
+      change.push_back(std::min((Kn - it.K).norm(), (Kn + it.K).norm()) / scale);
+      const Eigen::VectorXd step = Kn - it.K;
       it.K = Kn;
       it.blend = next.value();
       have_lqr = true;
@@ -148,6 +187,36 @@ class ModeProblem {
         it.damping = damping_of(it.pole);
         return it;
       }
+      // Stop as soon as the observed rate cannot converge within kl_max_iterations (a limit
+      // cycle, or a contraction too slow), instead of running the remaining passes.
+      if (it.kl_iterations + passes_to_tolerance(change, tol) > options_.kl_max_iterations) {
+        std::ostringstream msg;
+        msg.precision(3);
+        msg << "K/L iteration would not converge in " << options_.kl_max_iterations
+            << " passes (change " << change.back() << " after " << it.kl_iterations
+            << ", contracting too slowly over the last " << kContractionWindow << ")";
+        return make_error("mode " + hz(pole()), msg.str());
+      }
+      // Steady linear convergence (two aligned K/L steps, the second r times the first): jump to
+      // the limit K + r / (1 - r) step. The next pass tests the jump like any K, so the answer is
+      // still a K/L fixed point to kl_tolerance; limit cycles and sign flips are not aligned.
+      if (step_before.size()) {
+        const double r = step.norm() / step_before.norm();
+        const double aligned = step.dot(step_before) / (step.norm() * step_before.norm());
+        if (aligned > kAlignedSteps && r >= kMinExtrapolatedRate && r <= kMaxExtrapolatedRate) {
+          const Eigen::VectorXd K_jump = it.K + (r / (1.0 - r)) * step;
+          auto jumped = blend_for(K_jump);
+          if (jumped.ok()) {
+            it.K = K_jump;
+            it.blend = jumped.value();
+            step_before.resize(0);
+            continue;
+          }
+        }
+      }
+      // The first pass's step is the move to this rho, not one of the K/L map.
+      if (it.kl_iterations >= 2 && was_lqr)
+        step_before = step;
     }
     std::ostringstream msg;
     msg << "K/L iteration did not converge in " << options_.kl_max_iterations << " passes";
@@ -157,7 +226,7 @@ class ModeProblem {
  private:
   const lti::StateSpace& sys_;
   const RigidBodySplit& split_;
-  OutputFeedbackLqr lqr_;
+  const OutputFeedbackLqr& lqr_;
   Eigen::Index k_;
   const SynthesisOptions& options_;
   Eigen::RowVectorXcd yB_;
@@ -173,24 +242,36 @@ double damping_of(std::complex<double> pole) {
   return mag > 0.0 ? -pole.real() / mag : 1.0;
 }
 
-Result<ModeDesign> design_mode(const lti::StateSpace& sys, const std::vector<Eigen::Index>& inputs,
-                               const RigidBodySplit& split, std::complex<double> target,
-                               const std::vector<std::complex<double>>& track,
-                               const SynthesisOptions& options) {
-  const std::string where = "mode " + hz(target);
-  if (options.blend_rule == BlendRule::automatic) {
-    SynthesisOptions o = options;
-    o.blend_rule = BlendRule::fit;
-    auto fitted = design_mode(sys, inputs, split, target, track, o);
-    if (fitted.ok())
-      return fitted;
-    o.blend_rule = BlendRule::modal_filter;
-    auto filtered = design_mode(sys, inputs, split, target, track, o);
-    if (filtered.ok())
-      return filtered;
-    return make_error(
-        where, fitted.error().message + "; with the modal filter: " + filtered.error().message);
+namespace {
+
+// Index of the eigenvalue nearest to p in p's half plane, and its distance.
+std::pair<Eigen::Index, double> nearest_pole(const Eigenbasis& eb, cd p) {
+  Eigen::Index best = 0;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (Eigen::Index i = 0; i < eb.lambda.size(); ++i) {
+    if ((eb.lambda(i).imag() >= 0.0) != (p.imag() >= 0.0))
+      continue;
+    const double d = std::abs(eb.lambda(i) - p);
+    if (d < best_d) {
+      best_d = d;
+      best = i;
+    }
   }
+  return {best, best_d};
+}
+
+// What both blend rules design on: the reduced plant's solver, the target's index, the blend
+// constraints (so blend_rule auto builds them once for the fit and the modal filter).
+struct ModeSetup {
+  Eigen::MatrixXd Br;  // W' B over the synthesis inputs
+  OutputFeedbackLqr lqr;
+  Eigen::Index k = 0;
+  OutputBlend blend;
+};
+
+Result<ModeSetup> set_up_mode(const lti::StateSpace& sys, const std::vector<Eigen::Index>& inputs,
+                              const RigidBodySplit& split, cd target,
+                              const SynthesisOptions& options, const std::string& where) {
   const Eigen::MatrixXd Ar = split.W.transpose() * sys.A * split.W;
   if (inputs.empty())
     return make_error(where, "no synthesis input");
@@ -200,27 +281,11 @@ Result<ModeDesign> design_mode(const lti::StateSpace& sys, const std::vector<Eig
       return make_error(where, "synthesis input index out of range");
     Bs.col(static_cast<Eigen::Index>(j)) = sys.B.col(inputs[j]);
   }
-  const Eigen::MatrixXd Br = split.W.transpose() * Bs;
+  Eigen::MatrixXd Br = split.W.transpose() * Bs;
   auto lqr = OutputFeedbackLqr::create(Ar, Br, options.lqr);
   if (!lqr.ok())
     return make_error(where, lqr.error().message);
-  // Rebound after the solver moves into ModeProblem below.
-  const Eigenbasis* eb_ptr = &lqr->basis();
-  auto nearest = [&](cd p) {
-    Eigen::Index best = 0;
-    double best_d = std::numeric_limits<double>::infinity();
-    for (Eigen::Index i = 0; i < eb_ptr->lambda.size(); ++i) {
-      if ((eb_ptr->lambda(i).imag() >= 0.0) != (p.imag() >= 0.0))
-        continue;
-      const double d = std::abs(eb_ptr->lambda(i) - p);
-      if (d < best_d) {
-        best_d = d;
-        best = i;
-      }
-    }
-    return std::make_pair(best, best_d);
-  };
-  const auto [k, dist] = nearest(target);
+  const auto [k, dist] = nearest_pole(lqr->basis(), target);
   if (dist > 1e-3 * std::max(1.0, std::abs(target))) {
     return make_error(where, "target pole not found among the non-rigid poles");
   }
@@ -229,21 +294,30 @@ Result<ModeDesign> design_mode(const lti::StateSpace& sys, const std::vector<Eig
   auto blend = OutputBlend::create(sys.C, sys.D, split.V, options.rank_tolerance);
   if (!blend.ok())
     return make_error(where, blend.error().message);
+  return ModeSetup{std::move(Br), std::move(lqr.value()), k, std::move(blend.value())};
+}
 
+// One blend rule (fit or modal_filter) on a set-up mode.
+Result<ModeDesign> design_with(const ModeSetup& setup, BlendRule rule, const lti::StateSpace& sys,
+                               const RigidBodySplit& split,
+                               const std::vector<std::complex<double>>& track,
+                               const SynthesisOptions& options, const std::string& where) {
+  const OutputFeedbackLqr& lqr = setup.lqr;
+  const Eigen::Index k = setup.k;
+  const Eigen::MatrixXd& Br = setup.Br;
   std::optional<BlendPair> isolated;
-  if (options.blend_rule == BlendRule::modal_filter) {
+  if (rule == BlendRule::modal_filter) {
     // Leakage weight of each other mode: its modal controllability |y_j B| (scale-free with x_j).
-    const Eigenbasis& b = lqr->basis();
-    const Eigen::VectorXd weight = lqr->modal_B().rowwise().norm();
-    auto pair = blend->isolate(split.W.cast<cd>() * b.X, k, b.partner[size_t(k)], weight,
-                               options.blend_ridge);
+    const Eigenbasis& b = lqr.basis();
+    const Eigen::VectorXd weight = lqr.modal_B().rowwise().norm();
+    auto pair = setup.blend.isolate(split.W.cast<cd>() * b.X, k, b.partner[size_t(k)], weight,
+                                    options.blend_ridge);
     if (!pair.ok())
       return make_error(where, pair.error().message);
     isolated = pair.value();
   }
-  ModeProblem mode(sys, split, std::move(lqr.value()), k, blend.value(), isolated, options);
-  eb_ptr = &mode.lqr().basis();
-  const Eigenbasis& eb = *eb_ptr;
+  ModeProblem mode(sys, split, lqr, k, setup.blend, isolated, options);
+  const Eigenbasis& eb = lqr.basis();
   const Eigen::RowVectorXcd& yB = mode.yB();
   const double reach = yB.norm() / (eb.Y.row(k).norm() * Br.norm());
   if (!(reach > options.reachability_tolerance)) {
@@ -262,7 +336,7 @@ Result<ModeDesign> design_mode(const lti::StateSpace& sys, const std::vector<Eig
   const Eigen::VectorXd K0 = svd.matrixV().col(0);
 
   ModeDesign out;
-  out.blend = options.blend_rule;
+  out.blend = rule;
   out.pole_open = mode.pole();
   out.lyapunov_path = mode.lqr().path();
   out.eigenvector_condition = eb.condition;
@@ -276,16 +350,19 @@ Result<ModeDesign> design_mode(const lti::StateSpace& sys, const std::vector<Eig
     out.rho = *options.rho;
   } else {
     // Largest rho (least effort) whose damping reaches the goal: bracket by decades, then
-    // bisect on log rho. Each K/L iteration starts from the previous answer.
+    // narrow the crossing on log rho (crossing_search.hpp). Each K/L iteration starts from the
+    // previous answer.
     out.rho_automatic = true;
     const double goal = options.target_damping + options.damping_margin;
     Eigen::VectorXd K_warm = K0;
     bool warm_is_lqr = false;
+    std::vector<CrossingSample> samples;  // every rho tried, in order
     auto run = [&](double rho) -> Result<Iterate> {
       auto it = mode.iterate(rho, K_warm, warm_is_lqr, lqr_iterations, lqr_solves);
       if (it.ok()) {
         K_warm = it->K;
         warm_is_lqr = true;
+        samples.push_back({rho, it->damping - goal});
       }
       return it;
     };
@@ -346,18 +423,26 @@ Result<ModeDesign> design_mode(const lti::StateSpace& sys, const std::vector<Eig
       }
     }
     if (hi > 0.0) {
-      while (hi / lo > options.rho_ratio_tolerance) {
-        const double mid = std::sqrt(lo * hi);
-        auto it = run(mid);
-        if (!it.ok())
-          return it.error();
-        if (it->damping >= goal) {
-          lo = mid;
-          at_lo = it.value();
-        } else {
-          hi = mid;
-        }
-      }
+      // The bracket ends are the last two samples; the one before them (if any) is outside.
+      const size_t n = samples.size();
+      const CrossingSample& a = samples[n - 1];
+      const CrossingSample& b = samples[n - 2];
+      CrossingBracket bracket{a.value >= 0.0 ? a : b, a.value >= 0.0 ? b : a};
+      std::optional<CrossingSample> prior;
+      if (n >= 3)
+        prior = samples[n - 3];
+      auto narrowed = narrow_crossing(bracket, prior, options.rho_ratio_tolerance,
+                                      [&](double r) -> Result<double> {
+                                        auto it = run(r);
+                                        if (!it.ok())
+                                          return it.error();
+                                        if (it->damping >= goal)
+                                          at_lo = it.value();
+                                        return it->damping - goal;
+                                      });
+      if (!narrowed.ok())
+        return narrowed.error();
+      lo = narrowed->lo.rho;
     }
     best = at_lo;
     out.rho = lo;
@@ -380,7 +465,7 @@ Result<ModeDesign> design_mode(const lti::StateSpace& sys, const std::vector<Eig
   const Eigen::VectorXcd g = (best.blend.c.cast<cd>() * eb.X).transpose();
   const Eigen::VectorXcd q = f.cwiseProduct(g);
   for (cd p : track) {
-    const auto [i, d] = nearest(p);
+    const auto [i, d] = nearest_pole(eb, p);
     if (d > 1e-3 * std::max(1.0, std::abs(p))) {
       return make_error(where, "tracked pole " + hz(p) + " not found among the non-rigid poles");
     }
@@ -390,6 +475,28 @@ Result<ModeDesign> design_mode(const lti::StateSpace& sys, const std::vector<Eig
     out.tracked_closed.push_back(moved.value());
   }
   return out;
+}
+
+}  // namespace
+
+Result<ModeDesign> design_mode(const lti::StateSpace& sys, const std::vector<Eigen::Index>& inputs,
+                               const RigidBodySplit& split, std::complex<double> target,
+                               const std::vector<std::complex<double>>& track,
+                               const SynthesisOptions& options) {
+  const std::string where = "mode " + hz(target);
+  auto setup = set_up_mode(sys, inputs, split, target, options, where);
+  if (!setup.ok())
+    return setup.error();
+  if (options.blend_rule != BlendRule::automatic)
+    return design_with(*setup, options.blend_rule, sys, split, track, options, where);
+  auto fitted = design_with(*setup, BlendRule::fit, sys, split, track, options, where);
+  if (fitted.ok())
+    return fitted;
+  auto filtered = design_with(*setup, BlendRule::modal_filter, sys, split, track, options, where);
+  if (filtered.ok())
+    return filtered;
+  return make_error(
+      where, fitted.error().message + "; with the modal filter: " + filtered.error().message);
 }
 
 }  // namespace midaas::synthesis

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "adapt/synthesis/output_feedback_problem.hpp"
+#include "adapt/synthesis/pair_scaling.hpp"
 #include "adapt/synthesis/shift_continuation.hpp"
 
 namespace midaas::synthesis {
@@ -67,6 +68,8 @@ Result<OutputFeedbackLqr> OutputFeedbackLqr::create(const Eigen::MatrixXd& A,
   lqr.E_ = eb.Y * eb.Y.transpose();
   lqr.cauchy_ = cauchy_matrix(eb.lambda, 0.0);
   lqr.H_ = lqr.cauchy_.cwiseProduct(lqr.E_);
+  lqr.pairs_.to_real(lqr.cauchy_, lqr.cauchy_real_);
+  lqr.pi_real_forms(lqr.cauchy_, lqr.H_, lqr.cauchy_pi_real_, lqr.H_pi_real_);
   return lqr;
 }
 
@@ -80,7 +83,23 @@ OutputFeedbackLqr::FastTerms OutputFeedbackLqr::fast_terms(const Eigen::RowVecto
   }
   t.g = (c.cast<cd>() * basis_.X).transpose();
   t.Hg = (shift != 0.0 ? t.H_shifted : H_) * t.g;
+  if (shift != 0.0) {
+    pairs_.to_real(t.cauchy_shifted, t.cauchy_real_shifted);
+    t.g_cauchy_real = t.cauchy_real_shifted;
+    pi_real_forms(t.cauchy_shifted, t.H_shifted, t.cauchy_pi_real_shifted, t.H_pi_real_shifted);
+  } else {
+    t.g_cauchy_real = cauchy_real_;
+  }
+  scale_rows_by_pair_diagonal(basis_.partner, t.g, t.g_cauchy_real);
   return t;
+}
+
+void OutputFeedbackLqr::pi_real_forms(const Eigen::MatrixXcd& cauchy, const Eigen::MatrixXcd& H,
+                                      Eigen::MatrixXd& cauchy_pi, Eigen::MatrixXd& H_pi) const {
+  const std::vector<Eigen::Index>& p = basis_.partner;
+  pairs_.to_real([&](Eigen::Index i, Eigen::Index j) { return cauchy(i, p[size_t(j)]); },
+                 cauchy_pi);
+  pairs_.to_real([&](Eigen::Index i, Eigen::Index j) { return H(i, p[size_t(j)]); }, H_pi);
 }
 
 CostEvaluation OutputFeedbackLqr::evaluate_fast(const FastTerms& t, const Eigen::VectorXd& K,
@@ -90,19 +109,22 @@ CostEvaluation OutputFeedbackLqr::evaluate_fast(const FastTerms& t, const Eigen:
   const Eigen::VectorXcd& Hg = t.Hg;
   const Eigen::Index n = g.size();
   const Eigenbasis& eb = basis_;
-  const Eigen::MatrixXcd* Cm = t.shift != 0.0 ? &t.cauchy_shifted : &cauchy_;
+  // C z for pair-structured z (all three products below) through the real form: U^H C_r U z.
+  const Eigen::MatrixXd& Cr = t.shift != 0.0 ? t.cauchy_real_shifted : cauchy_real_;
+  auto cauchy_times = [&](const Eigen::VectorXcd& z) {
+    const Eigen::VectorXd r = Cr * pairs_.to_real(z);
+    return pairs_.from_real(r);
+  };
   const Eigen::VectorXcd f = Fb_ * K.cast<cd>();
   const Eigen::VectorXcd gf = g.cwiseProduct(f);
-  const Eigen::VectorXcd d = Eigen::VectorXcd::Ones(n) - (*Cm) * gf;
+  const Eigen::VectorXcd d = Eigen::VectorXcd::Ones(n) - cauchy_times(gf);
   // M = diag(d) - diag(g) C diag(f) and the right-hand sides have the conjugate-pair structure:
-  // solve in the real form R = U M U^H (M^T v = b is R^T (U conj(v)) = U conj(b)).
-  Eigen::MatrixXd R;
-  pairs_.to_real(
-      [&](Eigen::Index i, Eigen::Index j) {
-        const cd m = -g(i) * (*Cm)(i, j) * f(j);
-        return i == j ? m + d(i) : m;
-      },
-      R);
+  // solve in the real form R = U M U^H (M^T v = b is R^T (U conj(v)) = U conj(b)), here
+  // D_d - (D_g C_r) D_f with D_g C_r fixed during the descent (pair_scaling.hpp).
+  const std::vector<Eigen::Index>& partner = eb.partner;
+  Eigen::MatrixXd R = -t.g_cauchy_real;
+  scale_cols_by_pair_diagonal(partner, f, R);
+  add_pair_diagonal(partner, d, R);
   const lapack_int nn = static_cast<lapack_int>(n);
   std::vector<lapack_int> pivots(static_cast<size_t>(n));
   if (LAPACKE_dgetrf_work(LAPACK_COL_MAJOR, nn, nn, R.data(), nn, pivots.data()) != 0)
@@ -118,12 +140,14 @@ CostEvaluation OutputFeedbackLqr::evaluate_fast(const FastTerms& t, const Eigen:
 
   // Stability by inertia: S^ = X^-1 S X^-H = S~ Pi (conj(X) = X Pi) must be positive definite.
   // Hermitian with the pair structure: its real form U S^ U^H is real symmetric, same inertia.
-  pairs_.to_real(
-      [&](Eigen::Index i, Eigen::Index j) {
-        const Eigen::Index pj = eb.partner[static_cast<size_t>(j)];
-        return (f(i) * v(pj) + v(i) * f(pj) - E_(i, pj)) * (*Cm)(i, pj);
-      },
-      R);
+  // S^ = T + T^H - H Pi with T = diag(f) (C Pi) diag(conj v) (Pi v = conj v; C Pi is Hermitian),
+  // so the real form is D_f (C Pi)_r D_conj(v) plus its transpose minus (H Pi)_r.
+  const Eigen::MatrixXd& CPi = t.shift != 0.0 ? t.cauchy_pi_real_shifted : cauchy_pi_real_;
+  const Eigen::MatrixXd& HPi = t.shift != 0.0 ? t.H_pi_real_shifted : H_pi_real_;
+  Eigen::MatrixXd T = CPi;
+  scale_rows_by_pair_diagonal(partner, f, T);
+  scale_cols_by_pair_diagonal(partner, v.conjugate(), T);
+  R = T + T.transpose() - HPi;
   if (LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'L', nn, R.data(), nn) != 0)
     return e;
 
@@ -132,9 +156,9 @@ CostEvaluation OutputFeedbackLqr::evaluate_fast(const FastTerms& t, const Eigen:
   const double cSc = (g.transpose() * v).value().real();
   if (!(J1 > 0.0) || !(cSc > 0.0))
     return e;
-  const Eigen::VectorXcd Cgv = (*Cm) * g.cwiseProduct(v);
+  const Eigen::VectorXcd Cgv = cauchy_times(g.cwiseProduct(v));
   const Eigen::VectorXcd w =
-      g.cwiseProduct((*Cm) * u.cwiseProduct(v)) + u.cwiseProduct(Cgv) - g.cwiseProduct(Cgv);
+      g.cwiseProduct(cauchy_times(u.cwiseProduct(v))) + u.cwiseProduct(Cgv) - g.cwiseProduct(Cgv);
   const Eigen::VectorXd BPSc = scale * (Fb_.transpose() * w).real();
   e.stable = true;
   e.cost = scale * J1;
@@ -165,7 +189,10 @@ Result<LqrSolution> OutputFeedbackLqr::solve(const Eigen::RowVectorXd& c, double
     return make_error("output-feedback LQR", "rho must be positive and finite");
   }
   const Eigen::Index m = B_.cols();
-  const OutputFeedbackProblem dense = dense_problem(A_, B_, c, rho);
+  // The dense problem (n x n Q, X0) only for the Bartels-Stewart path.
+  const OutputFeedbackProblem dense = path_ == LyapunovPath::bartels_stewart
+                                          ? dense_problem(A_, B_, c, rho)
+                                          : OutputFeedbackProblem{};
   auto cost_at = [&](double shift) -> CostFunction {
     if (path_ == LyapunovPath::bartels_stewart) {
       return [&dense, shift](const Eigen::MatrixXd& K) { return evaluate_dense(dense, K, shift); };
