@@ -146,9 +146,11 @@ class ModeProblem {
     Eigen::VectorXd step_before;  // the previous pass's K step (empty: none to extrapolate with)
     for (it.kl_iterations = 1; it.kl_iterations <= options_.kl_max_iterations; ++it.kl_iterations) {
       // Inexact passes: each LQR only as accurate as a fraction of the last K/L change (never
-      // looser than needed to resolve kl_tolerance, never tighter than the LQR option).
+      // looser than needed to resolve kl_tolerance, never tighter than the LQR option). The
+      // first pass's change is the move to this rho, not a K/L step: the second pass stays exact,
+      // so a sign cycle (the second K the exact negative of the first) shows at once.
       DescentOptions descent = options_.lqr.descent;
-      if (!change.empty()) {
+      if (change.size() >= 2) {
         descent.step_tolerance =
             std::max(descent.step_tolerance, kInexactFraction * std::max(change.back(), tol));
       }
