@@ -328,8 +328,8 @@ INSTANTIATE_TEST_SUITE_P(Flights, AircraftIdentification, testing::ValuesIn(all_
 #ifdef MIDAAS_SSID_HAVE_SYNTHESIS
 // Paper Figure 10: MIDAAS gains synthesised on the identified (open-loop) model, applied to the
 // truth, damp the three problem modes to zeta >= 0.08 and leave the rigid body unchanged. Not
-// yet met: synthesize fails first, its K/L iteration converging for none of the three modes on
-// the identified model (adapt/ssid/README.md lists the synthesis options tried).
+// yet met: the gains design on the identified model, but on the truth 9.80 Hz reaches only
+// zeta 0.064 and the rigid body moves (phugoid, spiral; adapt/ssid/README.md).
 TEST(AircraftFigure10, GainsDesignedOnTheIdentifiedModelDampTheTruth) {
   const auto& ac = truth_model();
   const auto& id = flight(Case{false, 1}).id;

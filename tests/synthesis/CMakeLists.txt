@@ -11,9 +11,9 @@ if(TARGET midaas::plant)
                DEPS midaas::synthesis midaas::plant)
 endif()
 # Not yet passing (issue 4 stays open): on the reference aircraft the three problem modes reach
-# zeta 0.10 (8.01 Hz through the modal-filter fallback), but other structural modes lose
-# damping (actuator pole 11.94 Hz 0.70 -> 0.59, 12.6 Hz 0.031 -> 0.010) and the stabilator phase
-# margin is 26 deg, so the acceptance is off until it passes (adapt/synthesis/README.md).
+# zeta 0.10, but other structural modes lose damping (12.6 Hz 0.031 -> 0.014, 13.0, 11.2 Hz, ...)
+# and the aileron gain margin is 4.9 dB, so the acceptance is off until it passes
+# (adapt/synthesis/README.md).
 option(MIDAAS_SYNTHESIS_AIRCRAFT_TESTS "Register the aircraft synthesis acceptance (not yet passing)"
        OFF)
 if(MIDAAS_SYNTHESIS_AIRCRAFT_TESTS AND TARGET midaas::plant)
