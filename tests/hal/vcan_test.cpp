@@ -235,7 +235,11 @@ TEST(Vcan, KernelReceiveDropsAreCounted) {
   small.rcvbuf_bytes = 1;  // the kernel raises it to its minimum
   REQUIRE_VCAN(tb, small);
   CanActuatorBus fcs(*ta, CanBusConfig{});
-  CanEcuBus plant(*tb, CanBusConfig{});
+  // A guest stall of more than the command timeout between the sends and the polls would make
+  // the ECU resynchronise its counter check (a restarted commander) and forgive the gap.
+  CanBusConfig patient;
+  patient.command_timeout_ns = 60'000'000'000;
+  CanEcuBus plant(*tb, patient);
   for (int i = 0; i < 300; ++i)
     fcs.send(ActuatorCommand{});
   ActuatorCommand got;
@@ -250,7 +254,13 @@ TEST(Vcan, KernelReceiveDropsAreCounted) {
   // Every frame is accounted for: applied, dropped by us (counter gap after the loss), or
   // dropped by the kernel.
   EXPECT_EQ(s.rx_frames + s.dropped() + s.rx_overflow, 301u);
-  EXPECT_EQ(s.drop_counter_jump, 1u);
+  // The kernel's drops are one run just before the last frame, which the 4-bit alive counter
+  // sees as a step of (drops + 1) mod 16: a jump, unless the step falls in the accepted gap or
+  // repeats (how many frames fit the minimum buffer varies). The kernel's count reports the loss
+  // either way.
+  const std::uint64_t step = (s.rx_overflow + 1) % 16;
+  EXPECT_EQ(s.drop_counter_jump, step > patient.max_counter_delta ? 1u : 0u) << step;
+  EXPECT_EQ(s.drop_counter_repeated, step == 0 ? 1u : 0u) << step;
 }
 
 TEST(Vcan, InterfaceDownIsDetected) {
