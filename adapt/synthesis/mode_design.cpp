@@ -60,6 +60,7 @@ struct Iterate {
   double damping = 0.0;
   cd pole;
   int kl_iterations = 0;
+  int kl_extrapolations = 0;
   bool sign_cycle = false;
 };
 
@@ -212,6 +213,7 @@ class ModeProblem {
             it.K = K_jump;
             it.blend = jumped.value();
             step_before.resize(0);
+            ++it.kl_extrapolations;
             continue;
           }
         }
@@ -459,6 +461,7 @@ Result<ModeDesign> design_with(const ModeSetup& setup, BlendRule rule, const lti
   out.L = best.blend.L;
   out.pole_closed = best.pole;
   out.kl_iterations = best.kl_iterations;
+  out.kl_extrapolations = best.kl_extrapolations;
   out.sign_cycle = best.sign_cycle;
   out.lqr_iterations = lqr_iterations;
   out.lqr_solves = lqr_solves;

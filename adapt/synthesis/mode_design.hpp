@@ -25,7 +25,8 @@ struct ModeDesign {
   bool rho_automatic = false;
   BlendRule blend = BlendRule::fit;  // the blend used (fit or modal_filter)
   int kl_iterations = 0;
-  int lqr_iterations = 0;  // summed over every LQR solve of this mode
+  int kl_extrapolations = 0;  // of those passes, the ones that jumped to the extrapolated limit
+  int lqr_iterations = 0;     // summed over every LQR solve of this mode
   int lqr_solves = 0;
   bool sign_cycle = false;  // K and L flipped sign every pass (K L fixed): poorly isolated
   LyapunovPath lyapunov_path = LyapunovPath::eigenbasis;
