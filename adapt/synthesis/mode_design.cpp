@@ -33,20 +33,21 @@ constexpr double kMaxExtrapolatedRate = 0.9;
 // LQR step tolerance of a K/L pass relative to the previous pass's change of K.
 constexpr double kInexactFraction = 1e-4;
 
-// Passes still needed to bring the pass-to-pass change below tol at the rate of the last window
-// (largest change in it against the window before): infinite when it does not contract, 0 before
-// two windows are complete.
+// Passes still needed to bring the latest pass-to-pass change below tol at the rate of the last
+// window (largest change in it against the window before): infinite when it does not contract, 0
+// before two windows are complete. Counted from the latest change, not from the window's largest
+// (up to w - 1 passes older), which would stop a contraction that makes the limit.
 double passes_to_tolerance(const std::vector<double>& change, double tol) {
   const size_t w = kContractionWindow, n = change.size();
   if (n < 2 * w)
     return 0.0;
   const double before = *std::max_element(change.end() - 2 * w, change.end() - w);
   const double last = *std::max_element(change.end() - w, change.end());
-  if (last <= tol)
+  if (change.back() <= tol)
     return 0.0;
   if (!(last < before))
     return std::numeric_limits<double>::infinity();
-  return std::log(tol / last) / (std::log(last / before) / static_cast<double>(w));
+  return std::log(tol / change.back()) / (std::log(last / before) / static_cast<double>(w));
 }
 
 struct Blend {
