@@ -27,3 +27,5 @@ add_test(NAME synth_identified_model
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/synth_identified_model.sh $<TARGET_FILE:midaas>
                  ${PROJECT_SOURCE_DIR}/plant_sim/scenarios ${CMAKE_CURRENT_BINARY_DIR}/synth_identified)
 set_tests_properties(synth_identified_model PROPERTIES LABELS integration TIMEOUT 120)
+midaas_gtest(NAME test_synthesis_kl LABEL unit SOURCES kl_iteration_test.cpp
+             DEPS midaas::synthesis)

@@ -1,0 +1,199 @@
+// The K <-> L iteration's three speed rules (mode_design.cpp): the early stop when the observed
+// contraction cannot reach kl_tolerance within kl_max_iterations, the jump to the extrapolated
+// limit on steady linear convergence, and the inexact LQR passes. Synthetic 16-sensor models
+// (synthetic_models.hpp) whose 5.6 Hz fit design contracts slowly, steadily, or not at all.
+#include <gtest/gtest.h>
+
+#include <complex>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "adapt/synthesis/canonical_basis.hpp"
+#include "adapt/synthesis/mode_design.hpp"
+#include "adapt/synthesis/output_blend.hpp"
+#include "adapt/synthesis/output_feedback_lqr.hpp"
+#include "adapt/synthesis/synthesize.hpp"
+#include "synthetic_models.hpp"
+
+namespace midaas::synthesis {
+namespace {
+
+using cd = std::complex<double>;
+
+// The 5.6 Hz mode of the 16-sensor synthetic model `seed` at a fixed rho, with the fit blend,
+// on the canonical model exactly as synthesize designs its first mode.
+struct Case {
+  lti::StateSpace sys;
+  CanonicalModel canonical;
+  std::vector<Eigen::Index> inputs;
+  cd target;
+  SynthesisOptions options;
+};
+
+Case five_point_six_hz(unsigned seed, double rho) {
+  test::SyntheticSpec spec;
+  spec.seed = seed;
+  spec.sensors = 16;
+  Case c;
+  c.sys = test::make_aeroelastic_model(spec);
+  c.options.rho = rho;
+  c.options.blend_rule = BlendRule::fit;
+  c.options.targets.frequencies_hz = {5.6};
+  c.options.targets.damping_threshold = 0.05;
+  c.inputs = synthesis_inputs(c.sys, c.options).value();
+  c.target = select_targets(c.sys, c.options).value().at(0).pole;
+  c.canonical = canonical_basis(c.sys, c.inputs, c.options.rigid_max_rad_s,
+                                c.options.rank_tolerance, c.options.state_basis)
+                    .value();
+  return c;
+}
+
+Result<ModeDesign> design(const Case& c, const SynthesisOptions& o) {
+  return design_mode(c.canonical.sys, c.inputs, c.canonical.split, c.target, {}, o);
+}
+
+// The pass count in "... after N, contracting too slowly ..." (-1 when the message has none).
+int passes_in(const std::string& message) {
+  const size_t at = message.find(" after ");
+  return at == std::string::npos ? -1 : std::stoi(message.substr(at + 7));
+}
+
+// The reduced plant's LQR and the fitted blend of the target: the public pieces the iteration is
+// made of (ALGORITHM.md sections 2-5).
+struct Pieces {
+  OutputFeedbackLqr lqr;
+  Eigen::Index k = 0;
+  Eigen::RowVectorXd Lr, Li;  // fits of Re y, Im y
+  Eigen::MatrixXd C, W;
+};
+
+Pieces pieces_of(const Case& c) {
+  const lti::StateSpace& sys = c.canonical.sys;
+  const RigidBodySplit& split = c.canonical.split;
+  Eigen::MatrixXd Bs(sys.B.rows(), static_cast<Eigen::Index>(c.inputs.size()));
+  for (size_t j = 0; j < c.inputs.size(); ++j)
+    Bs.col(static_cast<Eigen::Index>(j)) = sys.B.col(c.inputs[j]);
+  auto lqr = OutputFeedbackLqr::create(split.W.transpose() * sys.A * split.W,
+                                       split.W.transpose() * Bs, c.options.lqr);
+  EXPECT_TRUE(lqr.ok());
+  Eigen::Index k = 0;
+  (lqr->basis().lambda.array() - c.target).abs().minCoeff(&k);
+  const auto blend = OutputBlend::create(sys.C, sys.D, split.V, c.options.rank_tolerance).value();
+  const Eigen::RowVectorXcd y = lqr->basis().Y.row(k) * split.W.transpose().cast<cd>();
+  return {std::move(lqr.value()), k, blend.fit(y.real()), blend.fit(y.imag()), sys.C, split.W};
+}
+
+// The normalised blend for K (zero-at-origin alpha) and its output row c = L C W.
+std::pair<Eigen::RowVectorXd, Eigen::RowVectorXd> blend_for(const Pieces& p,
+                                                            const Eigen::VectorXd& K) {
+  const cd yb = (p.lqr.modal_B().row(p.k) * K.cast<cd>()).value();
+  const cd alpha = alpha_zero_at_origin(p.lqr.basis().lambda(p.k), yb);
+  const Eigen::RowVectorXd L = alpha.real() * p.Lr - alpha.imag() * p.Li;
+  const double nrm = (L * p.C).norm();
+  return {L / nrm, (L * p.C / nrm) * p.W};
+}
+
+double relative(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  return (a - b).norm() / b.norm();
+}
+
+TEST(KLIteration, NonContractingIterationStopsEarlyWithTheReason) {
+  // seed 6, rho 0.01: the pass-to-pass change of K wanders between 0.03 and 0.5 without
+  // contracting (run to the limit, it fails after all 200 passes).
+  const Case c = five_point_six_hz(6, 0.01);
+  for (int limit : {60, 200}) {
+    SynthesisOptions o = c.options;
+    o.kl_max_iterations = limit;
+    auto d = design(c, o);
+    ASSERT_FALSE(d.ok()) << "limit " << limit;
+    const std::string& msg = d.error().message;
+    EXPECT_NE(msg.find("mode 5.6"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("K/L iteration would not converge in " + std::to_string(limit) + " passes"),
+              std::string::npos)
+        << msg;
+    EXPECT_NE(msg.find("contracting too slowly over the last 5"), std::string::npos) << msg;
+    // Two contraction windows are needed before any verdict, and far fewer than the limit.
+    const int passes = passes_in(msg);
+    EXPECT_GE(passes, 10) << msg;
+    EXPECT_LT(passes, 20) << msg;
+  }
+}
+
+TEST(KLIteration, SlowContractionStopsEarlyOnlyWhenItCannotMakeTheLimit) {
+  // seed 1, rho 0.01: steady contraction at about 0.7 per pass with unaligned steps (no
+  // extrapolation), 34 passes to kl_tolerance.
+  const Case c = five_point_six_hz(1, 0.01);
+  auto slow = design(c, c.options);
+  ASSERT_TRUE(slow.ok()) << slow.error().message;
+  EXPECT_GT(slow->kl_iterations, 20);
+  EXPECT_EQ(slow->kl_extrapolations, 0);
+  // A limit it can make: not stopped, same answer. The stop predicts from the measured rate,
+  // one pass of room for that estimate (at pass 13 it predicts 34.4 passes).
+  SynthesisOptions room = c.options;
+  room.kl_max_iterations = slow->kl_iterations + 1;
+  auto in_time = design(c, room);
+  ASSERT_TRUE(in_time.ok()) << in_time.error().message;
+  EXPECT_EQ(in_time->kl_iterations, slow->kl_iterations);
+  EXPECT_EQ(in_time->K, slow->K);
+  // A limit it cannot make: stopped as soon as two windows show the rate, well before the limit.
+  SynthesisOptions tight = c.options;
+  tight.kl_max_iterations = 20;
+  auto late = design(c, tight);
+  ASSERT_FALSE(late.ok());
+  const std::string& msg = late.error().message;
+  EXPECT_NE(msg.find("mode 5.6"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("would not converge in 20 passes"), std::string::npos) << msg;
+  EXPECT_LT(passes_in(msg), 20) << msg;
+  EXPECT_GE(passes_in(msg), 10) << msg;
+}
+
+TEST(KLIteration, ExtrapolatedDesignIsThePlainIterationsFixedPoint) {
+  // seed 1, rho 0.001: steady aligned steps, so the design jumps to the extrapolated limit.
+  const Case c = five_point_six_hz(1, 0.001);
+  auto d = design(c, c.options);
+  ASSERT_TRUE(d.ok()) << d.error().message;
+  EXPECT_GT(d->kl_extrapolations, 0);
+  // The plain iteration from the same start (K0: the input direction exciting the mode most),
+  // every LQR exact, until the change stops shrinking (about 1e-7: the LQR's cost resolution).
+  const Pieces p = pieces_of(c);
+  const Eigen::RowVectorXcd yB = p.lqr.modal_B().row(p.k);
+  Eigen::MatrixXd Y2(2, yB.size());
+  Y2 << yB.real(), yB.imag();
+  Eigen::VectorXd K = Eigen::JacobiSVD<Eigen::MatrixXd>(Y2, Eigen::ComputeFullV).matrixV().col(0);
+  bool warm = false;
+  double change = std::numeric_limits<double>::infinity();
+  for (int pass = 0; pass < 200 && change > 1e-9; ++pass) {
+    auto sol = p.lqr.solve(blend_for(p, K).second, *c.options.rho,
+                           warm ? std::optional<Eigen::VectorXd>(K) : std::nullopt);
+    ASSERT_TRUE(sol.ok() && sol->converged);
+    change = relative(sol->K, K);
+    K = sol->K;
+    warm = true;
+  }
+  EXPECT_LT(change, 1e-6);
+  // Same fixed point to kl_tolerance (1e-6 relative) in K and in L.
+  EXPECT_LT(relative(d->K, K), c.options.kl_tolerance) << relative(d->K, K);
+  EXPECT_LT((d->L - blend_for(p, K).first).norm(), c.options.kl_tolerance);
+}
+
+TEST(KLIteration, InexactPassesReturnTheExactLqrOfTheReturnedBlend) {
+  // Both designs end on inexact LQR passes (step tolerance 1e-4 x the previous change); the
+  // exact LQR (the option's 1e-10) for the returned blend, from the returned K, stays within
+  // kl_tolerance of it, and the returned L is the blend of the returned K.
+  for (double rho : {0.01, 0.001}) {
+    const Case c = five_point_six_hz(1, rho);
+    auto d = design(c, c.options);
+    ASSERT_TRUE(d.ok()) << d.error().message;
+    const Pieces p = pieces_of(c);
+    const auto [L, row] = blend_for(p, d->K);
+    EXPECT_LT((L - d->L).norm(), 1e-12) << "rho " << rho;
+    auto exact = p.lqr.solve(row, rho, d->K);
+    ASSERT_TRUE(exact.ok() && exact->converged);
+    EXPECT_LT(relative(exact->K, d->K), c.options.kl_tolerance)
+        << "rho " << rho << ": " << relative(exact->K, d->K);
+  }
+}
+
+}  // namespace
+}  // namespace midaas::synthesis
