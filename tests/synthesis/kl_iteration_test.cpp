@@ -155,7 +155,8 @@ TEST(KLIteration, ExtrapolatedDesignIsThePlainIterationsFixedPoint) {
   ASSERT_TRUE(d.ok()) << d.error().message;
   EXPECT_GT(d->kl_extrapolations, 0);
   // The plain iteration from the same start (K0: the input direction exciting the mode most),
-  // every LQR exact, until the change stops shrinking (about 1e-7: the LQR's cost resolution).
+  // every LQR exact, until K stops moving (the last changes are ~2e-7; below that the LQR
+  // cannot resolve the cost decrease and returns its warm start).
   const Pieces p = pieces_of(c);
   const Eigen::RowVectorXcd yB = p.lqr.modal_B().row(p.k);
   Eigen::MatrixXd Y2(2, yB.size());
@@ -180,7 +181,8 @@ TEST(KLIteration, ExtrapolatedDesignIsThePlainIterationsFixedPoint) {
 TEST(KLIteration, InexactPassesReturnTheExactLqrOfTheReturnedBlend) {
   // Both designs end on inexact LQR passes (step tolerance 1e-4 x the previous change); the
   // exact LQR (the option's 1e-10) for the returned blend, from the returned K, stays within
-  // kl_tolerance of it, and the returned L is the blend of the returned K.
+  // kl_tolerance of it (rho 0.01: 6.9e-7, about the K/L residual r x kl_tolerance; rho 0.001:
+  // the exact descent cannot resolve a decrease from K), and the returned L is the blend of K.
   for (double rho : {0.01, 0.001}) {
     const Case c = five_point_six_hz(1, rho);
     auto d = design(c, c.options);
