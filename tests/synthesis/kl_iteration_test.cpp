@@ -6,7 +6,9 @@
 
 #include <complex>
 #include <limits>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "adapt/synthesis/canonical_basis.hpp"
@@ -74,14 +76,15 @@ Pieces pieces_of(const Case& c) {
   Eigen::MatrixXd Bs(sys.B.rows(), static_cast<Eigen::Index>(c.inputs.size()));
   for (size_t j = 0; j < c.inputs.size(); ++j)
     Bs.col(static_cast<Eigen::Index>(j)) = sys.B.col(c.inputs[j]);
-  auto lqr = OutputFeedbackLqr::create(split.W.transpose() * sys.A * split.W,
-                                       split.W.transpose() * Bs, c.options.lqr);
-  EXPECT_TRUE(lqr.ok());
+  // value() throws (a test failure) on an error.
+  OutputFeedbackLqr lqr = OutputFeedbackLqr::create(split.W.transpose() * sys.A * split.W,
+                                                    split.W.transpose() * Bs, c.options.lqr)
+                              .value();
   Eigen::Index k = 0;
-  (lqr->basis().lambda.array() - c.target).abs().minCoeff(&k);
+  (lqr.basis().lambda.array() - c.target).abs().minCoeff(&k);
   const auto blend = OutputBlend::create(sys.C, sys.D, split.V, c.options.rank_tolerance).value();
-  const Eigen::RowVectorXcd y = lqr->basis().Y.row(k) * split.W.transpose().cast<cd>();
-  return {std::move(lqr.value()), k, blend.fit(y.real()), blend.fit(y.imag()), sys.C, split.W};
+  const Eigen::RowVectorXcd y = lqr.basis().Y.row(k) * split.W.transpose().cast<cd>();
+  return {std::move(lqr), k, blend.fit(y.real()), blend.fit(y.imag()), sys.C, split.W};
 }
 
 // The normalised blend for K (zero-at-origin alpha) and its output row c = L C W.
