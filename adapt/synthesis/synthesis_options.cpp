@@ -103,6 +103,7 @@ Result<SynthesisOptions> options_from_json(const json& j, const std::string& whe
   MIDAAS_READ(j, "excluded_input_prefix", o.excluded_input_prefix);
   MIDAAS_READ(j, "target_damping", o.target_damping);
   MIDAAS_READ(j, "damping_margin", o.damping_margin);
+  MIDAAS_READ(j, "max_nesting_sweeps", o.max_nesting_sweeps);
   double rho = 0.0;
   if (j.contains("rho") && !j.at("rho").is_null()) {
     MIDAAS_READ(j, "rho", rho);
@@ -231,6 +232,7 @@ json options_to_json(const SynthesisOptions& o) {
   j["excluded_input_prefix"] = o.excluded_input_prefix;
   j["target_damping"] = o.target_damping;
   j["damping_margin"] = o.damping_margin;
+  j["max_nesting_sweeps"] = o.max_nesting_sweeps;
   j["rho"] = o.rho ? json(*o.rho) : json(nullptr);
   j["rho_min"] = o.rho_min;
   j["rho_max"] = o.rho_max;

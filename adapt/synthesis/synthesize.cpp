@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 #include <sstream>
+#include <string>
 
 #include "adapt/synthesis/canonical_basis.hpp"
 #include "adapt/synthesis/closed_loop.hpp"
@@ -26,6 +27,63 @@ std::string fmt(double v, int precision = 4) {
   s.precision(precision);
   s << v;
   return s.str();
+}
+
+// One pass over the targets in order, each designed (for goal + its margin) on the closed loop
+// of the ones before. Fills out.G and out.modes; returns every target's pole after all closures
+// (the designed ones only if `final_poles`: a dense eigenvalue check).
+Result<std::vector<cd>> design_sweep(const lti::StateSpace& model, const RigidBodySplit& split,
+                                     const std::vector<Eigen::Index>& inputs,
+                                     const std::vector<TargetMode>& targets,
+                                     const std::vector<double>& margins,
+                                     const SynthesisOptions& options, const std::string& label,
+                                     bool final_poles, GainSet& out) {
+  lti::StateSpace current = model;  // nested closed loop, all inputs
+  std::vector<cd> tracked;
+  for (const TargetMode& t : targets)
+    tracked.push_back(t.pole);
+  out.G = Eigen::MatrixXd::Zero(model.B.cols(), model.C.rows());
+  out.modes.clear();
+  for (size_t i = 0; i < targets.size(); ++i) {
+    const auto t0 = Clock::now();
+    std::vector<cd> later(tracked.begin() + static_cast<std::ptrdiff_t>(i) + 1, tracked.end());
+    SynthesisOptions mode_options = options;
+    mode_options.damping_margin = margins[i];
+    auto design = design_mode(current, inputs, split, tracked[i], later, mode_options);
+    if (!design.ok())
+      return design.error();
+    ModeGain mg;
+    mg.target = targets[i];
+    mg.design = design.value();
+    mg.K = Eigen::VectorXd::Zero(model.B.cols());
+    for (size_t j = 0; j < inputs.size(); ++j)
+      mg.K(inputs[j]) = mg.design.K(static_cast<Eigen::Index>(j));
+    mg.L = mg.design.L;
+    tracked[i] = mg.design.pole_closed;
+    for (size_t j = 0; j < later.size(); ++j)
+      tracked[i + 1 + j] = mg.design.tracked_closed[j];
+    auto next = close_loop(current, mg.K * mg.L);
+    if (!next.ok())
+      return next.error();
+    current = std::move(next.value());
+    out.G += mg.K * mg.L;
+    out.modes.push_back(std::move(mg));
+    out.times.push_back(
+        {"design mode " + fmt(targets[i].frequency_hz, 3) + " Hz" + label, seconds_since(t0)});
+  }
+  // The designed targets after the later closures: the nearest closed-loop pole (they move by
+  // a fraction of the gap to their neighbours; the validation tracks them exactly).
+  if (final_poles && targets.size() > 1) {
+    auto poles = eigenvalues_of(current.A);
+    if (!poles.ok())
+      return poles.error();
+    for (size_t i = 0; i + 1 < targets.size(); ++i) {
+      Eigen::Index k = 0;
+      (poles.value().array() - tracked[i]).abs().minCoeff(&k);
+      tracked[i] = poles.value()(k);
+    }
+  }
+  return tracked;
 }
 
 }  // namespace
@@ -169,7 +227,6 @@ Result<GainSet> synthesize(const lti::StateSpace& sys, const SynthesisOptions& o
     t0 = Clock::now();
   }
   const lti::StateSpace& model = canonical.ok() ? canonical->sys : sys;
-  lti::StateSpace current = model;  // nested closed loop, all inputs
   auto split = canonical.ok() ? Result<RigidBodySplit>(canonical->split)
                               : split_rigid_body(sys.A, options.rigid_max_rad_s);
   if (!split.ok())
@@ -179,35 +236,29 @@ Result<GainSet> synthesize(const lti::StateSpace& sys, const SynthesisOptions& o
     return targets.error();
   out.times.push_back({"modal analysis + targets", seconds_since(t0)});
 
-  std::vector<cd> tracked;
-  for (const TargetMode& t : targets.value())
-    tracked.push_back(t.pole);
-  out.G = Eigen::MatrixXd::Zero(sys.B.cols(), sys.C.rows());
-  for (size_t i = 0; i < targets->size(); ++i) {
-    t0 = Clock::now();
-    const TargetMode& target = (*targets)[i];
-    std::vector<cd> later(tracked.begin() + static_cast<std::ptrdiff_t>(i) + 1, tracked.end());
-    auto design =
-        design_mode(current, out.synthesis_inputs, split.value(), tracked[i], later, options);
-    if (!design.ok())
-      return design.error();
-    ModeGain mg;
-    mg.target = target;
-    mg.design = design.value();
-    mg.K = Eigen::VectorXd::Zero(sys.B.cols());
-    for (size_t j = 0; j < out.synthesis_inputs.size(); ++j) {
-      mg.K(out.synthesis_inputs[j]) = mg.design.K(static_cast<Eigen::Index>(j));
+  // Sweeps: a target that a later closure pulls below the goal is designed again with its own
+  // nesting margin raised by the measured loss (the damping_margin guess made exact per mode).
+  std::vector<double> margins(targets->size(), options.damping_margin);
+  for (int sweep = 1;; ++sweep) {
+    // A fixed rho does not depend on the margin: another sweep would repeat this one.
+    const bool last = options.rho || sweep >= options.max_nesting_sweeps;
+    const std::string label = sweep > 1 ? " (sweep " + std::to_string(sweep) + ")" : "";
+    auto done = design_sweep(model, split.value(), out.synthesis_inputs, targets.value(), margins,
+                             options, label, !last, out);
+    if (!done.ok())
+      return done.error();
+    if (last)
+      break;
+    bool short_of_goal = false;
+    for (size_t i = 0; i < margins.size(); ++i) {
+      const double zeta = damping_of(done.value()[i]);
+      if (zeta < options.target_damping) {
+        short_of_goal = true;
+        margins[i] += options.target_damping + options.damping_margin - zeta;
+      }
     }
-    mg.L = mg.design.L;
-    for (size_t j = 0; j < later.size(); ++j)
-      tracked[i + 1 + j] = mg.design.tracked_closed[j];
-    auto next = close_loop(current, mg.K * mg.L);
-    if (!next.ok())
-      return next.error();
-    current = std::move(next.value());
-    out.G += mg.K * mg.L;
-    out.modes.push_back(std::move(mg));
-    out.times.push_back({"design mode " + fmt(target.frequency_hz, 3) + " Hz", seconds_since(t0)});
+    if (!short_of_goal)
+      break;
   }
   return out;
 }

@@ -6,11 +6,13 @@
 #include <algorithm>
 #include <cmath>
 #include <iterator>
+#include <limits>
 #include <numbers>
 
 #include "adapt/synthesis/eigenbasis.hpp"
 #include "adapt/synthesis/mode_design.hpp"
 #include "adapt/synthesis/synthesize.hpp"
+#include "adapt/synthesis/validation.hpp"
 #include "plant_sim/aircraft/reference_aircraft.hpp"
 
 namespace midaas::synthesis {
@@ -52,6 +54,32 @@ TEST(ReferenceAircraftTargets, OtherModesInTheBandAreClearlyAboveTheThreshold) {
       EXPECT_GT(damping_of(p), options.targets.damping_threshold + 5e-4) << hz << " Hz";
   }
   EXPECT_GE(in_band, 7);  // 7 structural modes of the full-stores aircraft lie in 3-12 Hz
+}
+
+// The same three targets, designed in the `modal_balanced` basis: one sweep leaves 5.58 Hz at
+// zeta ~0.089 (the 8.01 Hz closure pulls it down past the nesting margin); the next sweep designs
+// it again with its measured loss as its own margin, and every target reaches the goal.
+TEST(ReferenceAircraftTargets, ResweepRaisesATargetALaterClosurePulledBelowTheGoal) {
+  const lti::StateSpace& sys = plant::reference_aircraft().continuous;
+  SynthesisOptions o;
+  o.state_basis = StateBasis::modal_balanced;
+  auto least_target_damping = [&](const SynthesisOptions& options) {
+    auto gains = synthesize(sys, options);
+    EXPECT_TRUE(gains.ok()) << gains.error().message;
+    if (!gains.ok())
+      return 0.0;
+    const Verdict v = validate(sys, gains.value(), options);
+    double least = std::numeric_limits<double>::infinity();
+    for (const TrackedMode& t : v.structural) {
+      if (t.target)
+        least = std::min(least, damping_of(t.closed));
+    }
+    return least;
+  };
+  SynthesisOptions once = o;
+  once.max_nesting_sweeps = 1;
+  ASSERT_LT(least_target_damping(once), o.target_damping);
+  EXPECT_GE(least_target_damping(o), o.target_damping);
 }
 
 }  // namespace
