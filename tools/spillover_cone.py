@@ -9,8 +9,10 @@ the infinity norm over an orthonormal basis of the admissible rows), the feedbac
 moves every pole to first order by d(lambda_j) = -(y_j B K)(c x_j). A linear programme gives
   - the largest damping rate of the target over all admissible c ("free"), and
   - the same with no other structural mode's damping falling ("no spill"),
-and the modes whose constraints bind. A small ratio says the spill-over rule of validation
-cannot be met with a static rank-one gain for that mode, whatever K/L iteration finds it.
+and the modes whose constraints bind. This is stricter than validation, which allows a loss
+up to `spillover_tolerance` (1e-6): it is the cone of directions that lose nothing to first
+order. A small ratio says a static rank-one gain can add little damping to that mode without
+some other mode losing damping, whatever the K/L iteration finds.
 A repeated pole (the actuator triple) is constrained through the sum of its copies' moves.
 """
 import argparse
@@ -31,7 +33,10 @@ def admissible_rows(A, C, D, rigid_radius, rank_tol=1e-10):
     """Orthonormal rows Q spanning the admissible blends c = L C (L D = 0, L C V = 0)."""
     _, U, dim = la.schur(A, output="real", sort=lambda x, y: abs(complex(x, y)) < rigid_radius)
     V = U[:, :dim]
-    scale = 1.0 / np.sqrt((C**2).sum(1) + (D**2).sum(1))  # unit-free sensors
+    norms = np.sqrt((C**2).sum(1) + (D**2).sum(1))
+    keep = norms > 0  # a sensor row of zeros sees nothing and blends nothing
+    C, D, norms = C[keep], D[keep], norms[keep]
+    scale = 1.0 / norms  # unit-free sensors
     Cs, Ds = scale[:, None] * C, scale[:, None] * D
     Un, s, _ = la.svd(np.hstack([Ds, Cs @ V]))
     Z = Un[:, (s > rank_tol * s[0]).sum():]

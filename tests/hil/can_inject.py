@@ -36,8 +36,15 @@ def main():
     s.bind((iface,))
     s.settimeout(60.0)
     frames_due = round(busoff_at * step_hz)
-    for _ in range(frames_due):
-        s.recv(16)
+    print(f"listening: bus-off after {frames_due} command frames, restart {restart_after} s later",
+          flush=True)
+    seen = 0
+    try:
+        for seen in range(1, frames_due + 1):
+            s.recv(16)
+    except socket.timeout:
+        raise SystemExit(f"can_inject: no command frame on {iface} for 60 s after {seen - 1} of "
+                         f"{frames_due}: the flight computer stopped or never started")
     print(f"{frames_due} command frames seen", flush=True)
     send_error(s, "busoff", CAN_ERR_BUSOFF)
     time.sleep(restart_after)

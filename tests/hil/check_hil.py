@@ -175,9 +175,12 @@ if fcs["busoff"]:
             injector = " / ".join(f.read().split("\n")).strip(" /")
     except OSError as e:
         injector = str(e)
-    # The injector sends bus-off after 5 s of flight (1250 command frames).
+    # The injector sends bus-off after the number of command frames its log states (250 Hz).
+    plan = re.search(r"bus-off after (\d+) command frames", injector)
+    t_due = int(plan.group(1)) / 250 if plan else None
     check("bus-off detected and reported within 100 ms",
-          bus["bus_off_events"] >= 1 and t_off is not None and 5.0 <= t_off <= 5.1,
+          bus["bus_off_events"] >= 1 and t_off is not None and t_due is not None
+          and t_due <= t_off <= t_due + 0.1,
           f"bus-off events {bus['bus_off_events']}, error frames {bus['error_frames']}, "
           f"commands suppressed {bus['tx_suppressed']}, flagged at "
           f"{'never' if t_off is None else f'{t_off:.3f} s'} (injector: {injector})")

@@ -43,8 +43,15 @@ fly() {
     timeout 60 candump -n 4000 -L vcan0 >"$out/candump.log" 2>/dev/null &
     dump_pid=$!
   fi
-  # The injector listens before the flight computer starts, so it counts every command frame.
-  [ -n "$inject" ] && { $inject >"$out/$name.inject.log" 2>&1 & }
+  # The injector listens before the flight computer starts, so it counts every command frame
+  # (its first line says its socket is bound; Python's start takes seconds in the guest).
+  if [ -n "$inject" ]; then
+    $inject >"$out/$name.inject.log" 2>&1 &
+    for _ in $(seq 300); do
+      grep -q '^listening' "$out/$name.inject.log" 2>/dev/null && break
+      sleep 0.1
+    done
+  fi
   $rt_plant "$bin/midaas-plant" $plant_clock --duration $plant_secs --dds-loopback \
     --dds-domain $dom --can vcan0 --summary "$out/$name.plant.json" $plant_flags \
     >"$out/$name.plant.log" 2>&1 &

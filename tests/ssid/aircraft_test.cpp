@@ -190,8 +190,13 @@ std::vector<std::uint64_t> seeds() {
   std::uint64_t first = 1, last = 3;
   if (const char* env = std::getenv("MIDAAS_SSID_SEEDS")) {
     unsigned long a = 0, b = 0;
-    if (std::sscanf(env, "%lu-%lu", &a, &b) == 2 && a >= 1 && a <= b)
-      first = a, last = b;
+    char rest = 0;
+    if (std::sscanf(env, "%lu-%lu%c", &a, &b, &rest) != 2 || a < 1 || a > b) {
+      std::fprintf(stderr, "MIDAAS_SSID_SEEDS=%s: expected first-last with 1 <= first <= last\n",
+                   env);
+      std::exit(2);  // the cases are registered from this list: no test can report it
+    }
+    first = a, last = b;
   }
   std::vector<std::uint64_t> out;
   for (std::uint64_t k = first; k <= last; ++k)
