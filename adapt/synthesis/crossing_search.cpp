@@ -2,9 +2,13 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
 
 namespace midaas::synthesis {
 namespace {
+
+// Probes at most: a decade narrows to 1.02 in well under 20; more means the function misbehaves.
+constexpr int kMaxProbes = 64;
 
 struct Point {
   double x, f;  // log rho, value
@@ -24,11 +28,20 @@ double inverse_quadratic(Point a, Point b, Point c) {
 Result<CrossingBracket> narrow_crossing(CrossingBracket b, std::optional<CrossingSample> prior,
                                         double ratio,
                                         const std::function<Result<double>(double rho)>& value) {
+  if (!(ratio > 1.0))  // the bracket can never close to a ratio <= 1
+    return make_error("narrow_crossing",
+                      "ratio tolerance must be > 1, got " + std::to_string(ratio));
   const double tol = std::log(ratio);
   const double inf = std::numeric_limits<double>::infinity();
   double width_1 = inf, width_2 = inf;  // bracket widths before the last and the one before
   bool last_moved_lo = false;
-  while (b.hi.rho / b.lo.rho > ratio) {
+  for (int probes = 0; b.hi.rho / b.lo.rho > ratio; ++probes) {
+    if (probes == kMaxProbes) {
+      return make_error("narrow_crossing", "bracket [" + std::to_string(b.lo.rho) + ", " +
+                                               std::to_string(b.hi.rho) + "] not narrowed to " +
+                                               std::to_string(ratio) + " in " +
+                                               std::to_string(kMaxProbes) + " probes");
+    }
     const Point lo{std::log(b.lo.rho), b.lo.value}, hi{std::log(b.hi.rho), b.hi.value};
     const double w = hi.x - lo.x;
     // Estimate of the crossing: inverse quadratic with the prior sample when it lands inside,

@@ -22,7 +22,8 @@ struct CrossingBracket {
 
 // From lo (value >= 0) and hi (value < 0, hi.rho > lo.rho) to a bracket with the same property
 // and hi.rho / lo.rho <= ratio. prior: an earlier sample outside the bracket (improves the first
-// interpolation). value(rho): the function (its errors end the search).
+// interpolation). value(rho): the function (its errors end the search). Errors too when ratio is
+// not > 1 (unreachable) or the bracket is not narrowed within 64 probes.
 Result<CrossingBracket> narrow_crossing(CrossingBracket bracket,
                                         std::optional<CrossingSample> prior, double ratio,
                                         const std::function<Result<double>(double rho)>& value);

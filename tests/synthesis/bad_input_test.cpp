@@ -103,6 +103,12 @@ TEST(BadInput, ConfigErrorsNameTheField) {
   EXPECT_NE(r.error().message.find("blend_rule"), std::string::npos) << r.error().message;
   r = options_from_json(nlohmann::json{{"blend_ridge", 0.0}}, "cfg.json");
   ASSERT_FALSE(r.ok());
+  for (double ratio : {1.0, 0.5}) {
+    r = options_from_json(nlohmann::json{{"rho_ratio_tolerance", ratio}}, "cfg.json");
+    ASSERT_FALSE(r.ok()) << ratio;
+    EXPECT_NE(r.error().message.find("rho_ratio_tolerance"), std::string::npos)
+        << r.error().message;
+  }
   auto ok = options_from_json(nlohmann::json{{"rho", 0.5}, {"targets", {{"band_max_hz", 25.0}}}},
                               "cfg.json");
   ASSERT_TRUE(ok.ok()) << ok.error().message;

@@ -364,7 +364,8 @@ TEST(Synthesis, CanonicalModelIsASimilarityTransformInModalForm) {
 }
 
 // The rho search's narrowing keeps the bracket property, reaches the ratio tolerance, needs fewer
-// evaluations than bisection (7 from a decade to 1.02) on a smooth crossing, and passes errors on.
+// evaluations than bisection (7 from a decade to 1.02) on a smooth crossing, passes errors on, and
+// rejects a ratio tolerance the bracket can never reach (<= 1) without probing.
 TEST(CrossingSearch, NarrowsADecadeToTheRatioInFewerProbesThanBisection) {
   // Damping-like: decreasing in rho, curved in log rho; crossing at rho = 2.79.
   auto f = [](double rho) { return 0.3 / (1.0 + std::sqrt(rho)) - 0.3 / (1.0 + std::sqrt(2.79)); };
@@ -388,6 +389,13 @@ TEST(CrossingSearch, NarrowsADecadeToTheRatioInFewerProbesThanBisection) {
   auto failing = narrow_crossing(start, std::nullopt, 1.02,
                                  [](double) -> Result<double> { return make_error("probe", "x"); });
   EXPECT_FALSE(failing.ok());
+
+  evaluations = 0;
+  auto unreachable = narrow_crossing(start, std::nullopt, 1.0, value);
+  ASSERT_FALSE(unreachable.ok());
+  EXPECT_NE(unreachable.error().message.find("ratio"), std::string::npos)
+      << unreachable.error().message;
+  EXPECT_EQ(evaluations, 0);
 }
 
 }  // namespace
