@@ -85,8 +85,10 @@ Result<DescentResult> moerder_calise_descent(const CostFunction& cost, const Eig
         break;
       }
     }
-    if (at_resolution)
-      last_resolution_step = current.direction.norm();
+    // Only consecutive resolution-regime steps are compared: after a resolved step the next one
+    // at the resolution must shrink relative to its own predecessor, not to an older step.
+    last_resolution_step =
+        at_resolution ? current.direction.norm() : std::numeric_limits<double>::infinity();
     if (!accepted) {
       // Roundoff floor: the predicted decrease is below what J can resolve.
       if (-slope * t < kCostResolution * std::abs(current.cost)) {
