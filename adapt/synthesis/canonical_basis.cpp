@@ -75,9 +75,13 @@ Result<CanonicalModel> canonical_basis(const lti::StateSpace& sys,
   if (!eb.ok())
     return make_error("canonical basis", eb.error().message);
 
+  // The synthesis inputs' columns of B and D: the sensor scales below see only these inputs.
   Eigen::MatrixXd Bu(n, static_cast<Eigen::Index>(inputs.size()));
-  for (size_t j = 0; j < inputs.size(); ++j)
+  Eigen::MatrixXd Du(sys.D.rows(), static_cast<Eigen::Index>(inputs.size()));
+  for (size_t j = 0; j < inputs.size(); ++j) {
     Bu.col(static_cast<Eigen::Index>(j)) = bal.B.col(inputs[j]);
+    Du.col(static_cast<Eigen::Index>(j)) = sys.D.col(inputs[j]);
+  }
   const Eigen::MatrixXcd yB = eb->Y * (split->W.transpose() * Bu).cast<cd>();
   const Eigen::MatrixXcd Cx = (bal.C * P).cast<cd>() * eb->X;
   // Modes (the Im >= 0 member of each pair) in increasing frequency: a fixed order of coordinates.
@@ -106,7 +110,7 @@ Result<CanonicalModel> canonical_basis(const lti::StateSpace& sys,
   // Each sensor normalised by its modal residue norm sqrt(sum_E |C_i X_E Y_E B|^2 + |D_i|^2) over
   // the eigenspaces E (a pair counts with its conjugate): unit-free and the same in every basis.
   Eigen::VectorXd sensor(bal.C.rows());
-  Eigen::VectorXd s2 = sys.D.rowwise().squaredNorm();
+  Eigen::VectorXd s2 = Du.rowwise().squaredNorm();
   for (const auto& [first, last] : groups) {
     Eigen::MatrixXcd residue = Eigen::MatrixXcd::Zero(bal.C.rows(), yB.cols());
     for (size_t k = first; k < last; ++k)

@@ -2,6 +2,7 @@
 // validation verdict, G C invariance to sensor units, flutter, sign cycles, determinism.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -361,6 +362,25 @@ TEST(Synthesis, CanonicalModelIsASimilarityTransformInModalForm) {
   EXPECT_LT(outside, 1e-9 * An.norm());
   EXPECT_EQ(c->sys.A.topRightCorner(r, n - r).norm(), 0.0);
   EXPECT_EQ(c->sys.A.bottomLeftCorner(n - r, r).norm(), 0.0);
+}
+
+// The sensor scales see only the synthesis inputs: feed-through from an input that is not one
+// (throttle) leaves the canonical basis unchanged.
+TEST(Synthesis, CanonicalBasisIgnoresFeedThroughOfOtherInputs) {
+  lti::StateSpace sys = test::make_aeroelastic_model({});
+  const SynthesisOptions o;
+  auto used = synthesis_inputs(sys, o);
+  ASSERT_TRUE(used.ok());
+  const Eigen::Index throttle = sys.B.cols() - 1;
+  ASSERT_EQ(std::count(used->begin(), used->end(), throttle), 0);
+  for (StateBasis rule : {StateBasis::modal_inputs, StateBasis::modal_balanced}) {
+    auto a = canonical_basis(sys, used.value(), o.rigid_max_rad_s, o.rank_tolerance, rule);
+    lti::StateSpace fed = sys;
+    fed.D.col(throttle).setConstant(10.0);
+    auto b = canonical_basis(fed, used.value(), o.rigid_max_rad_s, o.rank_tolerance, rule);
+    ASSERT_TRUE(a.ok() && b.ok());
+    EXPECT_EQ((a->T - b->T).norm(), 0.0) << static_cast<int>(rule);
+  }
 }
 
 // The rho search's narrowing keeps the bracket property, reaches the ratio tolerance, needs fewer
