@@ -33,6 +33,12 @@ Result<Eigen::MatrixXd> decoupling(const Eigen::MatrixXd& schur, Eigen::Index r)
       LAPACK_COL_MAJOR, 'N', 'N', -1, static_cast<lapack_int>(r), static_cast<lapack_int>(nr),
       t11.data(), static_cast<lapack_int>(r), t22.data(), static_cast<lapack_int>(nr), x.data(),
       static_cast<lapack_int>(r), &scale);
+  // info 1: T11 and T22 have (near) common eigenvalues and dtrsyl solved a perturbed equation;
+  // the decoupling X would be meaningless, so that is an error like a failed call.
+  if (info > 0)
+    return make_error("canonical basis",
+                      "rigid and non-rigid blocks share (near) eigenvalues (LAPACK dtrsyl info " +
+                          std::to_string(info) + ")");
   if (info < 0 || !(scale > 0.0))
     return make_error("canonical basis",
                       "LAPACK dtrsyl failed (info " + std::to_string(info) + ")");
