@@ -203,6 +203,8 @@ Result<SynthesisOptions> options_from_json(const json& j, const std::string& whe
     return make_error(where, "rho must be positive");
   if (!(o.blend_ridge > 0.0))
     return make_error(where, "blend_ridge must be positive");
+  if (o.max_nesting_sweeps < 1)  // sweep 1 is the design itself
+    return make_error(where, "max_nesting_sweeps must be >= 1");
   if (!(o.rho_ratio_tolerance > 1.0))  // the rho search narrows hi/lo below it: must exceed 1
     return make_error(where, "rho_ratio_tolerance must be > 1");
   if (!(o.targets.min_relative_peak >= 0.0 && o.targets.min_relative_peak <= 1.0)) {

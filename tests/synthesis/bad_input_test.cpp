@@ -103,6 +103,14 @@ TEST(BadInput, ConfigErrorsNameTheField) {
   EXPECT_NE(r.error().message.find("blend_rule"), std::string::npos) << r.error().message;
   r = options_from_json(nlohmann::json{{"blend_ridge", 0.0}}, "cfg.json");
   ASSERT_FALSE(r.ok());
+  r = options_from_json(nlohmann::json{{"state_basis", "modal"}}, "cfg.json");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("state_basis"), std::string::npos) << r.error().message;
+  for (int sweeps : {0, -1}) {
+    r = options_from_json(nlohmann::json{{"max_nesting_sweeps", sweeps}}, "cfg.json");
+    ASSERT_FALSE(r.ok()) << sweeps;
+    EXPECT_NE(r.error().message.find("max_nesting_sweeps"), std::string::npos) << r.error().message;
+  }
   for (double ratio : {1.0, 0.5}) {
     r = options_from_json(nlohmann::json{{"rho_ratio_tolerance", ratio}}, "cfg.json");
     ASSERT_FALSE(r.ok()) << ratio;
@@ -114,9 +122,15 @@ TEST(BadInput, ConfigErrorsNameTheField) {
   ASSERT_TRUE(ok.ok()) << ok.error().message;
   EXPECT_DOUBLE_EQ(*ok->rho, 0.5);
   EXPECT_DOUBLE_EQ(ok->targets.band_max_hz, 25.0);
-  // Round trip of the defaults.
-  auto round = options_from_json(options_to_json(SynthesisOptions{}), "defaults");
+  // Round trip, with non-default values so that a field written or read wrongly shows.
+  SynthesisOptions changed;
+  changed.state_basis = StateBasis::modal_balanced;
+  changed.max_nesting_sweeps = 5;
+  auto round = options_from_json(options_to_json(changed), "changed");
   ASSERT_TRUE(round.ok()) << round.error().message;
+  EXPECT_EQ(round->state_basis, StateBasis::modal_balanced);
+  EXPECT_EQ(round->max_nesting_sweeps, 5);
+  EXPECT_EQ(options_to_json(round.value()), options_to_json(changed));
 }
 
 }  // namespace
