@@ -193,12 +193,14 @@ class ModeProblem {
       }
       // Stop as soon as the observed rate cannot converge within kl_max_iterations (a limit
       // cycle, or a contraction too slow), instead of running the remaining passes.
-      if (it.kl_iterations + passes_to_tolerance(change, tol) > options_.kl_max_iterations) {
+      if (const double to_go = passes_to_tolerance(change, tol);
+          it.kl_iterations + to_go > options_.kl_max_iterations) {
         std::ostringstream msg;
         msg.precision(3);
         msg << "K/L iteration would not converge in " << options_.kl_max_iterations
-            << " passes (change " << change.back() << " after " << it.kl_iterations
-            << ", contracting too slowly over the last " << kContractionWindow << ")";
+            << " passes (change " << change.back() << " after " << it.kl_iterations << " passes, "
+            << (std::isinf(to_go) ? "not contracting" : "contracting too slowly")
+            << " over the last " << kContractionWindow << ")";
         return make_error("mode " + hz(pole()), msg.str());
       }
       // Steady linear convergence (two aligned K/L steps, the second r times the first): jump to

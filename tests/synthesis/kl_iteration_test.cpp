@@ -55,7 +55,7 @@ Result<ModeDesign> design(const Case& c, const SynthesisOptions& o) {
   return design_mode(c.canonical.sys, c.inputs, c.canonical.split, c.target, {}, o);
 }
 
-// The pass count in "... after N, contracting too slowly ..." (-1 when the message has none).
+// The pass count in "... after N passes, ..." (-1 when the message has none).
 int passes_in(const std::string& message) {
   const size_t at = message.find(" after ");
   return at == std::string::npos ? -1 : std::stoi(message.substr(at + 7));
@@ -103,9 +103,12 @@ double relative(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
 
 TEST(KLIteration, NonContractingIterationStopsEarlyWithTheReason) {
   // seed 6, rho 0.01: the pass-to-pass change of K wanders between 0.03 and 0.5 without
-  // contracting (run to the limit, it fails after all 200 passes).
+  // contracting (run to the limit, it fails after all 200 passes). At pass 11 its last window
+  // fell a little (a rate too slow for 60 or 200 passes, not for 1000); at pass 13 it rose.
   const Case c = five_point_six_hz(6, 0.01);
-  for (int limit : {60, 200}) {
+  for (const auto& [limit, reason] : {std::pair<int, std::string>{60, "contracting too slowly"},
+                                      {200, "contracting too slowly"},
+                                      {1000, "not contracting"}}) {
     SynthesisOptions o = c.options;
     o.kl_max_iterations = limit;
     auto d = design(c, o);
@@ -115,7 +118,7 @@ TEST(KLIteration, NonContractingIterationStopsEarlyWithTheReason) {
     EXPECT_NE(msg.find("K/L iteration would not converge in " + std::to_string(limit) + " passes"),
               std::string::npos)
         << msg;
-    EXPECT_NE(msg.find("contracting too slowly over the last 5"), std::string::npos) << msg;
+    EXPECT_NE(msg.find(" passes, " + reason + " over the last 5)"), std::string::npos) << msg;
     // Two contraction windows are needed before any verdict, and far fewer than the limit.
     const int passes = passes_in(msg);
     EXPECT_GE(passes, 10) << msg;
@@ -147,6 +150,7 @@ TEST(KLIteration, SlowContractionStopsEarlyOnlyWhenItCannotMakeTheLimit) {
   const std::string& msg = late.error().message;
   EXPECT_NE(msg.find("mode 5.6"), std::string::npos) << msg;
   EXPECT_NE(msg.find("would not converge in 20 passes"), std::string::npos) << msg;
+  EXPECT_NE(msg.find(" passes, contracting too slowly over the last 5)"), std::string::npos) << msg;
   EXPECT_LT(passes_in(msg), 20) << msg;
   EXPECT_GE(passes_in(msg), 10) << msg;
 }
