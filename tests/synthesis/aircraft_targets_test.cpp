@@ -70,10 +70,14 @@ TEST(ReferenceAircraftTargets, ResweepRaisesATargetALaterClosurePulledBelowTheGo
       return 0.0;
     const Verdict v = validate(sys, gains.value(), options);
     double least = std::numeric_limits<double>::infinity();
+    int targets = 0;
     for (const TrackedMode& t : v.structural) {
-      if (t.target)
+      if (t.target) {
+        ++targets;
         least = std::min(least, damping_of(t.closed));
+      }
     }
+    EXPECT_EQ(targets, 3);  // none tracked would leave least infinite, passing the goal check
     return least;
   };
   SynthesisOptions once = o;

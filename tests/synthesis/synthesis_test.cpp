@@ -252,7 +252,9 @@ void expect_same_design(const lti::StateSpace& sys, const SynthesisOptions& o,
                         const std::string& what, unsigned seed) {
   auto ref = synthesize(sys, o);
   ASSERT_TRUE(ref.ok()) << what << ": " << ref.error().message;
-  auto ref_poles = eigenvalues_of(close_loop(sys, ref->G)->A);
+  auto ref_loop = close_loop(sys, ref->G);
+  ASSERT_TRUE(ref_loop.ok()) << what << ": " << ref_loop.error().message;
+  auto ref_poles = eigenvalues_of(ref_loop->A);
   ASSERT_TRUE(ref_poles.ok());
   const auto [full, diagonal] = state_transformations(sys.A.rows(), seed);
   for (const Eigen::MatrixXd* T : {&full, &diagonal}) {
@@ -261,7 +263,9 @@ void expect_same_design(const lti::StateSpace& sys, const SynthesisOptions& o,
     auto gains = synthesize(moved, o);
     ASSERT_TRUE(gains.ok()) << where << ": " << gains.error().message;
     EXPECT_LT((gains->G - ref->G).norm(), 1e-6 * ref->G.norm()) << where;
-    auto poles = eigenvalues_of(close_loop(moved, gains->G)->A);
+    auto loop = close_loop(moved, gains->G);
+    ASSERT_TRUE(loop.ok()) << where << ": " << loop.error().message;
+    auto poles = eigenvalues_of(loop->A);
     ASSERT_TRUE(poles.ok());
     const double rigid = o.rigid_max_rad_s;
     EXPECT_LT(pole_mismatch(ref_poles.value(), poles.value(), rigid), 1e-8) << where;
@@ -295,9 +299,8 @@ TEST(Synthesis, CanonicalBasisMakesGainIndependentOfStateCoordinates) {
   auto a = synthesize(sys, o);
   auto b = synthesize(in_coordinates(sys, state_transformations(sys.A.rows(), 23).second), o);
   ASSERT_TRUE(a.ok()) << a.error().message;
-  if (b.ok()) {
-    EXPECT_GT((b->G - a->G).norm(), 1e-3 * a->G.norm());
-  }
+  ASSERT_TRUE(b.ok()) << b.error().message;
+  EXPECT_GT((b->G - a->G).norm(), 1e-3 * a->G.norm());
 }
 
 // What a modal form alone does not fix: a defective double integrator at the origin (rigid
