@@ -46,7 +46,8 @@ struct SynthesisOptions {
   TargetSelection targets;
   double target_damping = 0.10;   // goal for every target mode
   double damping_margin = 0.003;  // designed for target + margin (nesting spill-over)
-  int max_nesting_sweeps = 3;     // a target pulled below the goal: redesign with its loss added
+  int max_nesting_sweeps = 3;     // >= 1; a target pulled below the goal: redesign with its
+                                  // margin raised by its shortfall plus damping_margin
   std::optional<double> rho;      // fixed LQR weight; unset: chosen per mode
   double rho_min = 1e-8;
   double rho_max = 1e6;

@@ -237,7 +237,8 @@ Result<GainSet> synthesize(const lti::StateSpace& sys, const SynthesisOptions& o
   out.times.push_back({"modal analysis + targets", seconds_since(t0)});
 
   // Sweeps: a target that a later closure pulls below the goal is designed again with its own
-  // nesting margin raised by the measured loss (the damping_margin guess made exact per mode).
+  // nesting margin raised by its shortfall plus damping_margin, margin_i += (target_damping -
+  // zeta_i) + damping_margin (the damping_margin guess corrected per mode by the measured pull).
   std::vector<double> margins(targets->size(), options.damping_margin);
   for (int sweep = 1;; ++sweep) {
     // A fixed rho does not depend on the margin: another sweep would repeat this one.

@@ -58,7 +58,8 @@ TEST(ReferenceAircraftTargets, OtherModesInTheBandAreClearlyAboveTheThreshold) {
 
 // The same three targets, designed in the `modal_balanced` basis: one sweep leaves 5.58 Hz at
 // zeta ~0.089 (the 8.01 Hz closure pulls it down past the nesting margin); the next sweep designs
-// it again with its measured loss as its own margin, and every target reaches the goal.
+// it again with its margin raised by its shortfall plus damping_margin, and every target reaches
+// the goal.
 TEST(ReferenceAircraftTargets, ResweepRaisesATargetALaterClosurePulledBelowTheGoal) {
   const lti::StateSpace& sys = plant::reference_aircraft().continuous;
   SynthesisOptions o;
