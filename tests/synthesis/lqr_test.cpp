@@ -2,8 +2,11 @@
 // optimum, flutter start by shift continuation.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
+#include <vector>
 
+#include "adapt/synthesis/descent.hpp"
 #include "adapt/synthesis/output_feedback_lqr.hpp"
 #include "adapt/synthesis/output_feedback_problem.hpp"
 #include "adapt/synthesis/rigid_body.hpp"
@@ -128,6 +131,39 @@ TEST(OutputFeedbackProblem, DenseShiftContinuationStabilisesUnstablePlant) {
   EXPECT_NEAR(sol->K(0, 0), 0.3 + std::sqrt(1.09), 1e-7);
   EXPECT_NEAR(sol->K(0, 1), 0.0, 1e-7);
   EXPECT_NEAR(sol->cost, 2.0 * (0.3 + std::sqrt(1.09)), 1e-7);
+}
+
+// The "step no longer shrinking at the cost resolution" stop compares consecutive steps at the
+// resolution only: a resolved step in between starts the comparison afresh, so a later, larger
+// step at the resolution is taken and the descent goes on to step_tolerance.
+TEST(OutputFeedbackLqr, DescentAtResolutionComparesOnlyConsecutiveSteps) {
+  auto eval = [](double cost, double gradient, double direction) {
+    CostEvaluation e;
+    e.stable = true;
+    e.cost = cost;
+    e.gradient = Eigen::MatrixXd::Constant(1, 1, gradient);
+    e.direction = Eigen::MatrixXd::Constant(1, 1, direction);
+    return e;
+  };
+  // Each evaluation is the trial of one iteration and then its successor's current point:
+  // at the resolution (slope -1e-15), resolved (slope -1e-4), at the resolution with a step twice
+  // the first one, then the necessary conditions (zero step).
+  const std::vector<CostEvaluation> script = {eval(1.0, 1e-12, -1e-3), eval(1.0, 1.0, -1e-4),
+                                              eval(1.0 - 1e-4, 1e-12, -2e-3),
+                                              eval(1.0 - 1e-4, 1e-12, 0.0)};
+  size_t calls = 0;
+  const CostFunction cost = [&](const Eigen::MatrixXd&) {
+    return script[std::min(calls++, script.size() - 1)];
+  };
+  DescentOptions o;
+  o.quadratic_refinement = false;
+  o.quasi_newton = false;
+  auto r = moerder_calise_descent(cost, Eigen::MatrixXd::Zero(1, 1), o);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_TRUE(r->converged);
+  EXPECT_EQ(r->message, "converged (step below tolerance)");
+  EXPECT_EQ(r->iterations, 3);
+  EXPECT_NEAR(r->K(0, 0), -1e-3 - 1e-4 - 2e-3, 1e-15);
 }
 
 }  // namespace
