@@ -58,7 +58,8 @@ TEST(ReferenceAircraftTargets, OtherModesInTheBandAreClearlyAboveTheThreshold) {
 
 // The same three targets, designed in the `modal_balanced` basis: one sweep leaves 5.58 Hz at
 // zeta ~0.089 (the 8.01 Hz closure pulls it down past the nesting margin); the next sweep designs
-// it again with its measured loss as its own margin, and every target reaches the goal.
+// it again with its margin raised by its shortfall plus damping_margin, and every target reaches
+// the goal.
 TEST(ReferenceAircraftTargets, ResweepRaisesATargetALaterClosurePulledBelowTheGoal) {
   const lti::StateSpace& sys = plant::reference_aircraft().continuous;
   SynthesisOptions o;
@@ -70,10 +71,14 @@ TEST(ReferenceAircraftTargets, ResweepRaisesATargetALaterClosurePulledBelowTheGo
       return 0.0;
     const Verdict v = validate(sys, gains.value(), options);
     double least = std::numeric_limits<double>::infinity();
+    int targets = 0;
     for (const TrackedMode& t : v.structural) {
-      if (t.target)
+      if (t.target) {
+        ++targets;
         least = std::min(least, damping_of(t.closed));
+      }
     }
+    EXPECT_EQ(targets, 3);  // none tracked would leave least infinite, passing the goal check
     return least;
   };
   SynthesisOptions once = o;

@@ -2,6 +2,7 @@
 // validation verdict, G C invariance to sensor units, flutter, sign cycles, determinism.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -251,7 +252,9 @@ void expect_same_design(const lti::StateSpace& sys, const SynthesisOptions& o,
                         const std::string& what, unsigned seed) {
   auto ref = synthesize(sys, o);
   ASSERT_TRUE(ref.ok()) << what << ": " << ref.error().message;
-  auto ref_poles = eigenvalues_of(close_loop(sys, ref->G)->A);
+  auto ref_loop = close_loop(sys, ref->G);
+  ASSERT_TRUE(ref_loop.ok()) << what << ": " << ref_loop.error().message;
+  auto ref_poles = eigenvalues_of(ref_loop->A);
   ASSERT_TRUE(ref_poles.ok());
   const auto [full, diagonal] = state_transformations(sys.A.rows(), seed);
   for (const Eigen::MatrixXd* T : {&full, &diagonal}) {
@@ -260,7 +263,9 @@ void expect_same_design(const lti::StateSpace& sys, const SynthesisOptions& o,
     auto gains = synthesize(moved, o);
     ASSERT_TRUE(gains.ok()) << where << ": " << gains.error().message;
     EXPECT_LT((gains->G - ref->G).norm(), 1e-6 * ref->G.norm()) << where;
-    auto poles = eigenvalues_of(close_loop(moved, gains->G)->A);
+    auto loop = close_loop(moved, gains->G);
+    ASSERT_TRUE(loop.ok()) << where << ": " << loop.error().message;
+    auto poles = eigenvalues_of(loop->A);
     ASSERT_TRUE(poles.ok());
     const double rigid = o.rigid_max_rad_s;
     EXPECT_LT(pole_mismatch(ref_poles.value(), poles.value(), rigid), 1e-8) << where;
@@ -294,9 +299,8 @@ TEST(Synthesis, CanonicalBasisMakesGainIndependentOfStateCoordinates) {
   auto a = synthesize(sys, o);
   auto b = synthesize(in_coordinates(sys, state_transformations(sys.A.rows(), 23).second), o);
   ASSERT_TRUE(a.ok()) << a.error().message;
-  if (b.ok()) {
-    EXPECT_GT((b->G - a->G).norm(), 1e-3 * a->G.norm());
-  }
+  ASSERT_TRUE(b.ok()) << b.error().message;
+  EXPECT_GT((b->G - a->G).norm(), 1e-3 * a->G.norm());
 }
 
 // What a modal form alone does not fix: a defective double integrator at the origin (rigid
@@ -363,8 +367,28 @@ TEST(Synthesis, CanonicalModelIsASimilarityTransformInModalForm) {
   EXPECT_EQ(c->sys.A.bottomLeftCorner(n - r, r).norm(), 0.0);
 }
 
+// The sensor scales see only the synthesis inputs: feed-through from an input that is not one
+// (throttle) leaves the canonical basis unchanged.
+TEST(Synthesis, CanonicalBasisIgnoresFeedThroughOfOtherInputs) {
+  lti::StateSpace sys = test::make_aeroelastic_model({});
+  const SynthesisOptions o;
+  auto used = synthesis_inputs(sys, o);
+  ASSERT_TRUE(used.ok());
+  const Eigen::Index throttle = sys.B.cols() - 1;
+  ASSERT_EQ(std::count(used->begin(), used->end(), throttle), 0);
+  for (StateBasis rule : {StateBasis::modal_inputs, StateBasis::modal_balanced}) {
+    auto a = canonical_basis(sys, used.value(), o.rigid_max_rad_s, o.rank_tolerance, rule);
+    lti::StateSpace fed = sys;
+    fed.D.col(throttle).setConstant(10.0);
+    auto b = canonical_basis(fed, used.value(), o.rigid_max_rad_s, o.rank_tolerance, rule);
+    ASSERT_TRUE(a.ok() && b.ok());
+    EXPECT_EQ((a->T - b->T).norm(), 0.0) << static_cast<int>(rule);
+  }
+}
+
 // The rho search's narrowing keeps the bracket property, reaches the ratio tolerance, needs fewer
-// evaluations than bisection (7 from a decade to 1.02) on a smooth crossing, and passes errors on.
+// evaluations than bisection (7 from a decade to 1.02) on a smooth crossing, passes errors on, and
+// rejects a ratio tolerance the bracket can never reach (<= 1) without probing.
 TEST(CrossingSearch, NarrowsADecadeToTheRatioInFewerProbesThanBisection) {
   // Damping-like: decreasing in rho, curved in log rho; crossing at rho = 2.79.
   auto f = [](double rho) { return 0.3 / (1.0 + std::sqrt(rho)) - 0.3 / (1.0 + std::sqrt(2.79)); };
@@ -388,6 +412,13 @@ TEST(CrossingSearch, NarrowsADecadeToTheRatioInFewerProbesThanBisection) {
   auto failing = narrow_crossing(start, std::nullopt, 1.02,
                                  [](double) -> Result<double> { return make_error("probe", "x"); });
   EXPECT_FALSE(failing.ok());
+
+  evaluations = 0;
+  auto unreachable = narrow_crossing(start, std::nullopt, 1.0, value);
+  ASSERT_FALSE(unreachable.ok());
+  EXPECT_NE(unreachable.error().message.find("ratio"), std::string::npos)
+      << unreachable.error().message;
+  EXPECT_EQ(evaluations, 0);
 }
 
 }  // namespace
