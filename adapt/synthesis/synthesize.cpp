@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -217,18 +218,19 @@ Result<GainSet> synthesize(const lti::StateSpace& sys, const SynthesisOptions& o
   out.synthesis_inputs = used.value();
   // In a canonical basis the design no longer depends on the model's state coordinates; G is
   // over the model's inputs and outputs, which a state transformation leaves alone.
-  Result<CanonicalModel> canonical = make_error("canonical basis", "not used");
+  std::optional<CanonicalModel> canonical;  // none: design in the model's own coordinates
   if (options.state_basis != StateBasis::model) {
-    canonical = canonical_basis(sys, out.synthesis_inputs, options.rigid_max_rad_s,
-                                options.rank_tolerance, options.state_basis);
-    if (!canonical.ok())
-      return canonical.error();
+    auto c = canonical_basis(sys, out.synthesis_inputs, options.rigid_max_rad_s,
+                             options.rank_tolerance, options.state_basis);
+    if (!c.ok())
+      return c.error();
+    canonical.emplace(std::move(c).value());
     out.times.push_back({"canonical basis", seconds_since(t0)});
     t0 = Clock::now();
   }
-  const lti::StateSpace& model = canonical.ok() ? canonical->sys : sys;
-  auto split = canonical.ok() ? Result<RigidBodySplit>(canonical->split)
-                              : split_rigid_body(sys.A, options.rigid_max_rad_s);
+  const lti::StateSpace& model = canonical ? canonical->sys : sys;
+  auto split = canonical ? Result<RigidBodySplit>(canonical->split)
+                         : split_rigid_body(sys.A, options.rigid_max_rad_s);
   if (!split.ok())
     return split.error();
   auto targets = select_targets(sys, options);  // poles do not depend on the basis
