@@ -49,4 +49,55 @@ Eigen::VectorXcd ConjugatePairs::from_real(const Eigen::VectorXd& r) const {
   return z;
 }
 
+void ConjugatePairs::scale_rows(const Eigen::VectorXcd& w, Eigen::MatrixXd& R) const {
+  // Column by column (contiguous in column-major storage).
+  for (Eigen::Index j = 0; j < R.cols(); ++j) {
+    double* col = R.col(j).data();
+    for (size_t k = 0; k < first_.size(); ++k) {
+      const Eigen::Index a = first_[k];
+      const double c = w(a).real();
+      if (!pair_[k]) {
+        col[a] *= c;
+        continue;
+      }
+      const double s = w(a).imag(), x = col[a], y = col[a + 1];
+      col[a] = c * x - s * y;
+      col[a + 1] = s * x + c * y;
+    }
+  }
+}
+
+void ConjugatePairs::scale_cols(const Eigen::VectorXcd& w, Eigen::MatrixXd& R) const {
+  const Eigen::Index m = R.rows();
+  for (size_t k = 0; k < first_.size(); ++k) {
+    const Eigen::Index a = first_[k];
+    const double c = w(a).real();
+    double* x = R.col(a).data();
+    if (!pair_[k]) {
+      for (Eigen::Index i = 0; i < m; ++i)
+        x[i] *= c;
+      continue;
+    }
+    const double s = w(a).imag();
+    double* y = R.col(a + 1).data();
+    for (Eigen::Index i = 0; i < m; ++i) {
+      const double xi = x[i], yi = y[i];
+      x[i] = c * xi + s * yi;
+      y[i] = c * yi - s * xi;
+    }
+  }
+}
+
+void ConjugatePairs::add_diagonal(const Eigen::VectorXcd& w, Eigen::MatrixXd& R) const {
+  for (size_t k = 0; k < first_.size(); ++k) {
+    const Eigen::Index a = first_[k];
+    R(a, a) += w(a).real();
+    if (!pair_[k])
+      continue;
+    R(a, a + 1) -= w(a).imag();
+    R(a + 1, a) += w(a).imag();
+    R(a + 1, a + 1) += w(a).real();
+  }
+}
+
 }  // namespace midaas::synthesis

@@ -26,10 +26,17 @@ class ConjugatePairs {
   void to_real(const Eigen::MatrixXcd& M, Eigen::MatrixXd& R) const {
     to_real([&M](Eigen::Index i, Eigen::Index j) { return M(i, j); }, R);
   }
+  // Products with the real form D_w = U diag(w) U^H of a pair-structured diagonal (per pair the
+  // block [[Re w, -Im w], [Im w, Re w]], Re w on a real eigenvalue): the real form of
+  // diag(x) M diag(y) is D_x (U M U^H) D_y, O(n^2) real work on a real form computed once.
+  void scale_rows(const Eigen::VectorXcd& w, Eigen::MatrixXd& R) const;    // R <- D_w R
+  void scale_cols(const Eigen::VectorXcd& w, Eigen::MatrixXd& R) const;    // R <- R D_w
+  void add_diagonal(const Eigen::VectorXcd& w, Eigen::MatrixXd& R) const;  // R <- R + D_w
 
  private:
   std::vector<Eigen::Index> first_;  // for each block: its first index
-  std::vector<bool> pair_;           // block is a conjugate pair (first_, first_ + 1)
+  std::vector<char> pair_;           // block is a conjugate pair (first_, first_ + 1); not
+                                     // vector<bool>: read per entry in the fast path
   Eigen::Index n_ = 0;
 };
 

@@ -7,7 +7,6 @@
 #include <vector>
 
 #include "adapt/synthesis/output_feedback_problem.hpp"
-#include "adapt/synthesis/pair_scaling.hpp"
 #include "adapt/synthesis/shift_continuation.hpp"
 
 namespace midaas::synthesis {
@@ -90,7 +89,7 @@ OutputFeedbackLqr::FastTerms OutputFeedbackLqr::fast_terms(const Eigen::RowVecto
   } else {
     t.g_cauchy_real = cauchy_real_;
   }
-  scale_rows_by_pair_diagonal(basis_.partner, t.g, t.g_cauchy_real);
+  pairs_.scale_rows(t.g, t.g_cauchy_real);
   return t;
 }
 
@@ -108,7 +107,6 @@ CostEvaluation OutputFeedbackLqr::evaluate_fast(const FastTerms& t, const Eigen:
   const Eigen::VectorXcd& g = t.g;
   const Eigen::VectorXcd& Hg = t.Hg;
   const Eigen::Index n = g.size();
-  const Eigenbasis& eb = basis_;
   // C z for pair-structured z (all three products below) through the real form: U^H C_r U z.
   const Eigen::MatrixXd& Cr = t.shift != 0.0 ? t.cauchy_real_shifted : cauchy_real_;
   auto cauchy_times = [&](const Eigen::VectorXcd& z) {
@@ -120,11 +118,10 @@ CostEvaluation OutputFeedbackLqr::evaluate_fast(const FastTerms& t, const Eigen:
   const Eigen::VectorXcd d = Eigen::VectorXcd::Ones(n) - cauchy_times(gf);
   // M = diag(d) - diag(g) C diag(f) and the right-hand sides have the conjugate-pair structure:
   // solve in the real form R = U M U^H (M^T v = b is R^T (U conj(v)) = U conj(b)), here
-  // D_d - (D_g C_r) D_f with D_g C_r fixed during the descent (pair_scaling.hpp).
-  const std::vector<Eigen::Index>& partner = eb.partner;
+  // D_d - (D_g C_r) D_f with D_g C_r fixed during the descent (ConjugatePairs::scale_rows).
   Eigen::MatrixXd R = -t.g_cauchy_real;
-  scale_cols_by_pair_diagonal(partner, f, R);
-  add_pair_diagonal(partner, d, R);
+  pairs_.scale_cols(f, R);
+  pairs_.add_diagonal(d, R);
   const lapack_int nn = static_cast<lapack_int>(n);
   std::vector<lapack_int> pivots(static_cast<size_t>(n));
   if (LAPACKE_dgetrf_work(LAPACK_COL_MAJOR, nn, nn, R.data(), nn, pivots.data()) != 0)
@@ -145,8 +142,8 @@ CostEvaluation OutputFeedbackLqr::evaluate_fast(const FastTerms& t, const Eigen:
   const Eigen::MatrixXd& CPi = t.shift != 0.0 ? t.cauchy_pi_real_shifted : cauchy_pi_real_;
   const Eigen::MatrixXd& HPi = t.shift != 0.0 ? t.H_pi_real_shifted : H_pi_real_;
   Eigen::MatrixXd T = CPi;
-  scale_rows_by_pair_diagonal(partner, f, T);
-  scale_cols_by_pair_diagonal(partner, v.conjugate(), T);
+  pairs_.scale_rows(f, T);
+  pairs_.scale_cols(v.conjugate(), T);
   R = T + T.transpose() - HPi;
   if (LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'L', nn, R.data(), nn) != 0)
     return e;

@@ -67,5 +67,31 @@ TEST(ConjugatePairs, RealFormsAreTheUnitaryTransformAndRoundTrip) {
   EXPECT_LT((cp.from_real(ur) - u).norm(), 1e-9 * u.norm());
 }
 
+// D_w products on a real form equal the real forms of the complex products with diag(w).
+TEST(ConjugatePairs, DiagonalProductsOnTheRealFormAreTheRealFormsOfTheComplexProducts) {
+  const Eigenbasis eb = random_basis(9);
+  const ConjugatePairs cp(eb.partner);
+  const Eigen::MatrixXcd M = eb.Y * Eigen::MatrixXd::Random(9, 9).cast<cd>() * eb.Y.transpose();
+  // A pair-structured diagonal: w = (c X)' for a real c.
+  const Eigen::VectorXcd w = (Eigen::RowVectorXd::Random(9).cast<cd>() * eb.X).transpose();
+  Eigen::MatrixXd R, expected;
+  cp.to_real(M, R);
+
+  Eigen::MatrixXd rows = R;
+  cp.scale_rows(w, rows);
+  cp.to_real(Eigen::MatrixXcd(w.asDiagonal() * M), expected);
+  EXPECT_LT((rows - expected).norm(), 1e-10 * expected.norm());
+
+  Eigen::MatrixXd cols = R;
+  cp.scale_cols(w, cols);
+  cp.to_real(Eigen::MatrixXcd(M * w.asDiagonal()), expected);
+  EXPECT_LT((cols - expected).norm(), 1e-10 * expected.norm());
+
+  Eigen::MatrixXd sum = R;
+  cp.add_diagonal(w, sum);
+  cp.to_real(Eigen::MatrixXcd(M + Eigen::MatrixXcd(w.asDiagonal())), expected);
+  EXPECT_LT((sum - expected).norm(), 1e-10 * expected.norm());
+}
+
 }  // namespace
 }  // namespace midaas::synthesis
