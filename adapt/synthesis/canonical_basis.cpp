@@ -91,7 +91,9 @@ Result<CanonicalModel> canonical_basis(const lti::StateSpace& sys,
   const Eigen::MatrixXcd yB = eb->Y * (split->W.transpose() * Bu).cast<cd>();
   const Eigen::MatrixXcd Cx = (bal.C * P).cast<cd>() * eb->X;
   // Modes (the Im >= 0 member of each pair) in increasing frequency: a fixed order of coordinates.
+  // is_real(i): the i-th of them is a real pole (its own partner), one coordinate, not two.
   std::vector<Eigen::Index> modes;
+  auto is_real = [&](size_t i) { return eb->partner[size_t(modes[i])] == modes[i]; };
   for (Eigen::Index j = 0; j < nr; ++j) {
     if (eb->lambda(j).imag() >= 0.0)
       modes.push_back(j);
@@ -106,8 +108,8 @@ Result<CanonicalModel> canonical_basis(const lti::StateSpace& sys,
   for (size_t i = 0; i < modes.size();) {
     size_t end = i + 1;
     const cd lam = eb->lambda(modes[i]);
-    const bool real = eb->partner[size_t(modes[i])] == modes[i];
-    while (end < modes.size() && (eb->partner[size_t(modes[end])] == modes[end]) == real &&
+    const bool real = is_real(i);
+    while (end < modes.size() && is_real(end) == real &&
            std::abs(eb->lambda(modes[end]) - lam) <= kSameEigenvalue * std::max(1.0, std::abs(lam)))
       ++end;
     groups.emplace_back(i, end);
@@ -121,7 +123,7 @@ Result<CanonicalModel> canonical_basis(const lti::StateSpace& sys,
     Eigen::MatrixXcd residue = Eigen::MatrixXcd::Zero(bal.C.rows(), yB.cols());
     for (size_t k = first; k < last; ++k)
       residue += Cx.col(modes[k]) * yB.row(modes[k]);
-    const double copies = eb->partner[size_t(modes[first])] == modes[first] ? 1.0 : 2.0;
+    const double copies = is_real(first) ? 1.0 : 2.0;
     s2 += copies * residue.rowwise().squaredNorm();
   }
   for (Eigen::Index i = 0; i < sensor.size(); ++i)
@@ -134,7 +136,7 @@ Result<CanonicalModel> canonical_basis(const lti::StateSpace& sys,
   for (auto [i, end] : groups) {
     // A repeated pole's canonical basis makes its input couplings orthonormal (y B rows), unique
     // up to a unitary change that X0 = I does not see.
-    const bool real = eb->partner[size_t(modes[i])] == modes[i];
+    const bool real = is_real(i);
     const auto d = static_cast<Eigen::Index>(end - i);
     if (d > 1) {
       Eigen::MatrixXcd F(d, yB.cols()), XE(nr, d), YE(d, nr);
@@ -197,7 +199,7 @@ Result<CanonicalModel> canonical_basis(const lti::StateSpace& sys,
   for (size_t i = 0; i < modes.size(); ++i) {
     const Eigen::VectorXcd x = Xs.col(Eigen::Index(i));
     const Eigen::RowVectorXcd y = Ys.row(Eigen::Index(i));
-    if (eb->partner[size_t(modes[i])] == modes[i]) {
+    if (is_real(i)) {
       R.col(col) = x.real();
       R_inv.row(col) = y.real();
       ++col;
