@@ -55,6 +55,7 @@ json gain_set_to_json(const GainSet& gains, const Verdict& verdict) {
     modes.push_back(e);
   }
   j["modes"] = modes;
+  j["notes"] = gains.notes;
   json checks = json::array();
   for (const Check& c : verdict.checks) {
     checks.push_back({{"name", c.name},

@@ -1,7 +1,7 @@
 #pragma once
 // Gain-set files: G (m x p, variable `G`) in a .mat file, and beside it (same path, .json) the
-// channel names, per-mode K_i, L_i, rho, damping and the `valid` flag with the verdict's checks.
-// Only a validated gain set may be written with valid = true.
+// channel names, per-mode K_i, L_i, rho, damping and the `valid` flag with the verdict's checks,
+// and the synthesis notes. Only a validated gain set may be written with valid = true.
 
 #include <filesystem>
 

@@ -30,21 +30,29 @@ std::string fmt(double v, int precision = 4) {
   return s.str();
 }
 
-// One pass over the targets in order, each designed (for goal + its margin) on the closed loop
-// of the ones before. Fills out.G and out.modes; returns every target's pole after all closures
-// (the designed ones only if `final_poles`: a dense eigenvalue check).
-Result<std::vector<cd>> design_sweep(const lti::StateSpace& model, const RigidBodySplit& split,
-                                     const std::vector<Eigen::Index>& inputs,
-                                     const std::vector<TargetMode>& targets,
-                                     const std::vector<double>& margins,
-                                     const SynthesisOptions& options, const std::string& label,
-                                     bool final_poles, GainSet& out) {
-  lti::StateSpace current = model;  // nested closed loop, all inputs
+// One pass's gains: G = sum K_i L_i over the designed targets, and every target's pole after all
+// closures.
+struct Sweep {
+  Eigen::MatrixXd G;
+  std::vector<ModeGain> modes;
   std::vector<cd> tracked;
+};
+
+// One pass over the targets in order, each designed (for goal + its margin) on the closed loop
+// of the ones before; appends its stage times. The tracked poles are the designed ones only if
+// `final_poles` (a dense eigenvalue check).
+Result<Sweep> design_sweep(const lti::StateSpace& model, const RigidBodySplit& split,
+                           const std::vector<Eigen::Index>& inputs,
+                           const std::vector<TargetMode>& targets,
+                           const std::vector<double>& margins, const SynthesisOptions& options,
+                           const std::string& label, bool final_poles,
+                           std::vector<StageTime>& times) {
+  lti::StateSpace current = model;  // nested closed loop, all inputs
+  Sweep out;
+  std::vector<cd>& tracked = out.tracked;
   for (const TargetMode& t : targets)
     tracked.push_back(t.pole);
   out.G = Eigen::MatrixXd::Zero(model.B.cols(), model.C.rows());
-  out.modes.clear();
   for (size_t i = 0; i < targets.size(); ++i) {
     const auto t0 = Clock::now();
     std::vector<cd> later(tracked.begin() + static_cast<std::ptrdiff_t>(i) + 1, tracked.end());
@@ -69,7 +77,7 @@ Result<std::vector<cd>> design_sweep(const lti::StateSpace& model, const RigidBo
     current = std::move(next.value());
     out.G += mg.K * mg.L;
     out.modes.push_back(std::move(mg));
-    out.times.push_back(
+    times.push_back(
         {"design mode " + fmt(targets[i].frequency_hz, 3) + " Hz" + label, seconds_since(t0)});
   }
   // The designed targets after the later closures: the nearest closed-loop pole (they move by
@@ -84,7 +92,7 @@ Result<std::vector<cd>> design_sweep(const lti::StateSpace& model, const RigidBo
       tracked[i] = poles.value()(k);
     }
   }
-  return tracked;
+  return out;
 }
 
 }  // namespace
@@ -247,14 +255,23 @@ Result<GainSet> synthesize(const lti::StateSpace& sys, const SynthesisOptions& o
     const bool last = options.rho || sweep >= options.max_nesting_sweeps;
     const std::string label = sweep > 1 ? " (sweep " + std::to_string(sweep) + ")" : "";
     auto done = design_sweep(model, split.value(), out.synthesis_inputs, targets.value(), margins,
-                             options, label, !last, out);
-    if (!done.ok())
-      return done.error();
+                             options, label, !last, out.times);
+    if (!done.ok()) {
+      if (sweep == 1)
+        return done.error();
+      // The previous sweep's gains are complete; the targets it left below the goal fail
+      // validation (which says by how much), so they are kept with the reason instead of lost.
+      out.notes.push_back("re-sweep " + std::to_string(sweep) + " failed, G is sweep " +
+                          std::to_string(sweep - 1) + "'s: " + done.error().message);
+      break;
+    }
+    out.G = std::move(done->G);
+    out.modes = std::move(done->modes);
     if (last)
       break;
     bool short_of_goal = false;
     for (size_t i = 0; i < margins.size(); ++i) {
-      const double zeta = damping_of(done.value()[i]);
+      const double zeta = damping_of(done->tracked[i]);
       if (zeta < options.target_damping) {
         short_of_goal = true;
         margins[i] += options.target_damping + options.damping_margin - zeta;

@@ -42,6 +42,9 @@ struct GainSet {
   std::vector<Eigen::Index> synthesis_inputs;  // columns of B used
   std::vector<ModeGain> modes;                 // in design order
   std::vector<StageTime> times;
+  // What did not work but is not an error: a re-sweep that failed (G is then the last complete
+  // sweep's, whose targets below the goal fail validation), with the reason.
+  std::vector<std::string> notes;
 };
 
 // Inputs used for synthesis: every input whose name does not start with the excluded prefix

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <numbers>
 #include <random>
 #include <string>
@@ -14,6 +15,7 @@
 #include "adapt/synthesis/closed_loop.hpp"
 #include "adapt/synthesis/crossing_search.hpp"
 #include "adapt/synthesis/eigenbasis.hpp"
+#include "adapt/synthesis/gain_set_file.hpp"
 #include "adapt/synthesis/mode_design.hpp"
 #include "adapt/synthesis/synthesize.hpp"
 #include "adapt/synthesis/validation.hpp"
@@ -104,6 +106,51 @@ TEST(Synthesis, FlutterModeIsStabilisedAndDamped) {
   const Verdict v = validate(sys, gains.value(), o);
   EXPECT_TRUE(v.valid) << v.failures();
   EXPECT_LT(v.closed_loop_abscissa, 0.0);
+}
+
+// A re-sweep that fails keeps the last complete sweep's gains and says why. 21 sensors, seed 5:
+// the 8 and 9.8 Hz closures pull 5.6 Hz to zeta 0.090, so sweep 2 redesigns it for 0.116, which
+// needs ||K|| = 10.8 (sweep 1: 8.14, 6.72, 6.99); a gain bound of 9.5 lets sweep 1 through and
+// stops sweep 2 (fit and modal filter).
+TEST(Synthesis, FailedResweepKeepsTheLastCompleteSweepAndSaysWhy) {
+  test::SyntheticSpec spec;
+  spec.sensors = 21;
+  spec.seed = 5;
+  const lti::StateSpace sys = test::make_aeroelastic_model(spec);
+  SynthesisOptions o;
+  o.targets.band_max_hz = 12.0;
+  o.targets.damping_threshold = 0.05;
+  o.max_mode_gain = 9.5;
+  SynthesisOptions one = o;
+  one.max_nesting_sweeps = 1;
+  auto first = synthesize(sys, one);
+  ASSERT_TRUE(first.ok()) << first.error().message;
+  EXPECT_TRUE(first->notes.empty());
+  auto gains = synthesize(sys, o);
+  ASSERT_TRUE(gains.ok()) << gains.error().message;
+  EXPECT_EQ(gains->G, first->G);
+  ASSERT_EQ(gains->modes.size(), 3u);
+  ASSERT_EQ(gains->notes.size(), 1u);
+  const std::string& note = gains->notes[0];
+  EXPECT_NE(note.find("re-sweep 2 failed, G is sweep 1's: mode 5.6 Hz"), std::string::npos) << note;
+  EXPECT_NE(note.find("max_mode_gain 9.5"), std::string::npos) << note;
+  // Not valid: the structured verdict names the target left short and by how much.
+  const Verdict v = validate(sys, gains.value(), o);
+  EXPECT_FALSE(v.valid);
+  const nlohmann::json j = gain_set_to_json(gains.value(), v);
+  EXPECT_FALSE(j.at("valid").get<bool>());
+  EXPECT_EQ(j.at("notes"), nlohmann::json(gains->notes));
+  int short_targets = 0;
+  for (const Check& c : v.checks) {
+    if (c.name.rfind("target damping", 0) == 0 && !c.passed) {
+      ++short_targets;
+      EXPECT_NE(c.name.find("5.6 Hz"), std::string::npos) << c.name;
+      EXPECT_LT(c.value, o.target_damping);
+      EXPECT_GT(c.value, 0.08);
+      EXPECT_EQ(c.limit, o.target_damping);
+    }
+  }
+  EXPECT_EQ(short_targets, 1) << v.failures();
 }
 
 TEST(Synthesis, DeterministicAndExactDcOption) {
