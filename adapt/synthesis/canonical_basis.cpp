@@ -103,18 +103,28 @@ Result<CanonicalModel> canonical_basis(const lti::StateSpace& sys,
     return fa != fb ? fa < fb : eb->lambda(a).real() < eb->lambda(b).real();
   });
   // Repeated poles (identical actuators): their eigenvectors are any basis of the eigenspace, so
-  // only the eigenspace's residue C X_E Y_E B is a property of the system. Groups of `modes`.
+  // only the eigenspace's residue C X_E Y_E B is a property of the system. Groups of `modes`: each
+  // mode with every later one of its kind (real or pair) whose pole is within the tolerance of it,
+  // compared pole to pole (roundoff can sort another pole of the same modulus between two members
+  // of a group); the members are moved next to each other, their coordinates are one block.
   std::vector<std::pair<size_t, size_t>> groups;
-  for (size_t i = 0; i < modes.size();) {
-    size_t end = i + 1;
+  std::vector<Eigen::Index> grouped;
+  std::vector<bool> taken(modes.size(), false);
+  for (size_t i = 0; i < modes.size(); ++i) {
+    if (taken[i])
+      continue;
     const cd lam = eb->lambda(modes[i]);
-    const bool real = is_real(i);
-    while (end < modes.size() && is_real(end) == real &&
-           std::abs(eb->lambda(modes[end]) - lam) <= kSameEigenvalue * std::max(1.0, std::abs(lam)))
-      ++end;
-    groups.emplace_back(i, end);
-    i = end;
+    const size_t first = grouped.size();
+    for (size_t j = i; j < modes.size(); ++j) {
+      if (!taken[j] && is_real(j) == is_real(i) &&
+          std::abs(eb->lambda(modes[j]) - lam) <= kSameEigenvalue * std::max(1.0, std::abs(lam))) {
+        taken[j] = true;
+        grouped.push_back(modes[j]);
+      }
+    }
+    groups.emplace_back(first, grouped.size());
   }
+  modes = std::move(grouped);
   // Each sensor normalised by its modal residue norm sqrt(sum_E |C_i X_E Y_E B|^2 + |D_i|^2) over
   // the eigenspaces E (a pair counts with its conjugate): unit-free and the same in every basis.
   Eigen::VectorXd sensor(bal.C.rows());

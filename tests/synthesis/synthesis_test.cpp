@@ -414,6 +414,78 @@ TEST(Synthesis, CanonicalModelIsASimilarityTransformInModalForm) {
   EXPECT_EQ(c->sys.A.bottomLeftCorner(n - r, r).norm(), 0.0);
 }
 
+// A repeated pole (members equal within the grouping tolerance, 1e-8 relative; here 2e-10, as
+// roundoff leaves them) with another pole of the same modulus sorted between its members in the
+// |lambda| order: a pair (other damping) or a real pole. The members still form one eigenspace,
+// whose canonical basis makes their input couplings y B orthonormal (one at a time they would
+// only be unit rows, 0.71 apart).
+TEST(Synthesis, CanonicalBasisGroupsARepeatedPoleAcrossAnEqualModulusPole) {
+  const double w = 5.0, sigma = -0.5, omega = std::sqrt(w * w - sigma * sigma);
+  for (const bool between_is_real : {false, true}) {
+    // Rigid pole -0.1, the repeated pair at |lambda| = 5 and 5 (1 + 2e-10), between them
+    // |lambda| = 5 (1 + 1e-10).
+    const Eigen::Index n = between_is_real ? 6 : 7;
+    lti::StateSpace sys;
+    sys.A = Eigen::MatrixXd::Zero(n, n);
+    sys.A(0, 0) = -0.1;
+    for (Eigen::Index k = 0; k < 2; ++k) {
+      const double f = k == 0 ? 1.0 : 1.0 + 2e-10;
+      sys.A.block(1 + 2 * k, 1 + 2 * k, 2, 2) << f * sigma, f * omega, -f * omega, f * sigma;
+    }
+    const double wq = w * (1.0 + 1e-10);
+    if (between_is_real) {
+      sys.A(5, 5) = -wq;
+    } else {
+      const double sq = -2.0;
+      sys.A.block(5, 5, 2, 2) << sq, std::sqrt(wq * wq - sq * sq), -std::sqrt(wq * wq - sq * sq),
+          sq;
+    }
+    sys.B = Eigen::MatrixXd::Zero(n, 2);
+    sys.B.row(0) << 0.3, 0.2;
+    sys.B.row(1) << 1.0, 0.0;  // couplings of the repeated pair's members: [1, 0], [1, 1] / sqrt 2
+    sys.B.row(3) << 1.0, 1.0;
+    sys.B.row(5) << 0.4, 0.7;
+    sys.C = Eigen::MatrixXd::Zero(3, n);
+    for (Eigen::Index i = 0; i < 3; ++i) {
+      for (Eigen::Index j = 0; j < n; ++j)
+        sys.C(i, j) = std::cos(1.0 + 3.0 * static_cast<double>(i) + static_cast<double>(j));
+    }
+    sys.D = Eigen::MatrixXd::Zero(3, 2);
+    // The premise: in the |lambda| order the middle of the three poles at 5 is the other one.
+    const Eigen::VectorXcd poles = sys.A.eigenvalues();
+    std::vector<cd> at_five;
+    for (const cd& p : poles) {
+      if (std::abs(p) > 1.0 && p.imag() >= 0.0)
+        at_five.push_back(p);
+    }
+    std::sort(at_five.begin(), at_five.end(), [](cd a, cd b) { return std::abs(a) < std::abs(b); });
+    ASSERT_EQ(at_five.size(), 3u);
+    EXPECT_NEAR(at_five[0].real(), sigma, 1e-9);
+    EXPECT_GT(std::abs(at_five[1].real() - sigma), 1.0);
+    EXPECT_NEAR(at_five[2].real(), sigma, 1e-9);
+    auto c = canonical_basis(sys, {0, 1}, 1.0, 1e-10, StateBasis::modal_inputs);
+    ASSERT_TRUE(c.ok()) << c.error().message;
+    ASSERT_EQ(c->split.V.cols(), 1);
+    // The repeated pair's coordinates: the 2x2 diagonal blocks with real part sigma.
+    std::vector<Eigen::RowVectorXcd> couplings;
+    for (Eigen::Index i = 1; i + 1 < n; ++i) {
+      const double re = 0.5 * (c->sys.A(i, i) + c->sys.A(i + 1, i + 1));
+      if (std::abs(c->sys.A(i + 1, i)) > 1.0 && std::abs(re - sigma) < 1e-6) {
+        // Real form rows sqrt2 Re(y B), -sqrt2 Im(y B).
+        couplings.push_back((c->sys.B.row(i).cast<cd>() - cd(0.0, 1.0) * c->sys.B.row(i + 1)) /
+                            std::numbers::sqrt2);
+        ++i;
+      }
+    }
+    ASSERT_EQ(couplings.size(), 2u) << "real between: " << between_is_real;
+    EXPECT_NEAR(couplings[0].norm(), 1.0, 1e-9);
+    EXPECT_NEAR(couplings[1].norm(), 1.0, 1e-9);
+    EXPECT_LT(std::abs(couplings[0].dot(couplings[1])), 1e-9)
+        << "real between: " << between_is_real << ", inner product "
+        << std::abs(couplings[0].dot(couplings[1]));
+  }
+}
+
 // The sensor scales see only the synthesis inputs: feed-through from an input that is not one
 // (throttle) leaves the canonical basis unchanged.
 TEST(Synthesis, CanonicalBasisIgnoresFeedThroughOfOtherInputs) {
