@@ -486,6 +486,34 @@ TEST(Synthesis, CanonicalBasisGroupsARepeatedPoleAcrossAnEqualModulusPole) {
   }
 }
 
+// A rigid and a non-rigid pole within roundoff of each other on either side of the rigid-body
+// radius: LAPACK dtrsyl reports info 1 (it solved a perturbed equation; the decoupling would be
+// X ~ 1 / 1.1e-16), which is an error, not a basis; apart, the same coupling decouples.
+TEST(Synthesis, CanonicalBasisRejectsRigidAndNonRigidPolesAtTheSameValue) {
+  lti::StateSpace sys;
+  sys.A.resize(2, 2);
+  const double rigid = -std::nextafter(1.0, 0.0);  // |lambda| < 1 (the radius): rigid
+  sys.A << rigid, 1.0, 0.0, -1.0;
+  sys.B = Eigen::MatrixXd::Ones(2, 1);
+  sys.C = Eigen::MatrixXd::Ones(1, 2);
+  sys.D = Eigen::MatrixXd::Zero(1, 1);
+  auto c = canonical_basis(sys, {0}, 1.0, 1e-10, StateBasis::modal_inputs);
+  ASSERT_FALSE(c.ok());
+  EXPECT_NE(c.error().message.find("share (near) eigenvalues (LAPACK dtrsyl info 1)"),
+            std::string::npos)
+      << c.error().message;
+  SynthesisOptions o;
+  o.rigid_max_rad_s = 1.0;
+  auto gains = synthesize(sys, o);
+  ASSERT_FALSE(gains.ok());
+  EXPECT_NE(gains.error().message.find("dtrsyl info 1"), std::string::npos)
+      << gains.error().message;
+  sys.A(1, 1) = -1.5;
+  auto apart = canonical_basis(sys, {0}, 1.0, 1e-10, StateBasis::modal_inputs);
+  ASSERT_TRUE(apart.ok()) << apart.error().message;
+  EXPECT_EQ(apart->split.V.cols(), 1);
+}
+
 // The sensor scales see only the synthesis inputs: feed-through from an input that is not one
 // (throttle) leaves the canonical basis unchanged.
 TEST(Synthesis, CanonicalBasisIgnoresFeedThroughOfOtherInputs) {
@@ -538,6 +566,33 @@ TEST(CrossingSearch, NarrowsADecadeToTheRatioInFewerProbesThanBisection) {
   EXPECT_NE(unreachable.error().message.find("ratio"), std::string::npos)
       << unreachable.error().message;
   EXPECT_EQ(evaluations, 0);
+}
+
+// The probe cap: a step-like crossing (values 1e-12 below it, -1 above) sends every
+// interpolation next to the low end, so each halving of the bracket takes three probes; to a
+// ratio of 1 + 1e-9 from a decade that is 85 probes (bisection alone: 32), so the search stops at
+// 64 with the reason instead of probing on. To 1.02 the same function closes in 16.
+TEST(CrossingSearch, StopsAndReportsAfter64Probes) {
+  auto f = [](double rho) { return rho < 2.79 ? 1e-12 : -1.0; };
+  int evaluations = 0;
+  auto value = [&](double rho) -> Result<double> {
+    ++evaluations;
+    return f(rho);
+  };
+  const CrossingBracket start{{1.0, f(1.0)}, {10.0, f(10.0)}};
+  auto capped = narrow_crossing(start, std::nullopt, 1.0 + 1e-9, value);
+  ASSERT_FALSE(capped.ok());
+  EXPECT_EQ(evaluations, 64);
+  EXPECT_NE(capped.error().message.find("not narrowed to"), std::string::npos)
+      << capped.error().message;
+  EXPECT_NE(capped.error().message.find("in 64 probes"), std::string::npos)
+      << capped.error().message;
+  evaluations = 0;
+  auto coarse = narrow_crossing(start, std::nullopt, 1.02, value);
+  ASSERT_TRUE(coarse.ok()) << coarse.error().message;
+  EXPECT_EQ(evaluations, 16);
+  EXPECT_LE(coarse->lo.rho, 2.79);
+  EXPECT_GT(coarse->hi.rho, 2.79);
 }
 
 }  // namespace
