@@ -207,6 +207,12 @@ Result<SynthesisOptions> options_from_json(const json& j, const std::string& whe
     return make_error(where, "max_nesting_sweeps must be >= 1");
   if (!(o.rho_ratio_tolerance > 1.0))  // the rho search narrows hi/lo below it: must exceed 1
     return make_error(where, "rho_ratio_tolerance must be > 1");
+  if (!(o.kl_tolerance >= kMinKlTolerance)) {
+    return make_error(where,
+                      "kl_tolerance must be >= 1e-6 (the LQR's cost resolution cannot verify a "
+                      "tighter K/L fixed point), got " +
+                          json(o.kl_tolerance).dump());
+  }
   if (!(o.targets.min_relative_peak >= 0.0 && o.targets.min_relative_peak <= 1.0)) {
     return make_error(where, "targets: min_relative_peak must be in [0, 1]");
   }

@@ -39,6 +39,12 @@ struct ValidationOptions {
   int homotopy_steps = 20;  // pole tracking, G scaled 0 -> 1
 };
 
+// The smallest kl_tolerance the K/L iteration can honour. The LQR descent accepts a step by its
+// cost, resolved to 1e-13 |J|; near the optimum that leaves K known to about sqrt(1e-13), and a
+// pass that cannot resolve a decrease returns its start, which counts as converged. Measured
+// (README "K/L iteration"): below 1e-6 designs claim convergence up to 8.1e-7 from an exact pass.
+constexpr double kMinKlTolerance = 1e-6;
+
 struct SynthesisOptions {
   double rigid_max_rad_s = 6.283185307179586;      // |lambda| below: rigid body (2 pi rad/s)
   double structural_max_hz = 50.0;                 // non-rigid pairs above: not structural
@@ -61,7 +67,7 @@ struct SynthesisOptions {
   double rank_tolerance = 1e-10;         // pseudo-inverse / null space (relative)
   double reachability_tolerance = 1e-8;  // |y B| / (||y|| ||B||) below: unreachable mode
   int kl_max_iterations = 60;
-  double kl_tolerance = 1e-6;    // relative change of K, L (up to sign)
+  double kl_tolerance = 1e-6;    // relative change of K, L (up to sign); >= kMinKlTolerance
   int pole_tracking_steps = 16;  // secular-equation homotopy per closure
   LqrOptions lqr;
   ValidationOptions validation;

@@ -117,6 +117,18 @@ TEST(BadInput, ConfigErrorsNameTheField) {
     EXPECT_NE(r.error().message.find("rho_ratio_tolerance"), std::string::npos)
         << r.error().message;
   }
+  // Below the LQR's resolution of K (README "K/L iteration") the K/L stop would claim too much.
+  for (double tol : {9.9e-7, 1e-7, 1e-12, 0.0, -1e-6}) {
+    r = options_from_json(nlohmann::json{{"kl_tolerance", tol}}, "cfg.json");
+    ASSERT_FALSE(r.ok()) << tol;
+    EXPECT_NE(r.error().message.find("kl_tolerance must be >= 1e-6"), std::string::npos)
+        << r.error().message;
+  }
+  for (double tol : {1e-6, 1e-4}) {
+    r = options_from_json(nlohmann::json{{"kl_tolerance", tol}}, "cfg.json");
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    EXPECT_EQ(r->kl_tolerance, tol);
+  }
   auto ok = options_from_json(nlohmann::json{{"rho", 0.5}, {"targets", {{"band_max_hz", 25.0}}}},
                               "cfg.json");
   ASSERT_TRUE(ok.ok()) << ok.error().message;
