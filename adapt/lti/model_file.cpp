@@ -24,6 +24,11 @@ std::string lower_extension(const std::filesystem::path& file) {
   return ext;
 }
 
+Error unknown_extension(const std::filesystem::path& file, const std::string& ext) {
+  return make_error(file.string(),
+                    "unknown model file extension '" + ext + "' (expected .mat or .json)");
+}
+
 // A MATLAB `ss` (or tf/zpk/idss) object is saved as a class object, an opaque MCOS object or,
 // as seen through libmatio, sometimes a struct: none holds A B C D as plain matrices.
 std::optional<MatFileReader::Variable> find_object(const MatFileReader& reader) {
@@ -152,7 +157,7 @@ void fill_empty(Eigen::MatrixXd& m, Eigen::Index rows, Eigen::Index cols) {
     m.resize(rows, cols);
 }
 
-Result<StateSpace> read_json(const std::filesystem::path& file) {
+Result<nlohmann::json> parse_json_object(const std::filesystem::path& file) {
   const std::string where = file.string();
   std::ifstream in(file);
   if (!in) {
@@ -168,6 +173,15 @@ Result<StateSpace> read_json(const std::filesystem::path& file) {
   }
   if (!j.is_object())
     return make_error(where, "must hold a JSON object {\"A\": ..., ...}");
+  return j;
+}
+
+Result<StateSpace> read_json(const std::filesystem::path& file) {
+  const std::string where = file.string();
+  auto parsed = parse_json_object(file);
+  if (!parsed)
+    return parsed.error();
+  const nlohmann::json& j = *parsed;
   StateSpace sys;
   for (auto [name, target] : {std::pair{"A", &sys.A}, std::pair{"B", &sys.B},
                               std::pair{"C", &sys.C}, std::pair{"D", &sys.D}}) {
@@ -220,12 +234,18 @@ nlohmann::json json_rows(const Eigen::MatrixXd& m) {
   return rows;
 }
 
-Status write_json(const StateSpace& sys, const std::filesystem::path& file) {
+Status write_json(const StateSpace& sys, const Disturbances& w, const std::filesystem::path& file) {
   nlohmann::json j;
   j["A"] = json_rows(sys.A);
   j["B"] = json_rows(sys.B);
   j["C"] = json_rows(sys.C);
   j["D"] = json_rows(sys.D);
+  if (!w.empty()) {
+    j["Bw"] = json_rows(w.Bw);
+    j["Dw"] = json_rows(w.Dw);
+    if (!w.names.empty())
+      j["disturbance_names"] = w.names;
+  }
   j["Ts"] = sys.Ts;
   if (!sys.input_names.empty())
     j["input_names"] = sys.input_names;
@@ -243,7 +263,8 @@ Status write_json(const StateSpace& sys, const std::filesystem::path& file) {
   return {};
 }
 
-Status write_mat(const StateSpace& sys, const std::filesystem::path& file) {
+Status write_mat(const StateSpace& sys, const Disturbances& dist,
+                 const std::filesystem::path& file) {
   Result<MatFileWriter> created = MatFileWriter::create(file);
   if (!created)
     return created.error();
@@ -253,6 +274,8 @@ Status write_mat(const StateSpace& sys, const std::filesystem::path& file) {
     if (Status s = w.matrix(name, *m); !s)
       return s;
   }
+  if (Status s = write_disturbances(w, dist); !s)
+    return s;
   if (Status s = w.scalar("Ts", sys.Ts); !s)
     return s;
   for (auto [name, v] :
@@ -266,7 +289,79 @@ Status write_mat(const StateSpace& sys, const std::filesystem::path& file) {
   return w.close();
 }
 
+// Bw and Dw come together or not at all: one without the other is a half-declared input.
+Status check_pair(bool has_bw, bool has_dw, const std::string& where) {
+  if (has_bw == has_dw)
+    return {};
+  return make_error(where, std::string(has_bw ? "Bw without Dw" : "Dw without Bw") +
+                               " (disturbance inputs need both, or neither)");
+}
+
+Result<Disturbances> read_mat_disturbances(const std::filesystem::path& file) {
+  Result<MatFileReader> opened = MatFileReader::open(file);
+  if (!opened)
+    return opened.error();
+  const MatFileReader& reader = *opened;
+  Disturbances w;
+  if (Status s = check_pair(reader.has("Bw"), reader.has("Dw"), file.string()); !s)
+    return s.error();
+  if (!reader.has("Dw"))
+    return w;
+  for (auto [name, target] : {std::pair{"Bw", &w.Bw}, std::pair{"Dw", &w.Dw}}) {
+    Result<Eigen::MatrixXd> m = reader.matrix(name);
+    if (!m)
+      return m.error();
+    *target = std::move(*m);
+  }
+  if (reader.has("disturbance_names")) {
+    Result<std::vector<std::string>> names = reader.strings("disturbance_names");
+    if (!names)
+      return names.error();
+    w.names = std::move(*names);
+  }
+  return w;
+}
+
+Result<Disturbances> read_json_disturbances(const std::filesystem::path& file) {
+  const std::string where = file.string();
+  auto parsed = parse_json_object(file);
+  if (!parsed)
+    return parsed.error();
+  const nlohmann::json& j = *parsed;
+  Disturbances w;
+  if (Status s = check_pair(j.contains("Bw"), j.contains("Dw"), where); !s)
+    return s.error();
+  if (!j.contains("Dw"))
+    return w;
+  for (auto [name, target] : {std::pair{"Bw", &w.Bw}, std::pair{"Dw", &w.Dw}}) {
+    Result<Eigen::MatrixXd> m = json_matrix(j[name], name, where);
+    if (!m)
+      return m.error();
+    *target = std::move(*m);
+  }
+  if (j.contains("disturbance_names")) {
+    const auto& arr = j["disturbance_names"];
+    if (!arr.is_array() ||
+        !std::all_of(arr.begin(), arr.end(), [](const auto& v) { return v.is_string(); })) {
+      return make_error(where, "field \"disturbance_names\" must be an array of strings");
+    }
+    for (const auto& v : arr)
+      w.names.push_back(v.get<std::string>());
+  }
+  return w;
+}
+
 }  // namespace
+
+Status write_disturbances(MatFileWriter& out, const Disturbances& w) {
+  if (w.empty())
+    return {};
+  if (Status s = out.matrix("Bw", w.Bw); !s)
+    return s;
+  if (Status s = out.matrix("Dw", w.Dw); !s)
+    return s;
+  return w.names.empty() ? Status{} : out.strings("disturbance_names", w.names);
+}
 
 Result<StateSpace> read_model(const std::filesystem::path& file) {
   const std::string ext = lower_extension(file);
@@ -274,20 +369,41 @@ Result<StateSpace> read_model(const std::filesystem::path& file) {
     return read_mat(file);
   if (ext == ".json")
     return read_json(file);
-  return make_error(file.string(),
-                    "unknown model file extension '" + ext + "' (expected .mat or .json)");
+  return unknown_extension(file, ext);
 }
 
-Status write_model(const StateSpace& sys, const std::filesystem::path& file) {
+Status write_model(const StateSpace& sys, const std::filesystem::path& file,
+                   const Disturbances& disturbances) {
   if (Status s = validate(sys, file.string()); !s)
     return s;
+  if (!disturbances.empty()) {
+    if (Status s = validate(disturbances, sys, file.string()); !s)
+      return s;
+  }
   const std::string ext = lower_extension(file);
   if (ext == ".mat")
-    return write_mat(sys, file);
+    return write_mat(sys, disturbances, file);
   if (ext == ".json")
-    return write_json(sys, file);
-  return make_error(file.string(),
-                    "unknown model file extension '" + ext + "' (expected .mat or .json)");
+    return write_json(sys, disturbances, file);
+  return unknown_extension(file, ext);
+}
+
+Result<Disturbances> read_disturbances(const std::filesystem::path& file, const StateSpace& sys) {
+  const std::string ext = lower_extension(file);
+  if (ext != ".mat" && ext != ".json") {
+    return unknown_extension(file, ext);
+  }
+  Result<Disturbances> w =
+      ext == ".mat" ? read_mat_disturbances(file) : read_json_disturbances(file);
+  if (!w)
+    return w;
+  if (w->empty()) {
+    w->Bw.resize(sys.A.rows(), 0);
+    w->Dw.resize(sys.C.rows(), 0);
+  }
+  if (Status s = validate(*w, sys, file.string()); !s)
+    return s.error();
+  return w;
 }
 
 }  // namespace midaas::lti

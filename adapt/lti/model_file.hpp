@@ -6,12 +6,20 @@
 
 #include <filesystem>
 
+#include "adapt/lti/mat_file.hpp"
 #include "adapt/lti/state_space.hpp"
 #include "platform/core/result.hpp"
 
 namespace midaas::lti {
 
 Result<StateSpace> read_model(const std::filesystem::path& file);
-Status write_model(const StateSpace& sys, const std::filesystem::path& file);
+// With disturbances (non-empty): also Bw, Dw and disturbance_names.
+Status write_model(const StateSpace& sys, const std::filesystem::path& file,
+                   const Disturbances& disturbances = {});
+// The disturbance variables alone, into a .mat another writer is filling (plant_sim's export).
+Status write_disturbances(MatFileWriter& out, const Disturbances& disturbances);
+// The model's unmeasured disturbance inputs: .mat variables (JSON fields) Bw, Dw and optional
+// disturbance_names, checked against `sys` read from the same file; none declared: empty.
+Result<Disturbances> read_disturbances(const std::filesystem::path& file, const StateSpace& sys);
 
 }  // namespace midaas::lti

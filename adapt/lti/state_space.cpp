@@ -74,4 +74,44 @@ Status validate(const StateSpace& sys, const std::string& where) {
   return check_names(sys.state_names, n, "state_names", "states", where);
 }
 
+Status validate(const Disturbances& w, const StateSpace& sys, const std::string& where) {
+  if (w.Bw.rows() != sys.A.rows() || w.Dw.rows() != sys.C.rows() || w.Bw.cols() != w.Dw.cols()) {
+    return make_error(where, "Bw is " + shape(w.Bw) + " and Dw is " + shape(w.Dw) +
+                                 " but the model has " + std::to_string(sys.A.rows()) +
+                                 " states and " + std::to_string(sys.C.rows()) +
+                                 " outputs (Bw must be n x q, Dw p x q)");
+  }
+  for (const auto& [m, name] : {std::pair{&w.Bw, "Bw"}, std::pair{&w.Dw, "Dw"}}) {
+    if (Status s = check_finite(*m, name, where); !s)
+      return s;
+  }
+  return check_names(w.names, w.count(), "disturbance_names", "disturbances", where);
+}
+
+StateSpace with_disturbance_inputs(const StateSpace& sys, const Disturbances& w) {
+  StateSpace out = sys;
+  const Eigen::Index m = sys.inputs(), q = w.count();
+  out.B.conservativeResize(Eigen::NoChange, m + q);
+  out.B.rightCols(q) = w.Bw;
+  out.D.conservativeResize(Eigen::NoChange, m + q);
+  out.D.rightCols(q) = w.Dw;
+  if (!out.input_names.empty()) {
+    for (Eigen::Index k = 0; k < q; ++k) {
+      out.input_names.push_back(w.names.empty() ? "disturbance " + std::to_string(k + 1)
+                                                : w.names[static_cast<size_t>(k)]);
+    }
+  }
+  return out;
+}
+
+void split_disturbance_inputs(StateSpace& sys, Eigen::Index inputs, Disturbances& w) {
+  const Eigen::Index q = sys.inputs() - inputs;
+  w.Bw = sys.B.rightCols(q);
+  w.Dw = sys.D.rightCols(q);
+  sys.B = sys.B.leftCols(inputs).eval();
+  sys.D = sys.D.leftCols(inputs).eval();
+  if (!sys.input_names.empty())
+    sys.input_names.resize(static_cast<size_t>(inputs));
+}
+
 }  // namespace midaas::lti

@@ -26,9 +26,28 @@ struct StateSpace {
   bool is_discrete() const { return Ts > 0.0; }
 };
 
+// Unmeasured disturbance inputs w a model may declare beside its commanded inputs (plant_sim's
+// export: the three gust velocities): x' = A x + B u + Bw w, y = C x + D u + Dw w. The synthesis
+// keeps Dw out of every output blend, as it keeps D out (a blend that passes gust feed-through
+// commands the surfaces in proportion to the turbulence).
+struct Disturbances {
+  Eigen::MatrixXd Bw;              // n x q
+  Eigen::MatrixXd Dw;              // p x q
+  std::vector<std::string> names;  // q entries, or empty
+
+  Eigen::Index count() const { return Dw.cols(); }
+  bool empty() const { return Dw.cols() == 0; }
+};
+
 // Checks what every consumer assumes: A square, B n x m, C p x n, D p x m, every entry finite,
 // Ts finite and >= 0, each name list empty or of the matching length. `where` prefixes the
 // error (a file name, "c2d", ...); the message names the offending matrix or field.
 Status validate(const StateSpace& sys, const std::string& where);
+// Bw n x q and Dw p x q for the model's n and p, entries finite, names empty or q long.
+Status validate(const Disturbances& w, const StateSpace& sys, const std::string& where);
+// The disturbances appended as inputs m .. m+q-1, for operations that treat every input alike
+// (d2c, the synthesis blend constraints); and back: inputs from `inputs` on become w's Bw, Dw.
+StateSpace with_disturbance_inputs(const StateSpace& sys, const Disturbances& w);
+void split_disturbance_inputs(StateSpace& sys, Eigen::Index inputs, Disturbances& w);
 
 }  // namespace midaas::lti

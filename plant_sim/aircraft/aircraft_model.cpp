@@ -57,6 +57,10 @@ AirData air_data(double altitude_m, double mach) {
   return a;
 }
 
+lti::Disturbances AircraftModel::gust_disturbances() const {
+  return {gust_input, gust_feedthrough, {"gust_u_m_s", "gust_v_m_s", "gust_w_m_s"}};
+}
+
 int AircraftModel::output_index(const std::string& name) const {
   for (std::size_t i = 0; i < channels.size(); ++i) {
     if (channels[i].name == name)

@@ -102,6 +102,8 @@ struct AircraftModel {
   std::vector<Eigen::MatrixXd> shapes;
 
   int output_index(const std::string& name) const;  // -1 when absent
+  // The gusts as the model's unmeasured disturbance inputs (gust_u_m_s, gust_v_m_s, gust_w_m_s).
+  lti::Disturbances gust_disturbances() const;
 };
 
 // Assembles the model. configuration: a name in config.configurations ("" = default);

@@ -54,12 +54,22 @@ TEST(PlantCli, ExportedModelReadsBackWithNamesAndModes) {
   ASSERT_TRUE(labels.ok());
   EXPECT_EQ(labels->size(), m.modes.size());
   EXPECT_EQ(labels->front(), m.modes.front().label);
+  // The gusts travel as disturbance inputs beside the commanded ones, in both formats.
+  auto gusts = lti::read_disturbances(mat, *sys);
+  ASSERT_TRUE(gusts.ok()) << gusts.error().message;
+  EXPECT_EQ(gusts->Bw, m.gust_input);
+  EXPECT_EQ(gusts->Dw, m.gust_feedthrough);
+  EXPECT_EQ(gusts->names, (std::vector<std::string>{"gust_u_m_s", "gust_v_m_s", "gust_w_m_s"}));
   auto json_out =
       run("model export --aircraft fa18c --config clean --out " + tmp("clean.json").string(), &rc);
   ASSERT_EQ(rc, 0) << json_out;
   auto js = lti::read_model(tmp("clean.json"));
   ASSERT_TRUE(js.ok()) << js.error().message;
   EXPECT_EQ(js->states(), 106);
+  auto js_gusts = lti::read_disturbances(tmp("clean.json"), *js);
+  ASSERT_TRUE(js_gusts.ok()) << js_gusts.error().message;
+  EXPECT_EQ(js_gusts->count(), 3);
+  EXPECT_GT(js_gusts->Dw.norm(), 0.0);
   std::filesystem::remove(mat);
   std::filesystem::remove(tmp("clean.json"));
 }

@@ -78,6 +78,7 @@ void write_mat(const AircraftModel& m, const std::filesystem::path& out) {
   fail_on(w->matrix("B", ss.B));
   fail_on(w->matrix("C", ss.C));
   fail_on(w->matrix("D", ss.D));
+  fail_on(midaas::lti::write_disturbances(*w, m.gust_disturbances()));
   fail_on(w->scalar("Ts", 0.0));
   fail_on(w->strings("input_names", ss.input_names));
   fail_on(w->strings("output_names", ss.output_names));
@@ -119,7 +120,7 @@ void write_mat(const AircraftModel& m, const std::filesystem::path& out) {
 }
 
 void write_json(const AircraftModel& m, const std::filesystem::path& out) {
-  fail_on(midaas::lti::write_model(m.continuous, out));
+  fail_on(midaas::lti::write_model(m.continuous, out, m.gust_disturbances()));
   std::ifstream in(out);
   nlohmann::json doc = nlohmann::json::parse(in, nullptr, false);
   if (doc.is_discarded() || !doc.is_object()) {

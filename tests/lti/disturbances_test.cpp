@@ -1,0 +1,139 @@
+// Disturbance inputs beside A B C D (Bw, Dw, disturbance_names): round trips through both file
+// formats, absent means empty, and every malformed declaration is an error naming the file and
+// the variable. Also the input-append helpers d2c and the synthesis rely on.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "adapt/lti/discretize.hpp"
+#include "adapt/lti/example_model.hpp"
+#include "adapt/lti/mat_file.hpp"
+#include "adapt/lti/model_file.hpp"
+#include "tests/lti/temp_dir.hpp"
+
+namespace midaas::lti {
+namespace {
+
+using test::TempDir;
+
+Disturbances gusts_for(const StateSpace& s) {
+  Disturbances w;
+  w.Bw = Eigen::MatrixXd::Random(s.states(), 2);
+  w.Dw = Eigen::MatrixXd::Random(s.outputs(), 2);
+  w.names = {"gust_v", "gust_w"};
+  return w;
+}
+
+void expect_same(const Disturbances& a, const Disturbances& b) {
+  EXPECT_EQ(a.Bw, b.Bw);
+  EXPECT_EQ(a.Dw, b.Dw);
+  EXPECT_EQ(a.names, b.names);
+}
+
+TEST(Disturbances, RoundTripThroughMatAndJson) {
+  TempDir dir;
+  const StateSpace s = example_flexible_aircraft();
+  const Disturbances w = gusts_for(s);
+  for (const char* name : {"m.mat", "m.json"}) {
+    ASSERT_TRUE(write_model(s, dir / name, w).ok()) << name;
+    auto model = read_model(dir / name);
+    ASSERT_TRUE(model.ok()) << model.error().message;
+    EXPECT_EQ(model->B, s.B) << "the disturbances are not inputs of the model";
+    auto back = read_disturbances(dir / name, *model);
+    ASSERT_TRUE(back.ok()) << back.error().message;
+    expect_same(*back, w);
+  }
+}
+
+TEST(Disturbances, AbsentMeansNoneWithTheModelsShapes) {
+  TempDir dir;
+  const StateSpace s = example_flexible_aircraft();
+  ASSERT_TRUE(write_model(s, dir / "m.mat").ok());
+  auto w = read_disturbances(dir / "m.mat", s);
+  ASSERT_TRUE(w.ok()) << w.error().message;
+  EXPECT_TRUE(w->empty());
+  EXPECT_EQ(w->Bw.rows(), s.states());
+  EXPECT_EQ(w->Dw.rows(), s.outputs());
+}
+
+void expect_error(const Result<Disturbances>& r, const std::filesystem::path& file,
+                  const std::string& fragment) {
+  ASSERT_FALSE(r.ok()) << "expected an error for " << file;
+  EXPECT_NE(r.error().message.find(file.string()), std::string::npos) << r.error().message;
+  EXPECT_NE(r.error().message.find(fragment), std::string::npos) << r.error().message;
+}
+
+TEST(DisturbancesErrors, HalfDeclaredShapeNamesAndNonFinite) {
+  TempDir dir;
+  const StateSpace s = example_flexible_aircraft();
+  const Disturbances good = gusts_for(s);
+  const auto write = [&](const std::filesystem::path& file, const Eigen::MatrixXd* bw,
+                         const Eigen::MatrixXd* dw, std::vector<std::string> names) {
+    auto out = MatFileWriter::create(file);
+    ASSERT_TRUE(out.ok());
+    ASSERT_TRUE(out->matrix("A", s.A).ok());
+    ASSERT_TRUE(out->matrix("B", s.B).ok());
+    ASSERT_TRUE(out->matrix("C", s.C).ok());
+    ASSERT_TRUE(out->matrix("D", s.D).ok());
+    if (bw) {
+      ASSERT_TRUE(out->matrix("Bw", *bw).ok());
+    }
+    if (dw) {
+      ASSERT_TRUE(out->matrix("Dw", *dw).ok());
+    }
+    if (!names.empty()) {
+      ASSERT_TRUE(out->strings("disturbance_names", names).ok());
+    }
+    ASSERT_TRUE(out->close().ok());
+  };
+  write(dir / "half.mat", nullptr, &good.Dw, {});
+  expect_error(read_disturbances(dir / "half.mat", s), dir / "half.mat", "Dw without Bw");
+
+  const Eigen::MatrixXd short_dw = good.Dw.topRows(s.outputs() - 1);
+  write(dir / "shape.mat", &good.Bw, &short_dw, {});
+  expect_error(read_disturbances(dir / "shape.mat", s), dir / "shape.mat",
+               "(Bw must be n x q, Dw p x q)");
+
+  write(dir / "names.mat", &good.Bw, &good.Dw, {"gust_w"});
+  expect_error(read_disturbances(dir / "names.mat", s), dir / "names.mat",
+               "disturbance_names has 1 entries but the model has 2 disturbances");
+
+  Eigen::MatrixXd nan_bw = good.Bw;
+  nan_bw(1, 0) = std::numeric_limits<double>::quiet_NaN();
+  write(dir / "nan.mat", &nan_bw, &good.Dw, {});
+  expect_error(read_disturbances(dir / "nan.mat", s), dir / "nan.mat", "Bw(2,1) is nan");
+
+  std::ofstream(dir / "bad.json") << R"({"A": [[-1]], "B": [[1]], "C": [[1]], "D": [[0]],
+                                         "Bw": [[1]], "Dw": [["x"]]})";
+  StateSpace one;
+  one.A = -Eigen::MatrixXd::Ones(1, 1);
+  one.B = one.C = Eigen::MatrixXd::Ones(1, 1);
+  one.D = Eigen::MatrixXd::Zero(1, 1);
+  expect_error(read_disturbances(dir / "bad.json", one), dir / "bad.json", "field \"Dw\"");
+}
+
+TEST(Disturbances, AppendedAsInputsAndSplitBackThroughD2c) {
+  StateSpace s = example_flexible_aircraft();
+  const Disturbances w = gusts_for(s);
+  const StateSpace with = with_disturbance_inputs(s, w);
+  ASSERT_EQ(with.inputs(), s.inputs() + 2);
+  EXPECT_EQ(with.B.rightCols(2), w.Bw);
+  EXPECT_EQ(with.D.rightCols(2), w.Dw);
+  if (!s.input_names.empty()) {
+    EXPECT_EQ(with.input_names.back(), "gust_w");
+  }
+  // Sampled and converted back as one model, the disturbances come back where they were.
+  auto d = c2d(with, 0.004);
+  ASSERT_TRUE(d.ok()) << d.error().message;
+  auto c = d2c(*d);
+  ASSERT_TRUE(c.ok()) << c.error().message;
+  Disturbances back;
+  split_disturbance_inputs(*c, s.inputs(), back);
+  EXPECT_EQ(c->inputs(), s.inputs());
+  EXPECT_LT((back.Bw - w.Bw).norm(), 1e-8 * w.Bw.norm());
+  EXPECT_LT((back.Dw - w.Dw).norm(), 1e-12 * w.Dw.norm());
+  EXPECT_LT((c->B - s.B).norm(), 1e-8 * s.B.norm());
+}
+
+}  // namespace
+}  // namespace midaas::lti
