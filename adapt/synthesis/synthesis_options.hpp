@@ -30,8 +30,9 @@ struct ValidationOptions {
   double rigid_pole_tolerance = 1e-6;    // relative change of each rigid-body pole
   double rigid_pole_floor_rad_s = 1e-3;  // denominator floor for poles at the origin
   double spillover_tolerance = 1e-6;     // allowed drop of another mode's damping (absolute)
-  double max_gain_norm = 1e3;            // ||G||_2 bound
-  double gain_margin_db = 6.0;           // MIL-F-9490D
+  double disturbance_feedthrough_tolerance = 1e-6;  // ||G Dw|| / (||G|| ||Dw||), Frobenius
+  double max_gain_norm = 1e3;                       // ||G||_2 bound
+  double gain_margin_db = 6.0;                      // MIL-F-9490D
   double phase_margin_deg = 45.0;
   double margin_min_rad_s = 1e-2;  // frequency grid for the broken-loop responses
   double margin_max_rad_s = 2e3;

@@ -95,6 +95,14 @@ Result<Sweep> design_sweep(const lti::StateSpace& model, const RigidBodySplit& s
   return out;
 }
 
+// The design model carries the disturbances as further inputs, which it never drives: the blends'
+// L D = 0 over all inputs then holds for Dw as well. Their rows of G stay zero.
+void drop_disturbance_rows(GainSet& gains, Eigen::Index inputs) {
+  gains.G = gains.G.topRows(inputs).eval();
+  for (ModeGain& mode : gains.modes)
+    mode.K = mode.K.head(inputs).eval();
+}
+
 }  // namespace
 
 Result<std::vector<Eigen::Index>> synthesis_inputs(const lti::StateSpace& sys,
@@ -209,13 +217,20 @@ Result<std::vector<TargetMode>> select_targets(const lti::StateSpace& sys,
   return out;
 }
 
-Result<GainSet> synthesize(const lti::StateSpace& sys, const SynthesisOptions& options) {
+Result<GainSet> synthesize(const lti::StateSpace& sys, const SynthesisOptions& options,
+                           const lti::Disturbances& disturbances) {
   if (auto s = check_model_shapes(sys, "synthesis model"); !s.ok())
     return s.error();
   if (sys.is_discrete()) {
     return make_error("synthesis model",
                       "model is discrete (Ts = " + fmt(sys.Ts) + " s); convert with d2c first");
   }
+  if (!disturbances.empty()) {
+    if (auto s = lti::validate(disturbances, sys, "synthesis disturbances"); !s.ok())
+      return s.error();
+  }
+  const lti::StateSpace design_sys =
+      disturbances.empty() ? sys : lti::with_disturbance_inputs(sys, disturbances);
   GainSet out;
   out.input_names = sys.input_names;
   out.output_names = sys.output_names;
@@ -228,7 +243,7 @@ Result<GainSet> synthesize(const lti::StateSpace& sys, const SynthesisOptions& o
   // over the model's inputs and outputs, which a state transformation leaves alone.
   std::optional<CanonicalModel> canonical;  // none: design in the model's own coordinates
   if (options.state_basis != StateBasis::model) {
-    auto c = canonical_basis(sys, out.synthesis_inputs, options.rigid_max_rad_s,
+    auto c = canonical_basis(design_sys, out.synthesis_inputs, options.rigid_max_rad_s,
                              options.rank_tolerance, options.state_basis);
     if (!c.ok())
       return c.error();
@@ -236,7 +251,7 @@ Result<GainSet> synthesize(const lti::StateSpace& sys, const SynthesisOptions& o
     out.times.push_back({"canonical basis", seconds_since(t0)});
     t0 = Clock::now();
   }
-  const lti::StateSpace& model = canonical ? canonical->sys : sys;
+  const lti::StateSpace& model = canonical ? canonical->sys : design_sys;
   auto split = canonical ? Result<RigidBodySplit>(canonical->split)
                          : split_rigid_body(sys.A, options.rigid_max_rad_s);
   if (!split.ok())
@@ -280,6 +295,7 @@ Result<GainSet> synthesize(const lti::StateSpace& sys, const SynthesisOptions& o
     if (!short_of_goal)
       break;
   }
+  drop_disturbance_rows(out, sys.inputs());
   return out;
 }
 

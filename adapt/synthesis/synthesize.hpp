@@ -55,6 +55,9 @@ Result<std::vector<Eigen::Index>> synthesis_inputs(const lti::StateSpace& sys,
 Result<std::vector<TargetMode>> select_targets(const lti::StateSpace& sys,
                                                const SynthesisOptions& options);
 
-Result<GainSet> synthesize(const lti::StateSpace& sys, const SynthesisOptions& options);
+// disturbances: the model's unmeasured inputs (lti::Disturbances); every blend satisfies
+// L Dw = 0 as well as L D = 0, so no disturbance feeds straight through G to the surfaces.
+Result<GainSet> synthesize(const lti::StateSpace& sys, const SynthesisOptions& options,
+                           const lti::Disturbances& disturbances = {});
 
 }  // namespace midaas::synthesis

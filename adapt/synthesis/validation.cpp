@@ -42,8 +42,8 @@ std::string Verdict::failures() const {
   return s.str();
 }
 
-Verdict validate(const lti::StateSpace& sys, const GainSet& gains,
-                 const SynthesisOptions& options) {
+Verdict validate(const lti::StateSpace& sys, const GainSet& gains, const SynthesisOptions& options,
+                 const lti::Disturbances& disturbances) {
   Verdict v;
   const ValidationOptions& vo = options.validation;
   const bool shape_ok = gains.G.rows() == sys.B.cols() && gains.G.cols() == sys.C.rows();
@@ -57,6 +57,21 @@ Verdict validate(const lti::StateSpace& sys, const GainSet& gains,
   v.gain_norm = gains.G.jacobiSvd().singularValues()(0);
   add(v, "gain norm", v.gain_norm <= vo.max_gain_norm, v.gain_norm, vo.max_gain_norm,
       "||G||_2 = " + fmt(v.gain_norm) + " (bound " + fmt(vo.max_gain_norm) + ")");
+  if (!disturbances.empty()) {
+    if (auto s = lti::validate(disturbances, sys, "disturbances"); !s.ok()) {
+      add(v, "disturbance feed-through", false, 0, 0, s.error().message);
+      return v;
+    }
+    // A disturbance that reaches the blended signals directly commands the surfaces in proportion
+    // to it (turbulence: the whole gust spectrum, no dynamics in between).
+    const double direct = (gains.G * disturbances.Dw).norm();
+    const double scale = gains.G.norm() * disturbances.Dw.norm();
+    const double rel = scale > 0.0 ? direct / scale : 0.0;
+    add(v, "disturbance feed-through", rel <= vo.disturbance_feedthrough_tolerance, rel,
+        vo.disturbance_feedthrough_tolerance,
+        "||G Dw|| = " + fmt(direct, 3) + " (relative " + fmt(rel, 3) + ", tolerance " +
+            fmt(vo.disturbance_feedthrough_tolerance, 3) + ")");
+  }
   auto cl = close_loop(sys, gains.G);
   if (!cl.ok()) {
     add(v, "closed loop", false, 0, 0, cl.error().message);

@@ -39,6 +39,8 @@ struct Verdict {
   std::string failures() const;
 };
 
-Verdict validate(const lti::StateSpace& sys, const GainSet& gains, const SynthesisOptions& options);
+// With disturbances: also "disturbance feed-through", ||G Dw|| relative to ||G|| ||Dw||.
+Verdict validate(const lti::StateSpace& sys, const GainSet& gains, const SynthesisOptions& options,
+                 const lti::Disturbances& disturbances = {});
 
 }  // namespace midaas::synthesis

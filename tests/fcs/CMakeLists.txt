@@ -20,6 +20,11 @@ add_test(NAME fcs_fly_sas_only
                  ${CMAKE_CURRENT_BINARY_DIR}/fly_sas_only)
 add_test(NAME fcs_fly_open_loop_pilot_judged_unstable
          COMMAND $<TARGET_FILE:midaas> fly --seconds 20 --pilot open-loop)
+# MIDAAS gains in turbulence: stable with the gusts kept out of the blends, unstable without.
+add_test(NAME fcs_fly_midaas_turbulence
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fly_midaas_turbulence.sh $<TARGET_FILE:midaas>
+                 ${CMAKE_CURRENT_BINARY_DIR}/fly_midaas_turbulence)
 set_tests_properties(fcs_fly_sas_only PROPERTIES LABELS integration TIMEOUT 60)
+set_tests_properties(fcs_fly_midaas_turbulence PROPERTIES LABELS integration TIMEOUT 120)
 set_tests_properties(fcs_fly_open_loop_pilot_judged_unstable PROPERTIES LABELS integration
                      TIMEOUT 60 PASS_REGULAR_EXPRESSION "closed loop stable +NO -- attitude")

@@ -181,16 +181,30 @@ void run(const SynthCli& cli) {
   auto sys = lti::read_model(cli.model);
   if (!sys.ok())
     fail(sys.error().message, 2);
+  auto disturbances = lti::read_disturbances(cli.model, sys.value());
+  if (!disturbances.ok())
+    fail(disturbances.error().message, 2);
   if (sys->Ts > 0.0) {
-    // An identified model is discrete; synthesis works in continuous time (ALGORITHM.md 7).
-    auto cont = lti::d2c(sys.value());
+    // An identified model is discrete; synthesis works in continuous time (ALGORITHM.md 7). The
+    // disturbances convert with the inputs (inverse ZOH of [B Bw]).
+    auto cont = lti::d2c(lti::with_disturbance_inputs(sys.value(), disturbances.value()));
     if (!cont.ok())
       fail(cli.model + ": discrete model (Ts = " + std::to_string(sys->Ts) +
                " s) has no continuous equivalent: " + cont.error().message,
            2);
     std::cout << cli.model << ": discrete (Ts = " << sys->Ts
               << " s), converted to continuous time (inverse ZOH) for synthesis\n";
+    lti::split_disturbance_inputs(cont.value(), sys->inputs(), disturbances.value());
     sys = std::move(cont);
+  }
+  if (!disturbances->empty()) {
+    std::cout << "disturbance inputs kept out of every blend (L Dw = 0):";
+    for (Eigen::Index k = 0; k < disturbances->count(); ++k) {
+      std::cout << " "
+                << (disturbances->names.empty() ? std::to_string(k + 1)
+                                                : disturbances->names[static_cast<size_t>(k)]);
+    }
+    std::cout << "\n";
   }
   syn::SynthesisOptions options;
   if (!cli.config.empty()) {
@@ -209,12 +223,13 @@ void run(const SynthCli& cli) {
     fail(s.error().message, 2);
 
   auto t0 = Clock::now();
-  auto gains = syn::synthesize(sys.value(), options);
+  auto gains = syn::synthesize(sys.value(), options, disturbances.value());
   if (!gains.ok())
     fail(gains.error().message + " (no gain file written)", 3);
   const double t_synth = std::chrono::duration<double>(Clock::now() - t0).count();
   t0 = Clock::now();
-  const syn::Verdict verdict = syn::validate(sys.value(), gains.value(), options);
+  const syn::Verdict verdict =
+      syn::validate(sys.value(), gains.value(), options, disturbances.value());
   const double t_valid = std::chrono::duration<double>(Clock::now() - t0).count();
   t0 = Clock::now();
   const base::ComparisonOptions copt;
@@ -255,6 +270,8 @@ void run(const SynthCli& cli) {
                 m.target.frequency_hz, m.target.damping, z_closed, m.target.damping, m.design.rho,
                 m.design.kl_iterations, m.design.lqr_iterations, notes.c_str());
   }
+  for (const std::string& note : gains->notes)
+    std::cout << "note: " << note << "\n";
   std::cout << "\nrigid-body poles: max relative change " << verdict.rigid_max_relative_change
             << " (notch: 0, filter outside the airframe)\n";
   const syn::TrackedMode* least = nullptr;

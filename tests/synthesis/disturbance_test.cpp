@@ -1,0 +1,101 @@
+// Disturbance inputs (gusts, lti::Disturbances): declared, they are kept out of every blend
+// (G Dw = 0, the validation's "disturbance feed-through" check) while the targets are still
+// damped and the rigid body kept; G stays over the commanded inputs. Undeclared, the same blends
+// pass the feed-through, which the check catches.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "adapt/synthesis/synthesize.hpp"
+#include "adapt/synthesis/validation.hpp"
+#include "synthetic_models.hpp"
+
+namespace midaas::synthesis {
+namespace {
+
+// More sensors than synthesis_test.cpp's model: each disturbance takes a blend direction.
+test::SyntheticSpec spec() {
+  test::SyntheticSpec s;
+  s.sensors = 32;
+  return s;
+}
+
+SynthesisOptions four_targets() {
+  SynthesisOptions o;  // as in synthesis_test.cpp: this model's modes are spread wider
+  o.targets.band_max_hz = 20.0;
+  o.targets.damping_threshold = 0.05;
+  return o;
+}
+
+// Gust-like: the disturbances force the states and reach the sensors that feel the inputs
+// directly (the accelerometers), as aerodynamic loads do.
+lti::Disturbances gusts(const lti::StateSpace& sys) {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> N(0.0, 1.0);
+  lti::Disturbances w;
+  w.Bw = Eigen::MatrixXd::NullaryExpr(sys.states(), 2, [&] { return N(rng); });
+  w.Dw = Eigen::MatrixXd::Zero(sys.outputs(), 2);
+  for (Eigen::Index i = 0; i < sys.outputs(); ++i) {
+    if (sys.D.row(i).norm() > 0.0)
+      w.Dw.row(i) << N(rng), N(rng);
+  }
+  w.names = {"gust_v", "gust_w"};
+  return w;
+}
+
+double relative_feedthrough(const GainSet& g, const lti::Disturbances& w) {
+  return (g.G * w.Dw).norm() / (g.G.norm() * w.Dw.norm());
+}
+
+const Check* find_check(const Verdict& v, const std::string& name) {
+  for (const Check& c : v.checks) {
+    if (c.name == name)
+      return &c;
+  }
+  return nullptr;
+}
+
+TEST(SynthesisDisturbances, FeedThroughIsKeptOutOfEveryBlend) {
+  const lti::StateSpace sys = test::make_aeroelastic_model(spec());
+  const lti::Disturbances w = gusts(sys);
+  ASSERT_GT(w.Dw.norm(), 0.0);
+  const SynthesisOptions o = four_targets();
+
+  auto plain = synthesize(sys, o);
+  ASSERT_TRUE(plain.ok()) << plain.error().message;
+  EXPECT_GT(relative_feedthrough(*plain, w), 1e-3) << "undeclared, the blends pass the gusts";
+  const Verdict unaware = validate(sys, *plain, o, w);
+  const Check* c = find_check(unaware, "disturbance feed-through");
+  ASSERT_NE(c, nullptr);
+  EXPECT_FALSE(c->passed) << c->detail;
+  EXPECT_FALSE(unaware.valid);
+
+  auto kept_out = synthesize(sys, o, w);
+  ASSERT_TRUE(kept_out.ok()) << kept_out.error().message;
+  EXPECT_EQ(kept_out->G.rows(), sys.inputs());
+  for (const ModeGain& m : kept_out->modes)
+    EXPECT_EQ(m.K.size(), sys.inputs());
+  EXPECT_LT(relative_feedthrough(*kept_out, w), 1e-9);
+  const Verdict v = validate(sys, *kept_out, o, w);
+  EXPECT_TRUE(v.valid) << v.failures();
+  ASSERT_NE(find_check(v, "disturbance feed-through"), nullptr);
+  EXPECT_LT(v.rigid_max_relative_change, 1e-9);
+  ASSERT_EQ(kept_out->modes.size(), 4u);
+  for (const TrackedMode& t : v.structural) {
+    if (t.target) {
+      EXPECT_GE(damping_of(t.closed), o.target_damping);
+    }
+  }
+}
+
+TEST(SynthesisDisturbances, MisshapenDisturbancesAreAnError) {
+  const lti::StateSpace sys = test::make_aeroelastic_model(spec());
+  lti::Disturbances w = gusts(sys);
+  w.Dw = w.Dw.topRows(sys.outputs() - 1).eval();
+  auto g = synthesize(sys, four_targets(), w);
+  ASSERT_FALSE(g.ok());
+  EXPECT_NE(g.error().message.find("Dw p x q"), std::string::npos) << g.error().message;
+}
+
+}  // namespace
+}  // namespace midaas::synthesis
