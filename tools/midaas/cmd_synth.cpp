@@ -1,5 +1,6 @@
 // `midaas synth --model M.mat [--modes auto | 5.6,8.0,9.8] [--rho R] [--config cfg.json]
-//  [--out G.mat] [--plots DIR]`: MIDAAS gain synthesis (midaas::synthesis), validation, and the
+//  [--disturbances NOMINAL.mat] [--out G.mat] [--plots DIR]`: MIDAAS gain synthesis
+//  (midaas::synthesis), validation, and the
 // notch baseline side by side (midaas::baseline). Writes G only when the set validates.
 #include <unistd.h>
 
@@ -44,7 +45,7 @@ using Clock = std::chrono::steady_clock;
 }
 
 struct SynthCli {
-  std::string model, modes = "auto", config, out, plots;
+  std::string model, modes = "auto", config, disturbances, out, plots;
   double rho = 0.0;
 };
 
@@ -176,6 +177,38 @@ void write_plots(const std::string& dir, const lti::StateSpace& sys, const syn::
   std::cout << "plots written to " << dir << "\n";
 }
 
+// --disturbances FILE: another model's disturbance feed-through Dw over the same sensors (the
+// nominal aircraft's gusts for an identified model, which cannot know them). Only Dw enters the
+// synthesis, so Bw, in that model's state coordinates, is replaced by zeros.
+lti::Disturbances borrowed_disturbances(const std::string& file, const lti::StateSpace& design) {
+  auto donor = lti::read_model(file);
+  if (!donor.ok())
+    fail(donor.error().message, 2);
+  auto w = lti::read_disturbances(file, donor.value());
+  if (!w.ok())
+    fail(w.error().message, 2);
+  const std::string where = "--disturbances " + file + ": ";
+  if (w->empty())
+    fail(where + "declares no disturbance inputs (Bw, Dw)", 2);
+  if (donor->outputs() != design.outputs()) {
+    fail(where + std::to_string(donor->outputs()) + " outputs, the model has " +
+             std::to_string(design.outputs()),
+         2);
+  }
+  const auto& a = donor->output_names;
+  const auto& b = design.output_names;
+  if (!a.empty() && !b.empty()) {
+    const auto [da, db] = std::mismatch(a.begin(), a.end(), b.begin());
+    if (da != a.end()) {
+      fail(where + "output " + std::to_string(da - a.begin() + 1) + " is '" + *da +
+               "' there and '" + *db + "' in the model",
+           2);
+    }
+  }
+  w->Bw = Eigen::MatrixXd::Zero(design.states(), w->count());
+  return std::move(w).value();
+}
+
 void run(const SynthCli& cli) {
   const auto t_all = Clock::now();
   auto sys = lti::read_model(cli.model);
@@ -197,6 +230,12 @@ void run(const SynthCli& cli) {
     lti::split_disturbance_inputs(cont.value(), sys->inputs(), disturbances.value());
     sys = std::move(cont);
   }
+  if (!cli.disturbances.empty()) {
+    if (!disturbances->empty())
+      fail(cli.model + " declares its own disturbance inputs; --disturbances would replace them",
+           2);
+    disturbances = borrowed_disturbances(cli.disturbances, sys.value());
+  }
   if (!disturbances->empty()) {
     std::cout << "disturbance inputs kept out of every blend (L Dw = 0):";
     for (Eigen::Index k = 0; k < disturbances->count(); ++k) {
@@ -204,7 +243,7 @@ void run(const SynthCli& cli) {
                 << (disturbances->names.empty() ? std::to_string(k + 1)
                                                 : disturbances->names[static_cast<size_t>(k)]);
     }
-    std::cout << "\n";
+    std::cout << (cli.disturbances.empty() ? "" : " (from " + cli.disturbances + ")") << "\n";
   }
   syn::SynthesisOptions options;
   if (!cli.config.empty()) {
@@ -339,6 +378,10 @@ void setup(CLI::App& root) {
   cmd->add_option("--modes", cli->modes, "auto, or target frequencies in Hz: 5.6,8.0,9.8");
   cmd->add_option("--rho", cli->rho, "fixed LQR weight (default: chosen per mode)");
   cmd->add_option("--config", cli->config, "synthesis config JSON (defaults in README)");
+  cmd->add_option(
+      "--disturbances", cli->disturbances,
+      "model file whose disturbance feed-through Dw (same sensors) the blends keep out, "
+      "e.g. the nominal aircraft's gusts for an identified model");
   cmd->add_option("--out", cli->out, "gain file (.mat; a .json is written beside it)");
   cmd->add_option("--plots", cli->plots, "directory for PNG pole maps and Bode plots");
   cmd->callback([cli] { run(*cli); });
