@@ -157,6 +157,19 @@ void fill_empty(Eigen::MatrixXd& m, Eigen::Index rows, Eigen::Index cols) {
     m.resize(rows, cols);
 }
 
+Result<std::vector<std::string>> json_strings(const nlohmann::json& arr, const std::string& field,
+                                              const std::string& where) {
+  if (!arr.is_array())
+    return make_error(where, "field \"" + field + "\" must be an array of strings");
+  std::vector<std::string> out;
+  for (const auto& s : arr) {
+    if (!s.is_string())
+      return make_error(where, "field \"" + field + "\" has a non-string entry " + s.dump());
+    out.push_back(s.get<std::string>());
+  }
+  return out;
+}
+
 Result<nlohmann::json> parse_json_object(const std::filesystem::path& file) {
   const std::string where = file.string();
   std::ifstream in(file);
@@ -206,17 +219,10 @@ Result<StateSpace> read_json(const std::filesystem::path& file) {
         std::pair{"state_names", &sys.state_names}}) {
     if (!j.contains(name))
       continue;
-    const auto& arr = j[name];
-    if (!arr.is_array()) {
-      return make_error(where, std::string("field \"") + name + "\" must be an array of strings");
-    }
-    for (const auto& s : arr) {
-      if (!s.is_string()) {
-        return make_error(where,
-                          std::string("field \"") + name + "\" has a non-string entry " + s.dump());
-      }
-      target->push_back(s.get<std::string>());
-    }
+    auto names = json_strings(j[name], name, where);
+    if (!names)
+      return names.error();
+    *target = std::move(*names);
   }
   if (Status s = validate(sys, where); !s)
     return s.error();
@@ -289,12 +295,16 @@ Status write_mat(const StateSpace& sys, const Disturbances& dist,
   return w.close();
 }
 
-// Bw and Dw come together or not at all: one without the other is a half-declared input.
-Status check_pair(bool has_bw, bool has_dw, const std::string& where) {
-  if (has_bw == has_dw)
-    return {};
-  return make_error(where, std::string(has_bw ? "Bw without Dw" : "Dw without Bw") +
-                               " (disturbance inputs need both, or neither)");
+// Bw and Dw come together or not at all, and names only with them: anything else is a
+// half-declared input.
+Status check_declared(bool has_bw, bool has_dw, bool has_names, const std::string& where) {
+  if (has_bw != has_dw) {
+    return make_error(where, std::string(has_bw ? "Bw without Dw" : "Dw without Bw") +
+                                 " (disturbance inputs need both, or neither)");
+  }
+  if (has_names && !has_dw)
+    return make_error(where, "disturbance_names without Bw and Dw");
+  return {};
 }
 
 Result<Disturbances> read_mat_disturbances(const std::filesystem::path& file) {
@@ -303,8 +313,11 @@ Result<Disturbances> read_mat_disturbances(const std::filesystem::path& file) {
     return opened.error();
   const MatFileReader& reader = *opened;
   Disturbances w;
-  if (Status s = check_pair(reader.has("Bw"), reader.has("Dw"), file.string()); !s)
+  if (Status s = check_declared(reader.has("Bw"), reader.has("Dw"), reader.has("disturbance_names"),
+                                file.string());
+      !s) {
     return s.error();
+  }
   if (!reader.has("Dw"))
     return w;
   for (auto [name, target] : {std::pair{"Bw", &w.Bw}, std::pair{"Dw", &w.Dw}}) {
@@ -329,8 +342,11 @@ Result<Disturbances> read_json_disturbances(const std::filesystem::path& file) {
     return parsed.error();
   const nlohmann::json& j = *parsed;
   Disturbances w;
-  if (Status s = check_pair(j.contains("Bw"), j.contains("Dw"), where); !s)
+  if (Status s = check_declared(j.contains("Bw"), j.contains("Dw"), j.contains("disturbance_names"),
+                                where);
+      !s) {
     return s.error();
+  }
   if (!j.contains("Dw"))
     return w;
   for (auto [name, target] : {std::pair{"Bw", &w.Bw}, std::pair{"Dw", &w.Dw}}) {
@@ -340,13 +356,10 @@ Result<Disturbances> read_json_disturbances(const std::filesystem::path& file) {
     *target = std::move(*m);
   }
   if (j.contains("disturbance_names")) {
-    const auto& arr = j["disturbance_names"];
-    if (!arr.is_array() ||
-        !std::all_of(arr.begin(), arr.end(), [](const auto& v) { return v.is_string(); })) {
-      return make_error(where, "field \"disturbance_names\" must be an array of strings");
-    }
-    for (const auto& v : arr)
-      w.names.push_back(v.get<std::string>());
+    auto names = json_strings(j["disturbance_names"], "disturbance_names", where);
+    if (!names)
+      return names.error();
+    w.names = std::move(*names);
   }
   return w;
 }
@@ -397,7 +410,7 @@ Result<Disturbances> read_disturbances(const std::filesystem::path& file, const 
       ext == ".mat" ? read_mat_disturbances(file) : read_json_disturbances(file);
   if (!w)
     return w;
-  if (w->empty()) {
+  if (w->empty()) {  // none declared (or declared with no columns): the model's shapes
     w->Bw.resize(sys.A.rows(), 0);
     w->Dw.resize(sys.C.rows(), 0);
   }

@@ -96,22 +96,32 @@ StateSpace with_disturbance_inputs(const StateSpace& sys, const Disturbances& w)
   out.D.conservativeResize(Eigen::NoChange, m + q);
   out.D.rightCols(q) = w.Dw;
   if (!out.input_names.empty()) {
-    for (Eigen::Index k = 0; k < q; ++k) {
-      out.input_names.push_back(w.names.empty() ? "disturbance " + std::to_string(k + 1)
-                                                : w.names[static_cast<size_t>(k)]);
-    }
+    for (Eigen::Index k = 0; k < q; ++k)
+      out.input_names.push_back(disturbance_name(w, k));
   }
   return out;
 }
 
-void split_disturbance_inputs(StateSpace& sys, Eigen::Index inputs, Disturbances& w) {
+Status split_disturbance_inputs(StateSpace& sys, Eigen::Index inputs, Disturbances& w) {
+  if (inputs < 0 || inputs > sys.inputs()) {
+    return make_error("split_disturbance_inputs", "asked for " + std::to_string(inputs) +
+                                                      " inputs of a model with " +
+                                                      std::to_string(sys.inputs()));
+  }
   const Eigen::Index q = sys.inputs() - inputs;
   w.Bw = sys.B.rightCols(q);
   w.Dw = sys.D.rightCols(q);
   sys.B = sys.B.leftCols(inputs).eval();
   sys.D = sys.D.leftCols(inputs).eval();
-  if (!sys.input_names.empty())
+  if (!sys.input_names.empty()) {
+    w.names.assign(sys.input_names.begin() + inputs, sys.input_names.end());
     sys.input_names.resize(static_cast<size_t>(inputs));
+  }
+  return {};
+}
+
+std::string disturbance_name(const Disturbances& w, Eigen::Index k) {
+  return w.names.empty() ? "disturbance " + std::to_string(k + 1) : w.names[static_cast<size_t>(k)];
 }
 
 }  // namespace midaas::lti

@@ -36,7 +36,8 @@ struct Disturbances {
   std::vector<std::string> names;  // q entries, or empty
 
   Eigen::Index count() const { return Dw.cols(); }
-  bool empty() const { return Dw.cols() == 0; }
+  // Nothing declared: a Bw without Dw columns (or names alone) is not empty, and fails validate.
+  bool empty() const { return Bw.cols() == 0 && Dw.cols() == 0 && names.empty(); }
 };
 
 // Checks what every consumer assumes: A square, B n x m, C p x n, D p x m, every entry finite,
@@ -47,7 +48,10 @@ Status validate(const StateSpace& sys, const std::string& where);
 Status validate(const Disturbances& w, const StateSpace& sys, const std::string& where);
 // The disturbances appended as inputs m .. m+q-1, for operations that treat every input alike
 // (d2c, the synthesis blend constraints); and back: inputs from `inputs` on become w's Bw, Dw.
+// Unnamed disturbances are named "disturbance k" when the model's inputs have names; the split
+// returns those names to w. The split is an error when `inputs` exceeds the model's inputs.
 StateSpace with_disturbance_inputs(const StateSpace& sys, const Disturbances& w);
-void split_disturbance_inputs(StateSpace& sys, Eigen::Index inputs, Disturbances& w);
+Status split_disturbance_inputs(StateSpace& sys, Eigen::Index inputs, Disturbances& w);
+std::string disturbance_name(const Disturbances& w, Eigen::Index k);
 
 }  // namespace midaas::lti

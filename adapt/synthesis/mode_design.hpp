@@ -38,7 +38,8 @@ double damping_of(std::complex<double> pole);
 
 // sys: the current (nested) closed loop with ALL model inputs; inputs: the columns of B the
 // design may use (K is over these, in this order). The blend enforces L D = 0 over every column
-// of D. target: estimate of the target pole (Im > 0). track: other poles to follow.
+// of D (declared disturbances are columns too, see synthesize). target: estimate of the target pole
+// (Im > 0). track: other poles to follow.
 Result<ModeDesign> design_mode(const lti::StateSpace& sys, const std::vector<Eigen::Index>& inputs,
                                const RigidBodySplit& split, std::complex<double> target,
                                const std::vector<std::complex<double>>& track,

@@ -40,7 +40,8 @@ Result<OutputBlend> OutputBlend::create(const Eigen::MatrixXd& C, const Eigen::M
     return make_error(
         "output blend",
         "no sensor combination satisfies L D = 0 and L C V = 0 (constraints use all " +
-            std::to_string(p) + " outputs)");
+            std::to_string(p) + " outputs; D holds every input's feed-through, declared " +
+            "disturbances included)");
   }
   const Eigen::MatrixXd M = (out.Z_.transpose() * Cs).transpose();  // n x k
   out.cod_.setThreshold(rank_tolerance);

@@ -1,8 +1,10 @@
 #pragma once
 // Output blend L (1 x p) and the complex weight alpha (ALGORITHM.md sections 2 and 3).
 // Minimise ||L C - w||_2 subject to L D = 0 and L C V = 0: with Z an orthonormal basis of the left
-// null space of N = [D, C V], L = z Z', z = w (Z' C)^+ (minimum norm, rank tolerant). The fit
-// is linear in w, so a mode needs two fits (Re y, Im y) and any alpha is a combination of them.
+// null space of N = [D, C V], L = z Z', z = w (Z' C)^+ (minimum norm, rank tolerant). D is the
+// feed-through of every input the blend must not see: all model inputs, and the declared
+// disturbances the synthesis appends. The fit is linear in w, so a mode needs two fits (Re y,
+// Im y) and any alpha is a combination of them.
 
 #include <Eigen/Dense>
 #include <complex>

@@ -95,6 +95,19 @@ Result<Sweep> design_sweep(const lti::StateSpace& model, const RigidBodySplit& s
   return out;
 }
 
+// The disturbance columns are never driven, so their scale is free: at unit ||Dw_j|| the blend's
+// row normalisation and rank decisions do not depend on the disturbances' units.
+lti::Disturbances unit_columns(lti::Disturbances w) {
+  for (Eigen::Index j = 0; j < w.count(); ++j) {
+    const double s = w.Dw.col(j).norm();
+    if (s > 0.0) {
+      w.Dw.col(j) /= s;
+      w.Bw.col(j) /= s;
+    }
+  }
+  return w;
+}
+
 // The design model carries the disturbances as further inputs, which it never drives: the blends'
 // L D = 0 over all inputs then holds for Dw as well. Their rows of G stay zero.
 void drop_disturbance_rows(GainSet& gains, Eigen::Index inputs) {
@@ -230,7 +243,7 @@ Result<GainSet> synthesize(const lti::StateSpace& sys, const SynthesisOptions& o
       return s.error();
   }
   const lti::StateSpace design_sys =
-      disturbances.empty() ? sys : lti::with_disturbance_inputs(sys, disturbances);
+      disturbances.empty() ? sys : lti::with_disturbance_inputs(sys, unit_columns(disturbances));
   GainSet out;
   out.input_names = sys.input_names;
   out.output_names = sys.output_names;

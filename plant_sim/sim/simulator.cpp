@@ -20,16 +20,7 @@ std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t purpose) {
 }  // namespace
 
 Result<Simulator::Discrete> Simulator::discretise(const AircraftModel& model, double h) {
-  lti::StateSpace aug;
-  const auto n = model.continuous.states(), m = model.continuous.inputs();
-  const auto p = model.continuous.outputs();
-  aug.A = model.continuous.A;
-  aug.B.resize(n, m + 3);
-  aug.B << model.continuous.B, model.gust_input;
-  aug.C = model.continuous.C;
-  aug.D.resize(p, m + 3);
-  aug.D << model.continuous.D, model.gust_feedthrough;
-  auto d = lti::c2d(aug, h);
+  auto d = lti::c2d(lti::with_disturbance_inputs(model.continuous, model.gust_disturbances()), h);
   if (!d)
     return d.error();
   Discrete out{model, d->A, d->B, model.continuous.C, model.continuous.D, model.gust_feedthrough};

@@ -20,9 +20,11 @@ add_test(NAME fcs_fly_sas_only
                  ${CMAKE_CURRENT_BINARY_DIR}/fly_sas_only)
 add_test(NAME fcs_fly_open_loop_pilot_judged_unstable
          COMMAND $<TARGET_FILE:midaas> fly --seconds 20 --pilot open-loop)
-# MIDAAS gains in turbulence: stable with the gusts kept out of the blends, unstable without.
+# MIDAAS gains in turbulence: the set designed without the gust inputs diverges (and flies in calm
+# air); with them declared the synthesis gives only gains that fly.
 add_test(NAME fcs_fly_midaas_turbulence
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fly_midaas_turbulence.sh $<TARGET_FILE:midaas>
+                 ${PROJECT_SOURCE_DIR}/plant_sim/node/scenarios/tracking_task.json
                  ${CMAKE_CURRENT_BINARY_DIR}/fly_midaas_turbulence)
 set_tests_properties(fcs_fly_sas_only PROPERTIES LABELS integration TIMEOUT 60)
 set_tests_properties(fcs_fly_midaas_turbulence PROPERTIES LABELS integration TIMEOUT 120)

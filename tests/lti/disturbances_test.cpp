@@ -103,13 +103,30 @@ TEST(DisturbancesErrors, HalfDeclaredShapeNamesAndNonFinite) {
   write(dir / "nan.mat", &nan_bw, &good.Dw, {});
   expect_error(read_disturbances(dir / "nan.mat", s), dir / "nan.mat", "Bw(2,1) is nan");
 
-  std::ofstream(dir / "bad.json") << R"({"A": [[-1]], "B": [[1]], "C": [[1]], "D": [[0]],
-                                         "Bw": [[1]], "Dw": [["x"]]})";
+  write(dir / "names_only.mat", nullptr, nullptr, {"gust_w"});
+  expect_error(read_disturbances(dir / "names_only.mat", s), dir / "names_only.mat",
+               "disturbance_names without Bw and Dw");
+}
+
+TEST(DisturbancesErrors, JsonHalfDeclaredEmptyDwAndBadEntries) {
+  TempDir dir;
   StateSpace one;
   one.A = -Eigen::MatrixXd::Ones(1, 1);
   one.B = one.C = Eigen::MatrixXd::Ones(1, 1);
   one.D = Eigen::MatrixXd::Zero(1, 1);
-  expect_error(read_disturbances(dir / "bad.json", one), dir / "bad.json", "field \"Dw\"");
+  const std::string abcd = R"("A": [[-1]], "B": [[1]], "C": [[1]], "D": [[0]])";
+  const auto check = [&](const char* name, const std::string& extra, const std::string& why) {
+    std::ofstream(dir / name) << "{" << abcd << ", " << extra << "}";
+    expect_error(read_disturbances(dir / name, one), dir / name, why);
+  };
+  check("bw_only.json", R"("Bw": [[1]])", "Bw without Dw");
+  // A Bw whose Dw has no columns is half declared too, not "no disturbances".
+  check("empty_dw.json", R"("Bw": [[5, 6]], "Dw": [])", "(Bw must be n x q, Dw p x q)");
+  check("entry.json", R"("Bw": [[1]], "Dw": [["x"]])", "field \"Dw\"");
+  check("names.json", R"("Bw": [[1]], "Dw": [[2]], "disturbance_names": ["w", 3])",
+        "field \"disturbance_names\" has a non-string entry 3");
+  EXPECT_FALSE(write_model(one, dir / "w.json", {Eigen::MatrixXd::Ones(1, 2), {}, {}}).ok())
+      << "a Bw without Dw columns must not be written as no disturbances";
 }
 
 TEST(Disturbances, AppendedAsInputsAndSplitBackThroughD2c) {
@@ -128,11 +145,30 @@ TEST(Disturbances, AppendedAsInputsAndSplitBackThroughD2c) {
   auto c = d2c(*d);
   ASSERT_TRUE(c.ok()) << c.error().message;
   Disturbances back;
-  split_disturbance_inputs(*c, s.inputs(), back);
+  ASSERT_TRUE(split_disturbance_inputs(*c, s.inputs(), back).ok());
   EXPECT_EQ(c->inputs(), s.inputs());
+  if (!s.input_names.empty()) {
+    EXPECT_EQ(back.names, w.names);
+  }
   EXPECT_LT((back.Bw - w.Bw).norm(), 1e-8 * w.Bw.norm());
   EXPECT_LT((back.Dw - w.Dw).norm(), 1e-12 * w.Dw.norm());
   EXPECT_LT((c->B - s.B).norm(), 1e-8 * s.B.norm());
+}
+
+TEST(Disturbances, UnnamedInputsStayUnnamedAndTheSplitChecksTheCount) {
+  StateSpace s = example_flexible_aircraft();
+  s.input_names.clear();
+  Disturbances w = gusts_for(s);
+  w.names.clear();
+  StateSpace with = with_disturbance_inputs(s, w);
+  EXPECT_TRUE(with.input_names.empty());
+  EXPECT_TRUE(validate(with, "appended").ok());
+  EXPECT_EQ(disturbance_name(w, 1), "disturbance 2");
+  Disturbances back;
+  EXPECT_FALSE(split_disturbance_inputs(with, with.inputs() + 1, back).ok());
+  ASSERT_TRUE(split_disturbance_inputs(with, s.inputs(), back).ok());
+  EXPECT_EQ(back.Dw, w.Dw);
+  EXPECT_TRUE(back.names.empty());
 }
 
 }  // namespace

@@ -68,8 +68,11 @@ TEST(PlantCli, ExportedModelReadsBackWithNamesAndModes) {
   EXPECT_EQ(js->states(), 106);
   auto js_gusts = lti::read_disturbances(tmp("clean.json"), *js);
   ASSERT_TRUE(js_gusts.ok()) << js_gusts.error().message;
-  EXPECT_EQ(js_gusts->count(), 3);
-  EXPECT_GT(js_gusts->Dw.norm(), 0.0);
+  auto clean = reference_aircraft("clean", "");
+  ASSERT_TRUE(clean.ok()) << clean.error().message;
+  EXPECT_EQ(js_gusts->Bw, clean->gust_input);
+  EXPECT_EQ(js_gusts->Dw, clean->gust_feedthrough);
+  EXPECT_EQ(js_gusts->names, gusts->names);
   std::filesystem::remove(mat);
   std::filesystem::remove(tmp("clean.json"));
 }

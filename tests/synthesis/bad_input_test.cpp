@@ -138,10 +138,12 @@ TEST(BadInput, ConfigErrorsNameTheField) {
   SynthesisOptions changed;
   changed.state_basis = StateBasis::modal_balanced;
   changed.max_nesting_sweeps = 5;
+  changed.validation.disturbance_feedthrough_tolerance = 1e-4;
   auto round = options_from_json(options_to_json(changed), "changed");
   ASSERT_TRUE(round.ok()) << round.error().message;
   EXPECT_EQ(round->state_basis, StateBasis::modal_balanced);
   EXPECT_EQ(round->max_nesting_sweeps, 5);
+  EXPECT_EQ(round->validation.disturbance_feedthrough_tolerance, 1e-4);
   EXPECT_EQ(options_to_json(round.value()), options_to_json(changed));
 }
 

@@ -88,13 +88,41 @@ TEST(SynthesisDisturbances, FeedThroughIsKeptOutOfEveryBlend) {
   }
 }
 
+// The columns are never driven, so their units must not matter: gusts in ft/s, or scaled by 1e3
+// or 1e8, give the same G to roundoff through the iterative design (measured <= 1.2e-9). Before
+// the columns were normalised, the blend's row scaling and rank tolerance saw them: x100 moved G
+// by 4.8 % and x1e8 lost L D = 0 for the commanded inputs.
+TEST(SynthesisDisturbances, GainDoesNotDependOnTheDisturbancesUnits) {
+  const lti::StateSpace sys = test::make_aeroelastic_model(spec());
+  const lti::Disturbances w = gusts(sys);
+  auto base = synthesize(sys, four_targets(), w);
+  ASSERT_TRUE(base.ok()) << base.error().message;
+  for (const double scale : {0.3048, 1e3, 1e8}) {
+    lti::Disturbances scaled = w;
+    scaled.Bw *= scale;
+    scaled.Dw *= scale;
+    auto g = synthesize(sys, four_targets(), scaled);
+    ASSERT_TRUE(g.ok()) << g.error().message;
+    EXPECT_LT((g->G - base->G).norm(), 1e-8 * base->G.norm()) << "scale " << scale;
+  }
+}
+
 TEST(SynthesisDisturbances, MisshapenDisturbancesAreAnError) {
   const lti::StateSpace sys = test::make_aeroelastic_model(spec());
   lti::Disturbances w = gusts(sys);
+  auto good = synthesize(sys, four_targets(), w);
+  ASSERT_TRUE(good.ok()) << good.error().message;
   w.Dw = w.Dw.topRows(sys.outputs() - 1).eval();
   auto g = synthesize(sys, four_targets(), w);
   ASSERT_FALSE(g.ok());
   EXPECT_NE(g.error().message.find("Dw p x q"), std::string::npos) << g.error().message;
+  // Validation names the problem instead of judging a gain set against the wrong sensors.
+  const Verdict v = validate(sys, *good, four_targets(), w);
+  EXPECT_FALSE(v.valid);
+  const Check* c = find_check(v, "disturbance feed-through");
+  ASSERT_NE(c, nullptr);
+  EXPECT_FALSE(c->passed);
+  EXPECT_NE(c->detail.find("Dw p x q"), std::string::npos) << c->detail;
 }
 
 }  // namespace

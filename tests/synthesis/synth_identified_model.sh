@@ -2,7 +2,8 @@
 # `midaas synth` on an identified (discrete) model: it converts it to continuous time and runs
 # the synthesis on it (whatever the verdict) instead of refusing the model. With --disturbances
 # it keeps the exported aircraft's gust feed-through out of the blends (the identified model
-# cannot know it); a donor over other sensors, or without disturbances, is refused by name.
+# cannot know it); a donor over other sensors, or without disturbances, is refused by name; a
+# discrete model with its own disturbances converts them with its inputs.
 #   synth_identified_model.sh MIDAAS SCENARIO_DIR WORK_DIR
 set -euo pipefail
 midaas=$1 scenarios=$2 work=$3
@@ -57,3 +58,26 @@ expect_refused() {
 }
 expect_refused other_sensors.json "output 5 is 'renamed' there"
 expect_refused no_gusts.json "declares no disturbance inputs"
+# A discrete model that declares its own disturbances: converted together with its inputs
+# (inverse ZOH of [B Bw]) and kept out of the blends under their names.
+/usr/bin/python3 - "$work" <<'PY'
+import json, sys
+import numpy as np
+from scipy.linalg import expm
+j = json.load(open(sys.argv[1] + "/nominal.json"))
+A, B, Bw = (np.array(j[k]) for k in ("A", "B", "Bw"))
+n, m, q = A.shape[0], B.shape[1], Bw.shape[1]
+M = np.zeros((n + m + q, n + m + q))
+M[:n, :n], M[:n, n:] = A, np.hstack([B, Bw])
+E = expm(M * 0.004)
+j["A"], j["B"], j["Bw"], j["Ts"] = E[:n, :n].tolist(), E[:n, n:n + m].tolist(), E[:n, n + m:].tolist(), 0.004
+json.dump(j, open(sys.argv[1] + "/discrete.json", "w"))
+PY
+set +e
+"$midaas" synth --model "$work/discrete.json" --modes 5.6 >"$work/synth_discrete.log" 2>&1
+set -e
+cat "$work/synth_discrete.log"
+grep -q "converted to continuous time" "$work/synth_discrete.log"
+grep -q "kept out of every blend (L Dw = 0): gust_u_m_s gust_v_m_s gust_w_m_s$" \
+  "$work/synth_discrete.log"
+grep -Eq "^1 +[0-9.]+ " "$work/synth_discrete.log"

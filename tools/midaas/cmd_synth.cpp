@@ -227,7 +227,10 @@ void run(const SynthCli& cli) {
            2);
     std::cout << cli.model << ": discrete (Ts = " << sys->Ts
               << " s), converted to continuous time (inverse ZOH) for synthesis\n";
-    lti::split_disturbance_inputs(cont.value(), sys->inputs(), disturbances.value());
+    if (auto s = lti::split_disturbance_inputs(cont.value(), sys->inputs(), disturbances.value());
+        !s) {
+      fail(cli.model + ": " + s.error().message, 2);
+    }
     sys = std::move(cont);
   }
   if (!cli.disturbances.empty()) {
@@ -238,11 +241,8 @@ void run(const SynthCli& cli) {
   }
   if (!disturbances->empty()) {
     std::cout << "disturbance inputs kept out of every blend (L Dw = 0):";
-    for (Eigen::Index k = 0; k < disturbances->count(); ++k) {
-      std::cout << " "
-                << (disturbances->names.empty() ? std::to_string(k + 1)
-                                                : disturbances->names[static_cast<size_t>(k)]);
-    }
+    for (Eigen::Index k = 0; k < disturbances->count(); ++k)
+      std::cout << " " << lti::disturbance_name(disturbances.value(), k);
     std::cout << (cli.disturbances.empty() ? "" : " (from " + cli.disturbances + ")") << "\n";
   }
   syn::SynthesisOptions options;
