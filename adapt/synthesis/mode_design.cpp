@@ -503,8 +503,11 @@ Result<ModeDesign> design_mode(const lti::StateSpace& sys, const std::vector<Eig
   auto filtered = design_with(*setup, BlendRule::modal_filter, sys, split, track, options, where);
   if (filtered.ok())
     return filtered;
-  return make_error(
-      where, fitted.error().message + "; with the modal filter: " + filtered.error().message);
+  // Both messages already start with the mode ("mode 9.802 Hz: ..."): name it once.
+  std::string second = filtered.error().message;
+  if (const std::string prefix = where + ": "; second.rfind(prefix, 0) == 0)
+    second.erase(0, prefix.size());
+  return Error{fitted.error().message + "; with the modal filter: " + second};
 }
 
 }  // namespace midaas::synthesis

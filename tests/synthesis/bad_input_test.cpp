@@ -67,7 +67,13 @@ TEST(BadInput, UnreachableDampingGoal) {
   o.targets.frequencies_hz = {8.0};
   o.target_damping = 0.6;
   o.max_mode_gain = 0.5;
-  expect_error(synthesize(test::make_aeroelastic_model({}), o), "max_mode_gain");
+  auto r = synthesize(test::make_aeroelastic_model({}), o);
+  expect_error(r, "max_mode_gain");
+  // Both blend rules failed; the message names the mode once, then each rule's reason.
+  ASSERT_FALSE(r.ok());
+  const std::string& msg = r.error().message;
+  EXPECT_NE(msg.find("; with the modal filter: "), std::string::npos) << msg;
+  EXPECT_EQ(msg.find("Hz: mode "), std::string::npos) << msg;
 }
 
 TEST(BadInput, InvalidSetIsNeverWritten) {
