@@ -1,4 +1,4 @@
-// Timing of the real loop on 2 cores (label timing, ~45 s). At 250 Hz and at 1 kHz, on core 1
+// Timing of the real loop on 2 cores (label timing, ~70 s). At 250 Hz and at 1 kHz, on core 1
 // with SCHED_FIFO 80, while core 0 runs the adaptation job (subspace identification of an
 // 81-sensor record, then MIDAAS synthesis, over and over; adaptation_job.hpp) and the plant side
 // (sensor publication, ECU answers, a bus tap), we run in alternating short slices
@@ -432,12 +432,16 @@ void run_rate(double rate_hz, int slices, std::int64_t slice_ns, const char* nam
   EXPECT_LE(us(f.loop.percentile(0.99)), 1.5 * us(f.bare.percentile(0.99)) + 50.0);
 }
 
+// 60 alternating slices of 0.25 s per rate (62 steps at 250 Hz: the forced overruns at step 50
+// and the last step still fit). Host stall bursts last tens to hundreds of ms: with 0.5 s slices a
+// few bursts could fall mostly into one kind of slice (CI saw bare p99 114 us against the loop's
+// 279 us once, where runs usually give both 250-640 us); finer alternation spreads them over both.
 TEST(LoopTiming, At250HzBesideBareLoopUnderLoad) {
-  run_rate(250.0, 20, 500'000'000, "250hz");
+  run_rate(250.0, 60, 250'000'000, "250hz");
 }
 
 TEST(LoopTiming, At1kHzBesideBareLoopUnderLoad) {
-  run_rate(1000.0, 20, 500'000'000, "1khz");
+  run_rate(1000.0, 60, 250'000'000, "1khz");
 }
 
 }  // namespace
