@@ -295,16 +295,35 @@ Status write_mat(const StateSpace& sys, const Disturbances& dist,
   return w.close();
 }
 
+// Bw, Dw and disturbance_names through one format's accessors (has, matrix, strings by name).
 // Bw and Dw come together or not at all, and names only with them: anything else is a
 // half-declared input.
-Status check_declared(bool has_bw, bool has_dw, bool has_names, const std::string& where) {
-  if (has_bw != has_dw) {
-    return make_error(where, std::string(has_bw ? "Bw without Dw" : "Dw without Bw") +
+template <class Has, class Matrix, class Strings>
+Result<Disturbances> read_declared(const Has& has, const Matrix& matrix, const Strings& strings,
+                                   const std::string& where) {
+  Disturbances w;
+  if (has("Bw") != has("Dw")) {
+    return make_error(where, std::string(has("Bw") ? "Bw without Dw" : "Dw without Bw") +
                                  " (disturbance inputs need both, or neither)");
   }
-  if (has_names && !has_dw)
-    return make_error(where, "disturbance_names without Bw and Dw");
-  return {};
+  if (!has("Dw")) {
+    if (has("disturbance_names"))
+      return make_error(where, "disturbance_names without Bw and Dw");
+    return w;
+  }
+  for (auto [name, target] : {std::pair{"Bw", &w.Bw}, std::pair{"Dw", &w.Dw}}) {
+    Result<Eigen::MatrixXd> m = matrix(name);
+    if (!m)
+      return m.error();
+    *target = std::move(*m);
+  }
+  if (has("disturbance_names")) {
+    Result<std::vector<std::string>> names = strings("disturbance_names");
+    if (!names)
+      return names.error();
+    w.names = std::move(*names);
+  }
+  return w;
 }
 
 Result<Disturbances> read_mat_disturbances(const std::filesystem::path& file) {
@@ -312,27 +331,9 @@ Result<Disturbances> read_mat_disturbances(const std::filesystem::path& file) {
   if (!opened)
     return opened.error();
   const MatFileReader& reader = *opened;
-  Disturbances w;
-  if (Status s = check_declared(reader.has("Bw"), reader.has("Dw"), reader.has("disturbance_names"),
-                                file.string());
-      !s) {
-    return s.error();
-  }
-  if (!reader.has("Dw"))
-    return w;
-  for (auto [name, target] : {std::pair{"Bw", &w.Bw}, std::pair{"Dw", &w.Dw}}) {
-    Result<Eigen::MatrixXd> m = reader.matrix(name);
-    if (!m)
-      return m.error();
-    *target = std::move(*m);
-  }
-  if (reader.has("disturbance_names")) {
-    Result<std::vector<std::string>> names = reader.strings("disturbance_names");
-    if (!names)
-      return names.error();
-    w.names = std::move(*names);
-  }
-  return w;
+  return read_declared([&](const char* name) { return reader.has(name); },
+                       [&](const char* name) { return reader.matrix(name); },
+                       [&](const char* name) { return reader.strings(name); }, file.string());
 }
 
 Result<Disturbances> read_json_disturbances(const std::filesystem::path& file) {
@@ -341,27 +342,9 @@ Result<Disturbances> read_json_disturbances(const std::filesystem::path& file) {
   if (!parsed)
     return parsed.error();
   const nlohmann::json& j = *parsed;
-  Disturbances w;
-  if (Status s = check_declared(j.contains("Bw"), j.contains("Dw"), j.contains("disturbance_names"),
-                                where);
-      !s) {
-    return s.error();
-  }
-  if (!j.contains("Dw"))
-    return w;
-  for (auto [name, target] : {std::pair{"Bw", &w.Bw}, std::pair{"Dw", &w.Dw}}) {
-    Result<Eigen::MatrixXd> m = json_matrix(j[name], name, where);
-    if (!m)
-      return m.error();
-    *target = std::move(*m);
-  }
-  if (j.contains("disturbance_names")) {
-    auto names = json_strings(j["disturbance_names"], "disturbance_names", where);
-    if (!names)
-      return names.error();
-    w.names = std::move(*names);
-  }
-  return w;
+  return read_declared([&](const char* name) { return j.contains(name); },
+                       [&](const char* name) { return json_matrix(j[name], name, where); },
+                       [&](const char* name) { return json_strings(j[name], name, where); }, where);
 }
 
 }  // namespace

@@ -1,7 +1,7 @@
 // `midaas synth --model M.mat [--modes auto | 5.6,8.0,9.8] [--rho R] [--config cfg.json]
 //  [--disturbances NOMINAL.mat] [--out G.mat] [--plots DIR]`: MIDAAS gain synthesis
-//  (midaas::synthesis), validation, and the
-// notch baseline side by side (midaas::baseline). Writes G only when the set validates.
+// (midaas::synthesis), validation, and the notch baseline side by side (midaas::baseline).
+// Writes G only when the set validates.
 #include <unistd.h>
 
 #include <algorithm>
