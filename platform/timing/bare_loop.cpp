@@ -15,11 +15,11 @@ std::int64_t monotonic_ns() {
 
 }  // namespace
 
-void run_bare_loop(Nanoseconds period, Nanoseconds duration, BareLoopResult& out) {
+void run_bare_loop(Nanoseconds first_deadline, Nanoseconds period, Nanoseconds end,
+                   BareLoopResult& out) {
   const std::int64_t p = period.count() > 0 ? period.count() : 1;
-  std::int64_t next = monotonic_ns() + p;
-  const std::int64_t end = next + duration.count();
-  while (next < end) {
+  std::int64_t next = first_deadline.count();
+  while (next < end.count()) {
     const timespec ts{static_cast<time_t>(next / kNsPerSecond),
                       static_cast<long>(next % kNsPerSecond)};
     // Plain libc call on purpose: nothing of the project's clock or timer is in this path.
@@ -38,6 +38,11 @@ void run_bare_loop(Nanoseconds period, Nanoseconds duration, BareLoopResult& out
       out.missed_periods += static_cast<std::uint64_t>(skipped);
     }
   }
+}
+
+void run_bare_loop(Nanoseconds period, Nanoseconds duration, BareLoopResult& out) {
+  const Nanoseconds first{monotonic_ns() + (period.count() > 0 ? period.count() : 1)};
+  run_bare_loop(first, period, first + duration, out);
 }
 
 }  // namespace midaas::platform

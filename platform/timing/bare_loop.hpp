@@ -2,8 +2,9 @@
 // The floor: a bare clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME) loop with no work, measured
 // the same way as the loop's timer (lateness = wake - deadline; deadlines that passed during a
 // late wake are skipped, no burst). Real-time tests and `midaas bench loop` run it on the same
-// core, priority and rate as the loop, in the same run, and judge the loop against it: whatever
-// the bare loop sees is the machine's (host stalls, SMIs, the hypervisor), not the code's.
+// core, priority and rate as the loop, in the same run (beside it or in alternation), and judge the
+// loop against it: whatever the bare loop sees is the machine's (host stalls, SMIs, the
+// hypervisor), not the code's.
 //
 // Runs on the calling thread (set it up with platform/rt first); no allocation.
 
@@ -20,8 +21,14 @@ struct BareLoopResult {
   std::uint64_t missed_periods = 0;  // deadlines skipped because a wake came a period late
 };
 
-// Sleeps on the grid now + period * k, k = 1, 2, ... for `duration`, recording each wake's
-// lateness into `out` (added to what it holds).
+// Sleeps on the grid first_deadline + period * k, k = 0, 1, ... for every deadline before `end`
+// (CLOCK_MONOTONIC), recording each wake's lateness into `out` (added to what it holds). A fixed
+// grid lets a test run it beside the loop on the same core, its deadlines between the loop's, so
+// that the same host stalls hit both.
+void run_bare_loop(Nanoseconds first_deadline, Nanoseconds period, Nanoseconds end,
+                   BareLoopResult& out);
+
+// The same on the grid now + period * k, k = 1, 2, ... for `duration`.
 void run_bare_loop(Nanoseconds period, Nanoseconds duration, BareLoopResult& out);
 
 }  // namespace midaas::platform

@@ -1,6 +1,6 @@
-// PeriodicTimer on the real CLOCK_MONOTONIC (label `timing`: these sleep in real time, ~0.6 s).
-// The test thread asks for SCHED_FIFO (allow_non_rt, so it still runs unprivileged) so the
-// machine's other load does not turn a 10 ms budget into a flaky result.
+// PeriodicTimer and the bare loop on the real CLOCK_MONOTONIC (label `timing`: these sleep in real
+// time, ~0.6 s). The test thread asks for SCHED_FIFO (allow_non_rt, so it still runs unprivileged)
+// so the machine's other load does not turn a 10 ms budget into a flaky result.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "platform/rt/rt_thread.hpp"
+#include "platform/timing/bare_loop.hpp"
 #include "platform/timing/monotonic_clock.hpp"
 #include "platform/timing/periodic_timer.hpp"
 
@@ -100,6 +101,22 @@ TEST(PeriodicTimerMonotonic, SleepingTwoAndAHalfPeriodsMissesTwoAndResumesWithou
       previous = tick.woke;
     }
     EXPECT_EQ(timer.overruns(), 1u);
+  });
+}
+
+TEST(BareLoopMonotonic, SleepsOnTheGivenGridForEveryDeadlineBeforeTheEnd) {
+  run_rt([] {
+    MonotonicClock clock;
+    const Nanoseconds period = milliseconds{1};
+    const Nanoseconds first = clock.now() + milliseconds{5};
+    const Nanoseconds end = first + microseconds{100'500};  // deadlines first + 0, 1, ... 100 ms
+    BareLoopResult out;
+    out.lateness.record(Nanoseconds{123});  // results add to what is there
+    run_bare_loop(first, period, end, out);
+    EXPECT_GE(clock.now(), first + milliseconds{100}) << "returned before the last deadline";
+    EXPECT_EQ(out.wakes + out.missed_periods, 101u) << "every deadline slept for or counted missed";
+    EXPECT_EQ(out.lateness.count(), out.wakes + 1);
+    EXPECT_EQ(out.lateness.negative(), 0u) << "a wake came before its deadline";
   });
 }
 

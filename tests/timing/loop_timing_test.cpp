@@ -1,22 +1,26 @@
-// Timing of the real loop on 2 cores (label timing, ~70 s). At 250 Hz and at 1 kHz, on core 1
+// Timing of the real loop on 2 cores (label timing, ~50 s). At 250 Hz and at 1 kHz, on core 1
 // with SCHED_FIFO 80, while core 0 runs the adaptation job (subspace identification of an
 // 81-sensor record, then MIDAAS synthesis, over and over; adaptation_job.hpp) and the plant side
-// (sensor publication, ECU answers, a bus tap), we run in alternating short slices
-//   - a bare clock_nanosleep(TIMER_ABSTIME) loop (the floor the VM gives any program), and
+// (sensor publication, ECU answers, a bus tap), we run side by side on core 1, in short slices,
 //   - the FlightLoop (81 sensors, SAS + a dense 3-mode-like G) over the loopback HAL (real CAN
-//     codec and buses) on the platform PeriodicTimer,
+//     codec and buses) on the platform PeriodicTimer, and
+//   - a bare clock_nanosleep(TIMER_ABSTIME) loop (the floor the VM gives any program) on the same
+//     grid shifted by half a period, one priority above the loop so that the loop's forced
+//     overruns do not delay it: a host stall of the core hits both in the same way, where in
+//     alternating slices a burst of stalls could fall mostly into one kind of slice (CI saw bare
+//     p99 114 and 137 us against the loop's 279 and 283 us, where runs usually give both
+//     250-640 us),
 // and assert only what the code controls:
 //   - no heap allocation in the loop thread;
 //   - every missed period counted and followed by a clean resume (two overruns of 2.5 periods
 //     are forced in every slice, one on its last step unless a host stall already skipped it,
-//     besides what the host causes): TickAudit
-//     over every tick
-//     (deadline on the grid, never early, step gap == 1 + missed, no catch-up step), the
-//     timer's counters equal to the audit's, the loop's counters equal to what it was given;
+//     besides what the host causes): TickAudit over every tick (deadline on the grid, never
+//     early, step gap == 1 + missed, no catch-up step), the timer's counters equal to the
+//     audit's, the loop's counters equal to what it was given;
 //   - every step's command reached the plant exactly once, in order: the k-th command frame on
 //     the bus decodes to the k-th step's command (telemetry) with alive counter k mod 16, and the
 //     ECU accepted exactly one command per step with nothing dropped;
-//   - loop lateness p50 and p99 within 1.5x + 50 us of the bare loop's, measured in the same run.
+//   - loop lateness p50 and p99 within 1.5x + 50 us of the bare loop's beside it.
 // Never an absolute latency: host stalls of several ms happen on the shared VM and hit both.
 // Figures are printed and written to timing_loop_<rate>.json in the build tree.
 #include <gtest/gtest.h>
@@ -76,18 +80,6 @@ platform::RtConfig rt_config(int cpu, int priority) {
   return rt;
 }
 
-// The bare loop (platform/timing/bare_loop.hpp) on the loop's core and priority.
-DurationHistogram bare_loop(std::int64_t period_ns, std::int64_t slice_ns) {
-  platform::BareLoopResult bare;
-  auto t = platform::start_rt_thread(rt_config(kLoopCpu, kLoopPriority), [&] {
-    platform::run_bare_loop(Nanoseconds(period_ns), Nanoseconds(slice_ns), bare);
-  });
-  if (t.ok()) {
-    t->thread.join();
-  }
-  return bare.lateness;
-}
-
 FcsConfig timing_config(double period_s) {
   FcsConfig c;
   c.loop.period_s = period_s;
@@ -133,6 +125,7 @@ struct StepCommand {
 
 struct LoopSliceResult {
   DurationHistogram lateness;
+  DurationHistogram bare;  // the bare loop beside it
   DurationHistogram compute;
   std::uint64_t run = 0;            // steps executed
   std::uint64_t missed_in_run = 0;  // Tick::missed_periods of executed steps
@@ -180,7 +173,8 @@ void compare_commands(const std::vector<std::uint64_t>& run_steps,
 }
 
 // The loop with its HAL for one slice: a plant thread on core 0 publishes sensor samples,
-// answers every command, drains telemetry and taps the bus; the loop thread runs on core 1.
+// answers every command, drains telemetry and taps the bus; the loop thread and the bare loop
+// run on core 1.
 LoopSliceResult loop_slice(double period_s, std::int64_t slice_ns) {
   LoopSliceResult out;
   const FcsConfig cfg = timing_config(period_s);
@@ -266,10 +260,16 @@ LoopSliceResult loop_slice(double period_s, std::int64_t slice_ns) {
     std::this_thread::yield();
   }
 
+  // Both grids start a little ahead, so both threads are up and waiting by then.
+  const Nanoseconds origin = clock.now() + Nanoseconds(20'000'000);
+  const Nanoseconds end = origin + Nanoseconds(slice_ns);
+  platform::BareLoopResult bare;
+  auto floor = platform::start_rt_thread(rt_config(kLoopCpu, kLoopPriority + 1), [&] {
+    platform::run_bare_loop(origin + period / 2, period, end, bare);
+  });
   auto t = platform::start_rt_thread(rt_config(kLoopCpu, kLoopPriority), [&] {
-    timer.start();
-    loop->start(timer.origin().count());
-    const Nanoseconds end = timer.origin() + Nanoseconds(slice_ns);
+    timer.start(origin);
+    loop->start(origin.count());
     platform::ScopedAllocationCheck check;
     while (true) {
       const auto tick = timer.wait_next();
@@ -301,10 +301,15 @@ LoopSliceResult loop_slice(double period_s, std::int64_t slice_ns) {
     }
     out.allocations = check.allocations();
   });
-  out.rt_ok = t.ok() && t->report.fifo_applied && t->report.affinity_applied;
+  out.rt_ok = t.ok() && t->report.fifo_applied && t->report.affinity_applied && floor.ok() &&
+              floor->report.fifo_applied && floor->report.affinity_applied;
   if (t.ok()) {
     t->thread.join();
   }
+  if (floor.ok()) {
+    floor->thread.join();
+  }
+  out.bare = bare.lateness;
   loop_done.store(true, std::memory_order_release);
   plant->thread.join();
 
@@ -373,23 +378,13 @@ void check_slice(const LoopSliceResult& r, int slice) {
 void run_rate(double rate_hz, int slices, std::int64_t slice_ns, const char* name) {
   test::AdaptationJob job(kJobCpu);
   const double period_s = 1.0 / rate_hz;
-  const auto period_ns = static_cast<std::int64_t>(std::llround(period_s * 1e9));
   RateFigures f;
   bool rt_ok = true;
   for (int i = 0; i < slices; ++i) {
-    // Alternate which one goes first, so neither always follows the other.
-    DurationHistogram bare;
-    LoopSliceResult r;
-    if (i % 2 == 0) {
-      bare = bare_loop(period_ns, slice_ns);
-      r = loop_slice(period_s, slice_ns);
-    } else {
-      r = loop_slice(period_s, slice_ns);
-      bare = bare_loop(period_ns, slice_ns);
-    }
+    const LoopSliceResult r = loop_slice(period_s, slice_ns);
     rt_ok = rt_ok && r.rt_ok;
     check_slice(r, i);
-    f.bare.merge(bare);
+    f.bare.merge(r.bare);
     f.loop.merge(r.lateness);
     f.compute.merge(r.compute);
     f.steps += r.run;
@@ -432,16 +427,13 @@ void run_rate(double rate_hz, int slices, std::int64_t slice_ns, const char* nam
   EXPECT_LE(us(f.loop.percentile(0.99)), 1.5 * us(f.bare.percentile(0.99)) + 50.0);
 }
 
-// 60 alternating slices of 0.25 s per rate (62 steps at 250 Hz: the forced overruns at step 50
-// and the last step still fit). Host stall bursts last tens to hundreds of ms: with 0.5 s slices a
-// few bursts could fall mostly into one kind of slice (CI saw bare p99 114 us against the loop's
-// 279 us once, where runs usually give both 250-640 us); finer alternation spreads them over both.
+// 40 slices of 0.5 s per rate: 20 s, 5000 wakes of each loop at 250 Hz.
 TEST(LoopTiming, At250HzBesideBareLoopUnderLoad) {
-  run_rate(250.0, 60, 250'000'000, "250hz");
+  run_rate(250.0, 40, 500'000'000, "250hz");
 }
 
 TEST(LoopTiming, At1kHzBesideBareLoopUnderLoad) {
-  run_rate(1000.0, 60, 250'000'000, "1khz");
+  run_rate(1000.0, 40, 500'000'000, "1khz");
 }
 
 }  // namespace
