@@ -240,7 +240,8 @@ nlohmann::json json_rows(const Eigen::MatrixXd& m) {
   return rows;
 }
 
-Status write_json(const StateSpace& sys, const Disturbances& w, const std::filesystem::path& file) {
+Status write_json(const StateSpace& sys, const Disturbances& w, const Eigen::MatrixXd& rigid,
+                  const std::filesystem::path& file) {
   nlohmann::json j;
   j["A"] = json_rows(sys.A);
   j["B"] = json_rows(sys.B);
@@ -252,6 +253,8 @@ Status write_json(const StateSpace& sys, const Disturbances& w, const std::files
     if (!w.names.empty())
       j["disturbance_names"] = w.names;
   }
+  if (rigid.cols() > 0)
+    j["rigid_outputs"] = json_rows(rigid);
   j["Ts"] = sys.Ts;
   if (!sys.input_names.empty())
     j["input_names"] = sys.input_names;
@@ -269,7 +272,7 @@ Status write_json(const StateSpace& sys, const Disturbances& w, const std::files
   return {};
 }
 
-Status write_mat(const StateSpace& sys, const Disturbances& dist,
+Status write_mat(const StateSpace& sys, const Disturbances& dist, const Eigen::MatrixXd& rigid,
                  const std::filesystem::path& file) {
   Result<MatFileWriter> created = MatFileWriter::create(file);
   if (!created)
@@ -282,6 +285,10 @@ Status write_mat(const StateSpace& sys, const Disturbances& dist,
   }
   if (Status s = write_disturbances(w, dist); !s)
     return s;
+  if (rigid.cols() > 0) {
+    if (Status s = w.matrix("rigid_outputs", rigid); !s)
+      return s;
+  }
   if (Status s = w.scalar("Ts", sys.Ts); !s)
     return s;
   for (auto [name, v] :
@@ -347,6 +354,32 @@ Result<Disturbances> read_json_disturbances(const std::filesystem::path& file) {
                        [&](const char* name) { return json_strings(j[name], name, where); }, where);
 }
 
+// The optional matrix `name` of a .mat or JSON model file; absent: nullopt.
+Result<std::optional<Eigen::MatrixXd>> read_optional_matrix(const std::filesystem::path& file,
+                                                            const std::string& ext,
+                                                            const char* name) {
+  if (ext == ".mat") {
+    Result<MatFileReader> opened = MatFileReader::open(file);
+    if (!opened)
+      return opened.error();
+    if (!opened->has(name))
+      return std::optional<Eigen::MatrixXd>{};
+    Result<Eigen::MatrixXd> m = opened->matrix(name);
+    if (!m)
+      return m.error();
+    return std::optional<Eigen::MatrixXd>{std::move(*m)};
+  }
+  auto parsed = parse_json_object(file);
+  if (!parsed)
+    return parsed.error();
+  if (!parsed->contains(name))
+    return std::optional<Eigen::MatrixXd>{};
+  Result<Eigen::MatrixXd> m = json_matrix((*parsed)[name], name, file.string());
+  if (!m)
+    return m.error();
+  return std::optional<Eigen::MatrixXd>{std::move(*m)};
+}
+
 }  // namespace
 
 Status write_disturbances(MatFileWriter& out, const Disturbances& w) {
@@ -369,18 +402,22 @@ Result<StateSpace> read_model(const std::filesystem::path& file) {
 }
 
 Status write_model(const StateSpace& sys, const std::filesystem::path& file,
-                   const Disturbances& disturbances) {
+                   const Disturbances& disturbances, const Eigen::MatrixXd& rigid_outputs) {
   if (Status s = validate(sys, file.string()); !s)
     return s;
   if (!disturbances.empty()) {
     if (Status s = validate(disturbances, sys, file.string()); !s)
       return s;
   }
+  if (rigid_outputs.cols() > 0) {
+    if (Status s = validate_rigid_outputs(rigid_outputs, sys, file.string()); !s)
+      return s;
+  }
   const std::string ext = lower_extension(file);
   if (ext == ".mat")
-    return write_mat(sys, disturbances, file);
+    return write_mat(sys, disturbances, rigid_outputs, file);
   if (ext == ".json")
-    return write_json(sys, disturbances, file);
+    return write_json(sys, disturbances, rigid_outputs, file);
   return unknown_extension(file, ext);
 }
 
@@ -400,6 +437,21 @@ Result<Disturbances> read_disturbances(const std::filesystem::path& file, const 
   if (Status s = validate(*w, sys, file.string()); !s)
     return s.error();
   return w;
+}
+
+Result<Eigen::MatrixXd> read_rigid_outputs(const std::filesystem::path& file,
+                                           const StateSpace& sys) {
+  const std::string ext = lower_extension(file);
+  if (ext != ".mat" && ext != ".json")
+    return unknown_extension(file, ext);
+  Result<std::optional<Eigen::MatrixXd>> r = read_optional_matrix(file, ext, "rigid_outputs");
+  if (!r)
+    return r.error();
+  if (!r->has_value())
+    return Eigen::MatrixXd(sys.C.rows(), 0);
+  if (Status s = validate_rigid_outputs(**r, sys, file.string()); !s)
+    return s.error();
+  return std::move(**r);
 }
 
 }  // namespace midaas::lti

@@ -13,11 +13,17 @@
 namespace midaas::lti {
 
 Result<StateSpace> read_model(const std::filesystem::path& file);
-// With disturbances (non-empty): also Bw, Dw and disturbance_names.
+// With disturbances (non-empty): also Bw, Dw and disturbance_names; with rigid_outputs (columns):
+// also rigid_outputs.
 Status write_model(const StateSpace& sys, const std::filesystem::path& file,
-                   const Disturbances& disturbances = {});
+                   const Disturbances& disturbances = {},
+                   const Eigen::MatrixXd& rigid_outputs = {});
 // The disturbance variables alone, into a .mat another writer is filling (plant_sim's export).
 Status write_disturbances(MatFileWriter& out, const Disturbances& disturbances);
+// The model's rigid-body output directions (.mat variable / JSON field rigid_outputs, see
+// state_space.hpp), checked against `sys`; none declared: p x 0.
+Result<Eigen::MatrixXd> read_rigid_outputs(const std::filesystem::path& file,
+                                           const StateSpace& sys);
 // The model's unmeasured disturbance inputs: .mat variables (JSON fields) Bw, Dw and optional
 // disturbance_names, checked against `sys` read from the same file; none declared: empty.
 Result<Disturbances> read_disturbances(const std::filesystem::path& file, const StateSpace& sys);

@@ -88,6 +88,15 @@ Status validate(const Disturbances& w, const StateSpace& sys, const std::string&
   return check_names(w.names, w.count(), "disturbance_names", "disturbances", where);
 }
 
+Status validate_rigid_outputs(const Eigen::MatrixXd& r, const StateSpace& sys,
+                              const std::string& where) {
+  if (r.rows() != sys.C.rows()) {
+    return make_error(where, "rigid_outputs is " + shape(r) + " but the model has " +
+                                 std::to_string(sys.C.rows()) + " outputs (it must be p x k)");
+  }
+  return check_finite(r, "rigid_outputs", where);
+}
+
 StateSpace with_disturbance_inputs(const StateSpace& sys, const Disturbances& w) {
   StateSpace out = sys;
   const Eigen::Index m = sys.inputs(), q = w.count();

@@ -40,12 +40,21 @@ struct Disturbances {
   bool empty() const { return Bw.cols() == 0 && Dw.cols() == 0 && names.empty(); }
 };
 
+// Output directions of rigid-body motion a model may declare (p x k, `rigid_outputs` in model
+// files): every rigid motion of the airframe gives outputs in their span. They follow from the
+// sensor positions alone (plant_sim's export writes them), not from the dynamics, so an
+// identified model can take them from the nominal one, and the synthesis can keep them out of
+// every output blend (synthesize).
+
 // Checks what every consumer assumes: A square, B n x m, C p x n, D p x m, every entry finite,
 // Ts finite and >= 0, each name list empty or of the matching length. `where` prefixes the
 // error (a file name, "c2d", ...); the message names the offending matrix or field.
 Status validate(const StateSpace& sys, const std::string& where);
 // Bw n x q and Dw p x q for the model's n and p, entries finite, names empty or q long.
 Status validate(const Disturbances& w, const StateSpace& sys, const std::string& where);
+// Rigid-body output directions: p rows for the model's p outputs, entries finite.
+Status validate_rigid_outputs(const Eigen::MatrixXd& r, const StateSpace& sys,
+                              const std::string& where);
 // The disturbances appended as inputs m .. m+q-1, for operations that treat every input alike
 // (d2c, the synthesis blend constraints); and back: inputs from `inputs` on become w's Bw, Dw.
 // Unnamed disturbances are named "disturbance k" when the model's inputs have names; the split

@@ -180,6 +180,7 @@ Result<SynthesisOptions> options_from_json(const json& j, const std::string& whe
       MIDAAS_READ(v, "rigid_pole_floor_rad_s", x.rigid_pole_floor_rad_s);
       MIDAAS_READ(v, "spillover_tolerance", x.spillover_tolerance);
       MIDAAS_READ(v, "disturbance_feedthrough_tolerance", x.disturbance_feedthrough_tolerance);
+      MIDAAS_READ(v, "rigid_outputs_tolerance", x.rigid_outputs_tolerance);
       MIDAAS_READ(v, "max_gain_norm", x.max_gain_norm);
       MIDAAS_READ(v, "gain_margin_db", x.gain_margin_db);
       MIDAAS_READ(v, "phase_margin_deg", x.phase_margin_deg);
@@ -280,6 +281,7 @@ json options_to_json(const SynthesisOptions& o) {
                      {"rigid_pole_floor_rad_s", v.rigid_pole_floor_rad_s},
                      {"spillover_tolerance", v.spillover_tolerance},
                      {"disturbance_feedthrough_tolerance", v.disturbance_feedthrough_tolerance},
+                     {"rigid_outputs_tolerance", v.rigid_outputs_tolerance},
                      {"max_gain_norm", v.max_gain_norm},
                      {"gain_margin_db", v.gain_margin_db},
                      {"phase_margin_deg", v.phase_margin_deg},

@@ -108,8 +108,31 @@ lti::Disturbances unit_columns(lti::Disturbances w) {
   return w;
 }
 
-// The design model carries the disturbances as further inputs, which it never drives: the blends'
-// L D = 0 over all inputs then holds for Dw as well. Their rows of G stay zero.
+// What the blends keep out besides D: the disturbances at unit columns, and an orthonormal basis
+// of the rigid-body output directions as never-driven inputs (zero Bw).
+lti::Disturbances kept_out(const lti::Disturbances& disturbances, const Eigen::MatrixXd& rigid,
+                           Eigen::Index states) {
+  lti::Disturbances w = unit_columns(disturbances);
+  if (rigid.cols() == 0)
+    return w;
+  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(rigid);
+  const Eigen::MatrixXd basis =
+      qr.householderQ() * Eigen::MatrixXd::Identity(rigid.rows(), qr.rank());
+  const Eigen::Index q = w.count();
+  w.Bw.conservativeResize(states, q + basis.cols());
+  w.Bw.rightCols(basis.cols()).setZero();
+  w.Dw.conservativeResize(rigid.rows(), q + basis.cols());
+  w.Dw.rightCols(basis.cols()) = basis;
+  if (!w.names.empty()) {
+    for (Eigen::Index k = 0; k < basis.cols(); ++k)
+      w.names.push_back("rigid output " + std::to_string(k + 1));
+  }
+  return w;
+}
+
+// The design model carries the disturbances (and rigid-body output directions) as further
+// inputs, which it never drives: the blends' L D = 0 over all inputs then holds for them as well.
+// Their rows of G stay zero.
 void drop_disturbance_rows(GainSet& gains, Eigen::Index inputs) {
   gains.G = gains.G.topRows(inputs).eval();
   for (ModeGain& mode : gains.modes)
@@ -231,7 +254,8 @@ Result<std::vector<TargetMode>> select_targets(const lti::StateSpace& sys,
 }
 
 Result<GainSet> synthesize(const lti::StateSpace& sys, const SynthesisOptions& options,
-                           const lti::Disturbances& disturbances) {
+                           const lti::Disturbances& disturbances,
+                           const Eigen::MatrixXd& rigid_outputs) {
   if (auto s = check_model_shapes(sys, "synthesis model"); !s.ok())
     return s.error();
   if (sys.is_discrete()) {
@@ -242,8 +266,15 @@ Result<GainSet> synthesize(const lti::StateSpace& sys, const SynthesisOptions& o
     if (auto s = lti::validate(disturbances, sys, "synthesis disturbances"); !s.ok())
       return s.error();
   }
+  if (rigid_outputs.cols() > 0) {
+    if (auto s = lti::validate_rigid_outputs(rigid_outputs, sys, "synthesis rigid outputs");
+        !s.ok())
+      return s.error();
+  }
   const lti::StateSpace design_sys =
-      disturbances.empty() ? sys : lti::with_disturbance_inputs(sys, unit_columns(disturbances));
+      disturbances.empty() && rigid_outputs.cols() == 0
+          ? sys
+          : lti::with_disturbance_inputs(sys, kept_out(disturbances, rigid_outputs, sys.states()));
   GainSet out;
   out.input_names = sys.input_names;
   out.output_names = sys.output_names;

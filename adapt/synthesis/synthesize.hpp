@@ -57,7 +57,14 @@ Result<std::vector<TargetMode>> select_targets(const lti::StateSpace& sys,
 
 // disturbances: the model's unmeasured inputs (lti::Disturbances); every blend satisfies
 // L Dw = 0 as well as L D = 0, so no disturbance feeds straight through G to the surfaces.
+// rigid_outputs: the output directions of rigid-body motion (p x k, from the sensor positions,
+// see lti/state_space.hpp); every blend satisfies L R = 0 as well, so the blended signals carry
+// no rigid-body motion whatever the model's rigid modes look like. For an identified model, whose
+// rigid-body eigenvectors are poorly determined by a short record, this is what keeps the rigid
+// body unchanged; on an exact model its rigid modes are already kept out and R only takes freedom
+// from the blends (adapt/synthesis/README.md).
 Result<GainSet> synthesize(const lti::StateSpace& sys, const SynthesisOptions& options,
-                           const lti::Disturbances& disturbances = {});
+                           const lti::Disturbances& disturbances = {},
+                           const Eigen::MatrixXd& rigid_outputs = {});
 
 }  // namespace midaas::synthesis

@@ -31,6 +31,18 @@ void add(Verdict& v, std::string name, bool passed, double value, double limit,
   v.checks.push_back({std::move(name), passed, value, limit, std::move(detail)});
 }
 
+// Output directions every blend keeps out (columns of M): what G still passes of them, relative
+// to ||G|| ||M|| (Frobenius).
+void add_kept_out(Verdict& v, const char* name, const std::string& symbol, const Eigen::MatrixXd& G,
+                  const Eigen::MatrixXd& M, double tolerance) {
+  const double direct = (G * M).norm();
+  const double scale = G.norm() * M.norm();
+  const double rel = scale > 0.0 ? direct / scale : 0.0;
+  add(v, name, rel <= tolerance, rel, tolerance,
+      "||G " + symbol + "|| = " + fmt(direct, 3) + " (relative " + fmt(rel, 3) + ", tolerance " +
+          fmt(tolerance, 3) + ")");
+}
+
 }  // namespace
 
 std::string Verdict::failures() const {
@@ -43,7 +55,7 @@ std::string Verdict::failures() const {
 }
 
 Verdict validate(const lti::StateSpace& sys, const GainSet& gains, const SynthesisOptions& options,
-                 const lti::Disturbances& disturbances) {
+                 const lti::Disturbances& disturbances, const Eigen::MatrixXd& rigid_outputs) {
   Verdict v;
   const ValidationOptions& vo = options.validation;
   const bool shape_ok = gains.G.rows() == sys.B.cols() && gains.G.cols() == sys.C.rows();
@@ -64,13 +76,17 @@ Verdict validate(const lti::StateSpace& sys, const GainSet& gains, const Synthes
     }
     // A disturbance that reaches the blended signals directly commands the surfaces in proportion
     // to it (turbulence: the whole gust spectrum, no dynamics in between).
-    const double direct = (gains.G * disturbances.Dw).norm();
-    const double scale = gains.G.norm() * disturbances.Dw.norm();
-    const double rel = scale > 0.0 ? direct / scale : 0.0;
-    add(v, "disturbance feed-through", rel <= vo.disturbance_feedthrough_tolerance, rel,
-        vo.disturbance_feedthrough_tolerance,
-        "||G Dw|| = " + fmt(direct, 3) + " (relative " + fmt(rel, 3) + ", tolerance " +
-            fmt(vo.disturbance_feedthrough_tolerance, 3) + ")");
+    add_kept_out(v, "disturbance feed-through", "Dw", gains.G, disturbances.Dw,
+                 vo.disturbance_feedthrough_tolerance);
+  }
+  if (rigid_outputs.cols() > 0) {
+    if (auto s = lti::validate_rigid_outputs(rigid_outputs, sys, "rigid outputs"); !s.ok()) {
+      add(v, "rigid-body outputs", false, 0, 0, s.error().message);
+      return v;
+    }
+    // Rigid-body motion in the blended signals feeds back into the rigid body, whatever the
+    // model says its rigid modes look like.
+    add_kept_out(v, "rigid-body outputs", "R", gains.G, rigid_outputs, vo.rigid_outputs_tolerance);
   }
   auto cl = close_loop(sys, gains.G);
   if (!cl.ok()) {

@@ -39,8 +39,11 @@ struct Verdict {
   std::string failures() const;
 };
 
-// With disturbances: also "disturbance feed-through", ||G Dw|| relative to ||G|| ||Dw||.
+// With disturbances: also "disturbance feed-through", ||G Dw|| relative to ||G|| ||Dw||; with
+// rigid_outputs (columns, lti::validate_rigid_outputs): also "rigid-body outputs", ||G R||
+// relative to ||G|| ||R||.
 Verdict validate(const lti::StateSpace& sys, const GainSet& gains, const SynthesisOptions& options,
-                 const lti::Disturbances& disturbances = {});
+                 const lti::Disturbances& disturbances = {},
+                 const Eigen::MatrixXd& rigid_outputs = {});
 
 }  // namespace midaas::synthesis

@@ -61,6 +61,32 @@ lti::Disturbances AircraftModel::gust_disturbances() const {
   return {gust_input, gust_feedthrough, {"gust_u_m_s", "gust_v_m_s", "gust_w_m_s"}};
 }
 
+Eigen::MatrixXd AircraftModel::rigid_body_outputs() const {
+  Eigen::MatrixXd out = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(channels.size()), 12);
+  for (std::size_t k = 0; k < channels.size(); ++k) {
+    const SensorChannel& ch = channels[k];
+    const Eigen::Vector3d& r = ch.position;
+    Eigen::Matrix3d r_cross;  // r_cross * x = r x x, so w x r = -r_cross * w
+    r_cross << 0, -r.z(), r.y(), r.z(), 0, -r.x(), -r.y(), r.x(), 0;
+    const auto row = static_cast<Eigen::Index>(k);
+    const int axis = ch.quantity_index % 3;
+    switch (ch.quantity_index / 3) {
+      case 0:  // p q r
+        out(row, axis) = 1.0;
+        break;
+      case 1:  // u v w
+        out(row, 3 + axis) = 1.0;
+        out.block<1, 3>(row, 0) = -r_cross.row(axis);
+        break;
+      default:  // ax ay az
+        out(row, 6 + axis) = 1.0;
+        out.block<1, 3>(row, 9) = -r_cross.row(axis);
+        break;
+    }
+  }
+  return out;
+}
+
 int AircraftModel::output_index(const std::string& name) const {
   for (std::size_t i = 0; i < channels.size(); ++i) {
     if (channels[i].name == name)

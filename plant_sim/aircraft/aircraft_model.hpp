@@ -104,6 +104,11 @@ struct AircraftModel {
   int output_index(const std::string& name) const;  // -1 when absent
   // The gusts as the model's unmeasured disturbance inputs (gust_u_m_s, gust_v_m_s, gust_w_m_s).
   lti::Disturbances gust_disturbances() const;
+  // Output directions of rigid-body motion (p x 12), from the sensor positions alone: a rigid
+  // airframe with angular rate w, c.g. velocity v, c.g. acceleration a and angular acceleration
+  // w' gives, at a sensor at r, rates w, velocity v + w x r and acceleration a + w' x r (columns
+  // w, v, a, w'; the quadratic w x (w x r) vanishes in the linear model).
+  Eigen::MatrixXd rigid_body_outputs() const;
 };
 
 // Assembles the model. configuration: a name in config.configurations ("" = default);

@@ -26,7 +26,13 @@ add_test(NAME fcs_fly_midaas_turbulence
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fly_midaas_turbulence.sh $<TARGET_FILE:midaas>
                  ${PROJECT_SOURCE_DIR}/plant_sim/node/scenarios/tracking_task.json
                  ${CMAKE_CURRENT_BINARY_DIR}/fly_midaas_turbulence)
+# The adaptive path through the command line: identified model -> MIDAAS gains -> flown.
+add_test(NAME fcs_fly_identified_midaas
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fly_identified_midaas.sh $<TARGET_FILE:midaas>
+                 ${PROJECT_SOURCE_DIR}/plant_sim/scenarios
+                 ${CMAKE_CURRENT_BINARY_DIR}/fly_identified_midaas)
 set_tests_properties(fcs_fly_sas_only PROPERTIES LABELS integration TIMEOUT 60)
+set_tests_properties(fcs_fly_identified_midaas PROPERTIES LABELS integration TIMEOUT 120)
 set_tests_properties(fcs_fly_midaas_turbulence PROPERTIES LABELS integration TIMEOUT 120)
 set_tests_properties(fcs_fly_open_loop_pilot_judged_unstable PROPERTIES LABELS integration
                      TIMEOUT 60 PASS_REGULAR_EXPRESSION "closed loop stable +NO -- attitude")

@@ -15,6 +15,7 @@
 # accepts the files.
 set -euo pipefail
 midaas=$1 scenario=$2 work=$3
+here=$(cd "$(dirname "$0")" && pwd)
 rm -rf "$work" && mkdir -p "$work"
 cd "$work"
 cat >flight_test.json <<'EOF'
@@ -46,22 +47,14 @@ rc=0
 "$midaas" fly --gains G_no_gusts.mat --seconds $secs --summary no_gusts.json >no_gusts.log || rc=$?
 "$midaas" fly --gains G_no_gusts.mat --scenario calm.json --seconds $secs --summary calm.json.out \
   >calm.log
-/usr/bin/python3 - "$rc" <<'EOF'
-import json, sys
-sas, mid, bad, calm = (json.load(open(f))
-                       for f in ("sas.json", "midaas.json", "no_gusts.json", "calm.json.out"))
-ok = True
-def check(what, cond, detail):
-    global ok
-    print(f"{'PASS' if cond else 'FAIL'}: {what} ({detail})")
-    ok = ok and cond
-check("SAS + MIDAAS stable in turbulence", mid["stable"], mid["verdict"] or "stable")
-change = (mid["tracking_rms"] - sas["tracking_rms"]) / sas["tracking_rms"]
-check("rigid tracking within 5 % of SAS only", abs(change) <= 0.05, f"{100 * change:+.2f} %")
-a0, a1 = sas["modes"][0]["accel_rms"], mid["modes"][0]["accel_rms"]
-check(f"{sas['modes'][0]['hz']:.2f} Hz response lower", a1 < 0.8 * a0, f"{a0:.4g} -> {a1:.4g} m/s^2")
+/usr/bin/python3 - "$rc" "$here" <<'EOF'
+import sys
+sys.path.insert(0, sys.argv[2])
+from fly_checks import check, flies_like_sas_and_damps, load, passed
+sas, mid, bad, calm = load("sas.json", "midaas.json", "no_gusts.json", "calm.json.out")
+flies_like_sas_and_damps(sas, mid)
 check("gust feed-through left in: judged unstable", not bad["stable"] and int(sys.argv[1]) == 4,
       bad["verdict"] or "stable")
 check("the same gains in calm air: stable", calm["stable"], calm["verdict"] or "stable")
-sys.exit(0 if ok else 1)
+sys.exit(0 if passed() else 1)
 EOF

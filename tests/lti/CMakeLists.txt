@@ -1,5 +1,6 @@
 # adapt/lti acceptance tests (label unit): discretisation, modal table, Lyapunov (SLICOT
-# examples + random 106-state problems), model file I/O and its error paths, disturbance inputs.
+# examples + random 106-state problems), model file I/O and its error paths, disturbance inputs,
+# rigid-body output directions.
 set(lti_test_sources discretize_test.cpp modal_test.cpp lyapunov_test.cpp model_file_test.cpp
                      mat_file_test.cpp disturbances_test.cpp)
 set(lti_test_deps midaas::lti PkgConfig::MATIO)

@@ -1,9 +1,11 @@
-// Disturbance inputs beside A B C D (Bw, Dw, disturbance_names): round trips through both file
-// formats, absent means empty, and every malformed declaration is an error naming the file and
-// the variable. Also the input-append helpers d2c and the synthesis rely on.
+// What a model file declares beside A B C D: disturbance inputs (Bw, Dw, disturbance_names) and
+// rigid-body output directions (rigid_outputs). Each round trips through both file formats,
+// absent means none, and every malformed declaration is an error naming the file and the
+// variable. Also the input-append helpers d2c and the synthesis rely on.
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <limits>
 
 #include "adapt/lti/discretize.hpp"
 #include "adapt/lti/example_model.hpp"
@@ -56,7 +58,21 @@ TEST(Disturbances, AbsentMeansNoneWithTheModelsShapes) {
   EXPECT_EQ(w->Dw.rows(), s.outputs());
 }
 
-void expect_error(const Result<Disturbances>& r, const std::filesystem::path& file,
+// x' = -x + u, y = x: for JSON files that add one malformed field to its A B C D.
+StateSpace one_state() {
+  StateSpace one;
+  one.A = -Eigen::MatrixXd::Ones(1, 1);
+  one.B = one.C = Eigen::MatrixXd::Ones(1, 1);
+  one.D = Eigen::MatrixXd::Zero(1, 1);
+  return one;
+}
+
+void write_one_state_json(const std::filesystem::path& file, const std::string& extra) {
+  std::ofstream(file) << R"({"A": [[-1]], "B": [[1]], "C": [[1]], "D": [[0]], )" << extra << "}";
+}
+
+template <class T>
+void expect_error(const Result<T>& r, const std::filesystem::path& file,
                   const std::string& fragment) {
   ASSERT_FALSE(r.ok()) << "expected an error for " << file;
   EXPECT_NE(r.error().message.find(file.string()), std::string::npos) << r.error().message;
@@ -110,13 +126,9 @@ TEST(DisturbancesErrors, HalfDeclaredShapeNamesAndNonFinite) {
 
 TEST(DisturbancesErrors, JsonHalfDeclaredEmptyDwAndBadEntries) {
   TempDir dir;
-  StateSpace one;
-  one.A = -Eigen::MatrixXd::Ones(1, 1);
-  one.B = one.C = Eigen::MatrixXd::Ones(1, 1);
-  one.D = Eigen::MatrixXd::Zero(1, 1);
-  const std::string abcd = R"("A": [[-1]], "B": [[1]], "C": [[1]], "D": [[0]])";
+  const StateSpace one = one_state();
   const auto check = [&](const char* name, const std::string& extra, const std::string& why) {
-    std::ofstream(dir / name) << "{" << abcd << ", " << extra << "}";
+    write_one_state_json(dir / name, extra);
     expect_error(read_disturbances(dir / name, one), dir / name, why);
   };
   check("bw_only.json", R"("Bw": [[1]])", "Bw without Dw");
@@ -169,6 +181,71 @@ TEST(Disturbances, UnnamedInputsStayUnnamedAndTheSplitChecksTheCount) {
   ASSERT_TRUE(split_disturbance_inputs(with, s.inputs(), back).ok());
   EXPECT_EQ(back.Dw, w.Dw);
   EXPECT_TRUE(back.names.empty());
+}
+
+TEST(RigidOutputs, RoundTripThroughMatAndJsonBesideTheDisturbances) {
+  TempDir dir;
+  const StateSpace s = example_flexible_aircraft();
+  const Eigen::MatrixXd r = Eigen::MatrixXd::Random(s.outputs(), 4);
+  Disturbances w;
+  w.Bw = Eigen::MatrixXd::Random(s.states(), 1);
+  w.Dw = Eigen::MatrixXd::Random(s.outputs(), 1);
+  for (const char* name : {"m.mat", "m.json"}) {
+    ASSERT_TRUE(write_model(s, dir / name, w, r).ok()) << name;
+    auto model = read_model(dir / name);
+    ASSERT_TRUE(model.ok()) << model.error().message;
+    auto back = read_rigid_outputs(dir / name, *model);
+    ASSERT_TRUE(back.ok()) << back.error().message;
+    EXPECT_EQ(*back, r) << name;
+    auto dist = read_disturbances(dir / name, *model);
+    ASSERT_TRUE(dist.ok()) << dist.error().message;
+    EXPECT_EQ(dist->Dw, w.Dw) << name;
+  }
+}
+
+TEST(RigidOutputs, AbsentMeansNoneOverTheModelsOutputs) {
+  TempDir dir;
+  const StateSpace s = example_flexible_aircraft();
+  for (const char* name : {"m.mat", "m.json"}) {
+    ASSERT_TRUE(write_model(s, dir / name).ok());
+    auto r = read_rigid_outputs(dir / name, s);
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    EXPECT_EQ(r->rows(), s.outputs());
+    EXPECT_EQ(r->cols(), 0);
+  }
+}
+
+TEST(RigidOutputsErrors, WrongRowsNonFiniteAndBadJson) {
+  TempDir dir;
+  const StateSpace s = example_flexible_aircraft();
+  const auto write_mat = [&](const std::filesystem::path& file, const Eigen::MatrixXd& r) {
+    auto out = MatFileWriter::create(file);
+    ASSERT_TRUE(out.ok());
+    for (auto [name, m] : {std::pair{"A", &s.A}, std::pair{"B", &s.B}, std::pair{"C", &s.C},
+                           std::pair{"D", &s.D}, std::pair{"rigid_outputs", &r}}) {
+      ASSERT_TRUE(out->matrix(name, *m).ok());
+    }
+    ASSERT_TRUE(out->close().ok());
+  };
+  write_mat(dir / "rows.mat", Eigen::MatrixXd::Ones(s.outputs() - 1, 3));
+  expect_error(read_rigid_outputs(dir / "rows.mat", s), dir / "rows.mat",
+               "rigid_outputs is " + std::to_string(s.outputs() - 1) + " x 3 but the model has " +
+                   std::to_string(s.outputs()) + " outputs");
+  Eigen::MatrixXd nan = Eigen::MatrixXd::Ones(s.outputs(), 2);
+  nan(2, 1) = std::numeric_limits<double>::quiet_NaN();
+  write_mat(dir / "nan.mat", nan);
+  expect_error(read_rigid_outputs(dir / "nan.mat", s), dir / "nan.mat",
+               "rigid_outputs(3,2) is nan");
+
+  const StateSpace one = one_state();
+  const auto check = [&](const char* name, const std::string& extra, const std::string& why) {
+    write_one_state_json(dir / name, extra);
+    expect_error(read_rigid_outputs(dir / name, one), dir / name, why);
+  };
+  check("entry.json", R"("rigid_outputs": [["x"]])", "field \"rigid_outputs\"");
+  check("empty.json", R"("rigid_outputs": [])", "rigid_outputs is 0 x 0");
+  EXPECT_FALSE(write_model(one, dir / "w.json", {}, Eigen::MatrixXd::Ones(2, 1)).ok())
+      << "rigid outputs over other outputs must not be written";
 }
 
 }  // namespace

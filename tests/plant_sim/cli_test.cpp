@@ -60,6 +60,10 @@ TEST(PlantCli, ExportedModelReadsBackWithNamesAndModes) {
   EXPECT_EQ(gusts->Bw, m.gust_input);
   EXPECT_EQ(gusts->Dw, m.gust_feedthrough);
   EXPECT_EQ(gusts->names, (std::vector<std::string>{"gust_u_m_s", "gust_v_m_s", "gust_w_m_s"}));
+  // So do the rigid-body output directions of the sensor positions.
+  auto rigid = lti::read_rigid_outputs(mat, *sys);
+  ASSERT_TRUE(rigid.ok()) << rigid.error().message;
+  EXPECT_EQ(*rigid, m.rigid_body_outputs());
   auto json_out =
       run("model export --aircraft fa18c --config clean --out " + tmp("clean.json").string(), &rc);
   ASSERT_EQ(rc, 0) << json_out;
@@ -73,6 +77,9 @@ TEST(PlantCli, ExportedModelReadsBackWithNamesAndModes) {
   EXPECT_EQ(js_gusts->Bw, clean->gust_input);
   EXPECT_EQ(js_gusts->Dw, clean->gust_feedthrough);
   EXPECT_EQ(js_gusts->names, gusts->names);
+  auto js_rigid = lti::read_rigid_outputs(tmp("clean.json"), *js);
+  ASSERT_TRUE(js_rigid.ok()) << js_rigid.error().message;
+  EXPECT_EQ(*js_rigid, clean->rigid_body_outputs());
   std::filesystem::remove(mat);
   std::filesystem::remove(tmp("clean.json"));
 }

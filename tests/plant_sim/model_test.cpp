@@ -155,6 +155,42 @@ TEST(PlantModel, StructureLagsAndRigidBodyInTheirBands) {
   }
 }
 
+// Rigid-body motion reads at the sensors as the kinematics of their positions say, at any flight
+// condition, up to the quasi-static deformation a rigid-body mode carries (short period: 0.6 % of
+// its output at ref, 1.8 % near flutter, where q is higher); the problem modes deform the airframe
+// at the sensors, so half or more of their output lies outside (a stabilator mode, with no sensor
+// on the stabilator, reads mostly as rigid).
+TEST(PlantModel, RigidBodyOutputsSpanTheRigidModesAtTheSensors) {
+  for (const char* cond : {"ref", "near-flutter"}) {
+    SCOPED_TRACE(cond);
+    const AircraftModel& m = model_for("full-stores", cond);
+    const Eigen::MatrixXd r = m.rigid_body_outputs();
+    ASSERT_EQ(r.rows(), m.continuous.outputs());
+    ASSERT_EQ(r.cols(), 12);
+    const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(r);
+    ASSERT_EQ(qr.rank(), 12) << "9 locations determine all 12 rigid-body quantities";
+    const Eigen::MatrixXd q = qr.householderQ() * Eigen::MatrixXd::Identity(r.rows(), 12);
+    const auto outside = [&](const Eigen::VectorXcd& y) {
+      return (y - q * (q.transpose() * y)).norm() / y.norm();
+    };
+    Eigen::EigenSolver<Eigen::MatrixXd> es(m.continuous.A);
+    const auto output_of = [&](std::complex<double> pole) {
+      Eigen::Index k = 0;
+      (es.eigenvalues().array() - pole).abs().minCoeff(&k);
+      return Eigen::VectorXcd(m.continuous.C * es.eigenvectors().col(k));
+    };
+    for (const auto& rb : m.rigid_poles)
+      EXPECT_LT(outside(output_of(rb.pole)), 0.05) << rb.name;
+    for (const char* label : {"wing 1st bending (A)", "fuselage 1st lateral bending (A)",
+                              "fuselage 1st vertical bending (S)"}) {
+      const StructuralMode& mode = mode_named(m, label);
+      const std::complex<double> pole =
+          std::polar(2 * std::numbers::pi * mode.hz, std::numbers::pi - std::acos(mode.damping));
+      EXPECT_GT(outside(output_of(pole)), 0.5) << label;
+    }
+  }
+}
+
 // Response of every modal coordinate to a unit impulse on one input, via the eigenvectors:
 // zero exactly when the input cannot reach that coordinate.
 double modal_reach(const AircraftModel& m, int input, int mode) {

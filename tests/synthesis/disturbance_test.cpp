@@ -1,11 +1,19 @@
-// Disturbance inputs (gusts, lti::Disturbances): declared, they are kept out of every blend
-// (G Dw = 0, the validation's "disturbance feed-through" check) while the targets are still
-// damped and the rigid body kept; G stays over the commanded inputs. Undeclared, the same blends
-// pass the feed-through, which the check catches.
+// What every blend keeps out besides D.
+// - Disturbance inputs (gusts, lti::Disturbances): declared, they are kept out of every blend
+//   (G Dw = 0, the validation's "disturbance feed-through" check) while the targets are still
+//   damped and the rigid body kept; G stays over the commanded inputs. Undeclared, the same blends
+//   pass the feed-through, which the check catches.
+// - Rigid-body output directions R (lti::validate_rigid_outputs): on a model whose rigid-body
+//   modes read wrongly at the sensors (as a short record identifies them), the blends keep the
+//   model's own rigid directions out but pass the real ones, and the real rigid body moves. Given
+//   R (which the sensor positions determine), every blend keeps it out (G R = 0): the real rigid
+//   poles then stay where they were, and the validation's "rigid-body outputs" check says so.
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 
+#include "adapt/synthesis/rigid_body.hpp"
 #include "adapt/synthesis/synthesize.hpp"
 #include "adapt/synthesis/validation.hpp"
 #include "synthetic_models.hpp"
@@ -43,8 +51,9 @@ lti::Disturbances gusts(const lti::StateSpace& sys) {
   return w;
 }
 
-double relative_feedthrough(const GainSet& g, const lti::Disturbances& w) {
-  return (g.G * w.Dw).norm() / (g.G.norm() * w.Dw.norm());
+// What G passes of the columns of M, relative to ||G|| ||M||.
+double relative(const Eigen::MatrixXd& G, const Eigen::MatrixXd& M) {
+  return (G * M).norm() / (G.norm() * M.norm());
 }
 
 const Check* find_check(const Verdict& v, const std::string& name) {
@@ -63,7 +72,7 @@ TEST(SynthesisDisturbances, FeedThroughIsKeptOutOfEveryBlend) {
 
   auto plain = synthesize(sys, o);
   ASSERT_TRUE(plain.ok()) << plain.error().message;
-  EXPECT_GT(relative_feedthrough(*plain, w), 1e-3) << "undeclared, the blends pass the gusts";
+  EXPECT_GT(relative(plain->G, w.Dw), 1e-3) << "undeclared, the blends pass the gusts";
   const Verdict unaware = validate(sys, *plain, o, w);
   const Check* c = find_check(unaware, "disturbance feed-through");
   ASSERT_NE(c, nullptr);
@@ -75,7 +84,7 @@ TEST(SynthesisDisturbances, FeedThroughIsKeptOutOfEveryBlend) {
   EXPECT_EQ(kept_out->G.rows(), sys.inputs());
   for (const ModeGain& m : kept_out->modes)
     EXPECT_EQ(m.K.size(), sys.inputs());
-  EXPECT_LT(relative_feedthrough(*kept_out, w), 1e-9);
+  EXPECT_LT(relative(kept_out->G, w.Dw), 1e-9);
   const Verdict v = validate(sys, *kept_out, o, w);
   EXPECT_TRUE(v.valid) << v.failures();
   ASSERT_NE(find_check(v, "disturbance feed-through"), nullptr);
@@ -123,6 +132,100 @@ TEST(SynthesisDisturbances, MisshapenDisturbancesAreAnError) {
   ASSERT_NE(c, nullptr);
   EXPECT_FALSE(c->passed);
   EXPECT_NE(c->detail.find("Dw p x q"), std::string::npos) << c->detail;
+}
+
+// The real model, and its rigid-body output directions C V.
+struct Truth {
+  lti::StateSpace sys;
+  Eigen::MatrixXd R;
+};
+
+Truth truth() {
+  Truth t{test::make_aeroelastic_model(spec()), {}};
+  auto split = split_rigid_body(t.sys.A, four_targets().rigid_max_rad_s);
+  EXPECT_TRUE(split.ok()) << split.error().message;
+  if (split.ok())
+    t.R = t.sys.C * split->V;
+  return t;
+}
+
+// The same airframe with its rigid-body modes misread at the sensors: C is off by 20 % of its
+// size, in the rigid-body states only (the structural modes read as they are).
+lti::StateSpace misread(const Truth& t) {
+  auto split = split_rigid_body(t.sys.A, four_targets().rigid_max_rad_s);
+  EXPECT_TRUE(split.ok());
+  std::mt19937 rng(5);
+  std::normal_distribution<double> N(0.0, 1.0);
+  const Eigen::MatrixXd e =
+      Eigen::MatrixXd::NullaryExpr(t.sys.outputs(), split->V.cols(), [&] { return N(rng); });
+  lti::StateSpace id = t.sys;
+  id.C += 0.2 * t.R.norm() / e.norm() * e * split->V.transpose();
+  return id;
+}
+
+TEST(SynthesisRigidOutputs, KeptOutTheRealRigidBodyStaysWhereItWas) {
+  const Truth t = truth();
+  const lti::StateSpace id = misread(t);
+  const SynthesisOptions o = four_targets();
+
+  auto plain = synthesize(id, o);
+  ASSERT_TRUE(plain.ok()) << plain.error().message;
+  const Verdict plain_on_truth = validate(t.sys, *plain, o);
+  EXPECT_GT(plain_on_truth.rigid_max_relative_change, 1e-3)
+      << "the misread rigid directions leak into the blends";
+  const Verdict unaware = validate(id, *plain, o, {}, t.R);
+  const Check* c = find_check(unaware, "rigid-body outputs");
+  ASSERT_NE(c, nullptr);
+  EXPECT_FALSE(c->passed) << c->detail;
+  EXPECT_FALSE(unaware.valid);
+
+  auto kept_out = synthesize(id, o, {}, t.R);
+  ASSERT_TRUE(kept_out.ok()) << kept_out.error().message;
+  EXPECT_EQ(kept_out->G.rows(), id.inputs());
+  EXPECT_EQ(kept_out->modes.size(), plain->modes.size());
+  EXPECT_LT(relative(kept_out->G, t.R), 1e-9);
+  const Verdict v = validate(id, *kept_out, o, {}, t.R);
+  EXPECT_TRUE(v.valid) << v.failures();
+  c = find_check(v, "rigid-body outputs");
+  ASSERT_NE(c, nullptr);
+  EXPECT_TRUE(c->passed) << c->detail;
+  // On the real airframe: G C V = 0 keeps the rigid invariant subspace invariant.
+  const Verdict on_truth = validate(t.sys, *kept_out, o);
+  EXPECT_LT(on_truth.rigid_max_relative_change, 1e-8);
+  for (const TrackedMode& m : on_truth.structural) {
+    for (const ModeGain& g : kept_out->modes) {
+      if (std::abs(m.open - g.target.pole) < 1e-6 * std::abs(m.open)) {
+        EXPECT_GE(damping_of(m.closed), 0.9 * o.target_damping) << g.target.frequency_hz;
+      }
+    }
+  }
+}
+
+TEST(SynthesisRigidOutputs, GainDoesNotDependOnTheirScaleOrBasis) {
+  const Truth t = truth();
+  const lti::StateSpace id = misread(t);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> N(0.0, 1.0);
+  const Eigen::MatrixXd mix =
+      Eigen::MatrixXd::NullaryExpr(t.R.cols(), t.R.cols(), [&] { return N(rng); });
+  auto a = synthesize(id, four_targets(), {}, t.R);
+  auto b = synthesize(id, four_targets(), {}, 1e4 * t.R * mix);
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_LT((a->G - b->G).norm(), 1e-6 * a->G.norm());
+}
+
+TEST(SynthesisRigidOutputs, MisshapenOrNonFiniteAreAnError) {
+  const Truth t = truth();
+  auto rows = synthesize(t.sys, four_targets(), {}, t.R.topRows(t.R.rows() - 1));
+  ASSERT_FALSE(rows.ok());
+  EXPECT_NE(rows.error().message.find("rigid_outputs is"), std::string::npos)
+      << rows.error().message;
+  Eigen::MatrixXd nan = t.R;
+  nan(0, 0) = std::numeric_limits<double>::quiet_NaN();
+  auto bad = synthesize(t.sys, four_targets(), {}, nan);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().message.find("rigid_outputs(1,1) is nan"), std::string::npos)
+      << bad.error().message;
 }
 
 }  // namespace

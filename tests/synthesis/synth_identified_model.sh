@@ -2,7 +2,8 @@
 # `midaas synth` on an identified (discrete) model: it converts it to continuous time and runs
 # the synthesis on it (whatever the verdict) instead of refusing the model. With --disturbances
 # it keeps the exported aircraft's gust feed-through out of the blends (the identified model
-# cannot know it); a donor over other sensors, or without disturbances, is refused by name; a
+# cannot know it), with --rigid-outputs the exported rigid-body output directions (from the sensor
+# positions); a donor over other sensors, or without what is asked of it, is refused by name; a
 # discrete model with its own disturbances converts them with its inputs.
 #   synth_identified_model.sh MIDAAS SCENARIO_DIR WORK_DIR
 set -euo pipefail
@@ -32,32 +33,47 @@ grep -q "kept out of every blend (L Dw = 0): gust_u_m_s gust_v_m_s gust_w_m_s (f
   "$work/synth_gusts.log"
 grep -Eq "^1 +[0-9.]+ |mode [0-9.]+ Hz" "$work/synth_gusts.log"
 # This small design validates: its verdict carries the feed-through check, passed.
-/usr/bin/python3 - "$work/G_gusts.json" <<'PY'
+check_passed() {
+  /usr/bin/python3 - "$1" "$2" <<'PY'
 import json, sys
 checks = {c["name"]: c for c in json.load(open(sys.argv[1]))["checks"]}
-c = checks["disturbance feed-through"]
-print("disturbance feed-through:", c["passed"], c["value"])
+c = checks[sys.argv[2]]
+print(sys.argv[2] + ":", c["passed"], c["value"])
 sys.exit(0 if c["passed"] and c["value"] < 1e-6 else 1)
 PY
-# Refused: a donor whose sensors differ (one output renamed), and one without disturbances.
+}
+check_passed "$work/G_gusts.json" "disturbance feed-through"
+set +e
+"$midaas" synth --model "$work/id.mat" --modes 5.6 --rigid-outputs "$work/nominal.json" \
+  --out "$work/G_rigid.mat" >"$work/synth_rigid.log" 2>&1
+set -e
+cat "$work/synth_rigid.log"
+grep -q "rigid-body output directions kept out of every blend (L R = 0): 12 from" \
+  "$work/synth_rigid.log"
+check_passed "$work/G_rigid.json" "rigid-body outputs"
+# Refused: a donor whose sensors differ (one output renamed), and one without what is asked.
 /usr/bin/python3 - "$work" <<'PY'
 import json, sys
 j = json.load(open(sys.argv[1] + "/nominal.json"))
 j["output_names"][4] = "renamed"
 json.dump(j, open(sys.argv[1] + "/other_sensors.json", "w"))
-for k in ("Bw", "Dw", "disturbance_names"):
+j = json.load(open(sys.argv[1] + "/nominal.json"))
+for k in ("Bw", "Dw", "disturbance_names", "rigid_outputs"):
     del j[k]
-json.dump(j, open(sys.argv[1] + "/no_gusts.json", "w"))
+json.dump(j, open(sys.argv[1] + "/bare.json", "w"))
 PY
 expect_refused() {
-  local donor=$1 why=$2 rc=0
-  "$midaas" synth --model "$work/id.mat" --modes 5.6 --disturbances "$work/$donor" \
+  local flag=$1 donor=$2 why=$3 rc=0
+  "$midaas" synth --model "$work/id.mat" --modes 5.6 "$flag" "$work/$donor" \
     >"$work/refused.log" 2>&1 || rc=$?
   cat "$work/refused.log"
-  [ "$rc" -eq 2 ] && grep -qF -- "--disturbances $work/$donor: $why" "$work/refused.log"
+  [ "$rc" -eq 2 ] && grep -qF -- "$flag $work/$donor: $why" "$work/refused.log"
 }
-expect_refused other_sensors.json "output 5 is 'renamed' there"
-expect_refused no_gusts.json "declares no disturbance inputs"
+for flag in --disturbances --rigid-outputs; do
+  expect_refused "$flag" other_sensors.json "output 5 is 'renamed' there"
+done
+expect_refused --disturbances bare.json "declares no disturbance inputs"
+expect_refused --rigid-outputs bare.json "declares no rigid_outputs"
 # A discrete model that declares its own disturbances: converted together with its inputs
 # (inverse ZOH of [B Bw]) and kept out of the blends under their names.
 /usr/bin/python3 - "$work" <<'PY'

@@ -1,5 +1,6 @@
 // `midaas synth --model M.mat [--modes auto | 5.6,8.0,9.8] [--rho R] [--config cfg.json]
-//  [--disturbances NOMINAL.mat] [--out G.mat] [--plots DIR]`: MIDAAS gain synthesis
+//  [--disturbances NOMINAL.mat] [--rigid-outputs NOMINAL.mat] [--out G.mat] [--plots DIR]`: MIDAAS
+//  gain synthesis
 // (midaas::synthesis), validation, and the notch baseline side by side (midaas::baseline).
 // Writes G only when the set validates.
 #include <unistd.h>
@@ -45,7 +46,7 @@ using Clock = std::chrono::steady_clock;
 }
 
 struct SynthCli {
-  std::string model, modes = "auto", config, disturbances, out, plots;
+  std::string model, modes = "auto", config, disturbances, rigid_outputs, out, plots;
   double rho = 0.0;
 };
 
@@ -177,19 +178,14 @@ void write_plots(const std::string& dir, const lti::StateSpace& sys, const syn::
   std::cout << "plots written to " << dir << "\n";
 }
 
-// --disturbances FILE: another model's disturbance feed-through Dw over the same sensors (the
-// nominal aircraft's gusts for an identified model, which cannot know them). Only Dw enters the
-// synthesis, so Bw, in that model's state coordinates, is replaced by zeros.
-lti::Disturbances borrowed_disturbances(const std::string& file, const lti::StateSpace& design) {
+// A model file over the same sensors as `design` (their count, and their names when both name
+// them), read for what it declares about them; `flag` names the option in every error.
+lti::StateSpace sensor_donor(const std::string& flag, const std::string& file,
+                             const lti::StateSpace& design) {
   auto donor = lti::read_model(file);
   if (!donor.ok())
     fail(donor.error().message, 2);
-  auto w = lti::read_disturbances(file, donor.value());
-  if (!w.ok())
-    fail(w.error().message, 2);
-  const std::string where = "--disturbances " + file + ": ";
-  if (w->empty())
-    fail(where + "declares no disturbance inputs (Bw, Dw)", 2);
+  const std::string where = flag + " " + file + ": ";
   if (donor->outputs() != design.outputs()) {
     fail(where + std::to_string(donor->outputs()) + " outputs, the model has " +
              std::to_string(design.outputs()),
@@ -205,8 +201,33 @@ lti::Disturbances borrowed_disturbances(const std::string& file, const lti::Stat
            2);
     }
   }
+  return std::move(donor).value();
+}
+
+// --disturbances FILE: another model's disturbance feed-through Dw over the same sensors (the
+// nominal aircraft's gusts for an identified model, which cannot know them). Only Dw enters the
+// synthesis, so Bw, in that model's state coordinates, is replaced by zeros.
+lti::Disturbances borrowed_disturbances(const std::string& file, const lti::StateSpace& design) {
+  const lti::StateSpace donor = sensor_donor("--disturbances", file, design);
+  auto w = lti::read_disturbances(file, donor);
+  if (!w.ok())
+    fail(w.error().message, 2);
+  if (w->empty())
+    fail("--disturbances " + file + ": declares no disturbance inputs (Bw, Dw)", 2);
   w->Bw = Eigen::MatrixXd::Zero(design.states(), w->count());
   return std::move(w).value();
+}
+
+// --rigid-outputs FILE: the rigid-body output directions a model over the same sensors declares
+// (the nominal export's, from the sensor positions; the model itself may be FILE).
+Eigen::MatrixXd borrowed_rigid_outputs(const std::string& file, const lti::StateSpace& design) {
+  const lti::StateSpace donor = sensor_donor("--rigid-outputs", file, design);
+  auto r = lti::read_rigid_outputs(file, donor);
+  if (!r.ok())
+    fail(r.error().message, 2);
+  if (r->cols() == 0)
+    fail("--rigid-outputs " + file + ": declares no rigid_outputs", 2);
+  return std::move(r).value();
 }
 
 void run(const SynthCli& cli) {
@@ -245,6 +266,12 @@ void run(const SynthCli& cli) {
       std::cout << " " << lti::disturbance_name(disturbances.value(), k);
     std::cout << (cli.disturbances.empty() ? "" : " (from " + cli.disturbances + ")") << "\n";
   }
+  Eigen::MatrixXd rigid_outputs(sys->outputs(), 0);
+  if (!cli.rigid_outputs.empty()) {
+    rigid_outputs = borrowed_rigid_outputs(cli.rigid_outputs, sys.value());
+    std::cout << "rigid-body output directions kept out of every blend (L R = 0): "
+              << rigid_outputs.cols() << " from " << cli.rigid_outputs << "\n";
+  }
   syn::SynthesisOptions options;
   if (!cli.config.empty()) {
     auto o = syn::load_options(cli.config);
@@ -262,13 +289,13 @@ void run(const SynthCli& cli) {
     fail(s.error().message, 2);
 
   auto t0 = Clock::now();
-  auto gains = syn::synthesize(sys.value(), options, disturbances.value());
+  auto gains = syn::synthesize(sys.value(), options, disturbances.value(), rigid_outputs);
   if (!gains.ok())
     fail(gains.error().message + " (no gain file written)", 3);
   const double t_synth = std::chrono::duration<double>(Clock::now() - t0).count();
   t0 = Clock::now();
   const syn::Verdict verdict =
-      syn::validate(sys.value(), gains.value(), options, disturbances.value());
+      syn::validate(sys.value(), gains.value(), options, disturbances.value(), rigid_outputs);
   const double t_valid = std::chrono::duration<double>(Clock::now() - t0).count();
   t0 = Clock::now();
   const base::ComparisonOptions copt;
@@ -382,6 +409,9 @@ void setup(CLI::App& root) {
       "--disturbances", cli->disturbances,
       "model file whose disturbance feed-through Dw (same sensors) the blends keep out, "
       "e.g. the nominal aircraft's gusts for an identified model");
+  cmd->add_option("--rigid-outputs", cli->rigid_outputs,
+                  "model file whose rigid-body output directions rigid_outputs (same sensors) the "
+                  "blends keep out, e.g. the nominal export for an identified model");
   cmd->add_option("--out", cli->out, "gain file (.mat; a .json is written beside it)");
   cmd->add_option("--plots", cli->plots, "directory for PNG pole maps and Bode plots");
   cmd->callback([cli] { run(*cli); });
