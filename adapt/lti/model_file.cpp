@@ -333,51 +333,28 @@ Result<Disturbances> read_declared(const Has& has, const Matrix& matrix, const S
   return w;
 }
 
-Result<Disturbances> read_mat_disturbances(const std::filesystem::path& file) {
-  Result<MatFileReader> opened = MatFileReader::open(file);
-  if (!opened)
-    return opened.error();
-  const MatFileReader& reader = *opened;
-  return read_declared([&](const char* name) { return reader.has(name); },
-                       [&](const char* name) { return reader.matrix(name); },
-                       [&](const char* name) { return reader.strings(name); }, file.string());
-}
-
-Result<Disturbances> read_json_disturbances(const std::filesystem::path& file) {
+// Calls read(has, matrix, strings), the by-name accessors of the opened .mat or parsed JSON file
+// (ext is one of the two), and returns its result; an open or parse error instead.
+template <class T, class Read>
+Result<T> read_variables(const std::filesystem::path& file, const std::string& ext,
+                         const Read& read) {
+  if (ext == ".mat") {
+    Result<MatFileReader> opened = MatFileReader::open(file);
+    if (!opened)
+      return opened.error();
+    const MatFileReader& reader = *opened;
+    return read([&](const char* name) { return reader.has(name); },
+                [&](const char* name) { return reader.matrix(name); },
+                [&](const char* name) { return reader.strings(name); });
+  }
   const std::string where = file.string();
   auto parsed = parse_json_object(file);
   if (!parsed)
     return parsed.error();
   const nlohmann::json& j = *parsed;
-  return read_declared([&](const char* name) { return j.contains(name); },
-                       [&](const char* name) { return json_matrix(j[name], name, where); },
-                       [&](const char* name) { return json_strings(j[name], name, where); }, where);
-}
-
-// The optional matrix `name` of a .mat or JSON model file; absent: nullopt.
-Result<std::optional<Eigen::MatrixXd>> read_optional_matrix(const std::filesystem::path& file,
-                                                            const std::string& ext,
-                                                            const char* name) {
-  if (ext == ".mat") {
-    Result<MatFileReader> opened = MatFileReader::open(file);
-    if (!opened)
-      return opened.error();
-    if (!opened->has(name))
-      return std::optional<Eigen::MatrixXd>{};
-    Result<Eigen::MatrixXd> m = opened->matrix(name);
-    if (!m)
-      return m.error();
-    return std::optional<Eigen::MatrixXd>{std::move(*m)};
-  }
-  auto parsed = parse_json_object(file);
-  if (!parsed)
-    return parsed.error();
-  if (!parsed->contains(name))
-    return std::optional<Eigen::MatrixXd>{};
-  Result<Eigen::MatrixXd> m = json_matrix((*parsed)[name], name, file.string());
-  if (!m)
-    return m.error();
-  return std::optional<Eigen::MatrixXd>{std::move(*m)};
+  return read([&](const char* name) { return j.contains(name); },
+              [&](const char* name) { return json_matrix(j[name], name, where); },
+              [&](const char* name) { return json_strings(j[name], name, where); });
 }
 
 }  // namespace
@@ -426,8 +403,10 @@ Result<Disturbances> read_disturbances(const std::filesystem::path& file, const 
   if (ext != ".mat" && ext != ".json") {
     return unknown_extension(file, ext);
   }
-  Result<Disturbances> w =
-      ext == ".mat" ? read_mat_disturbances(file) : read_json_disturbances(file);
+  Result<Disturbances> w = read_variables<Disturbances>(
+      file, ext, [&](const auto& has, const auto& matrix, const auto& strings) {
+        return read_declared(has, matrix, strings, file.string());
+      });
   if (!w)
     return w;
   if (w->empty()) {  // none declared (or declared with no columns): the model's shapes
@@ -444,7 +423,16 @@ Result<Eigen::MatrixXd> read_rigid_outputs(const std::filesystem::path& file,
   const std::string ext = lower_extension(file);
   if (ext != ".mat" && ext != ".json")
     return unknown_extension(file, ext);
-  Result<std::optional<Eigen::MatrixXd>> r = read_optional_matrix(file, ext, "rigid_outputs");
+  using Declared = std::optional<Eigen::MatrixXd>;
+  Result<Declared> r = read_variables<Declared>(
+      file, ext, [](const auto& has, const auto& matrix, const auto&) -> Result<Declared> {
+        if (!has("rigid_outputs"))
+          return Declared{};
+        Result<Eigen::MatrixXd> m = matrix("rigid_outputs");
+        if (!m)
+          return m.error();
+        return Declared{std::move(*m)};
+      });
   if (!r)
     return r.error();
   if (!r->has_value())

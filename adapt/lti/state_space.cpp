@@ -94,7 +94,16 @@ Status validate_rigid_outputs(const Eigen::MatrixXd& r, const StateSpace& sys,
     return make_error(where, "rigid_outputs is " + shape(r) + " but the model has " +
                                  std::to_string(sys.C.rows()) + " outputs (it must be p x k)");
   }
-  return check_finite(r, "rigid_outputs", where);
+  if (Status s = check_finite(r, "rigid_outputs", where); !s)
+    return s;
+  if (rigid_output_basis(r).cols() == 0)
+    return make_error(where, "rigid_outputs has no non-zero direction (" + shape(r) + ")");
+  return {};
+}
+
+Eigen::MatrixXd rigid_output_basis(const Eigen::MatrixXd& r) {
+  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(r);
+  return qr.householderQ() * Eigen::MatrixXd::Identity(r.rows(), qr.rank());
 }
 
 StateSpace with_disturbance_inputs(const StateSpace& sys, const Disturbances& w) {

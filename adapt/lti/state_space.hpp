@@ -52,9 +52,13 @@ struct Disturbances {
 Status validate(const StateSpace& sys, const std::string& where);
 // Bw n x q and Dw p x q for the model's n and p, entries finite, names empty or q long.
 Status validate(const Disturbances& w, const StateSpace& sys, const std::string& where);
-// Rigid-body output directions: p rows for the model's p outputs, entries finite.
+// Rigid-body output directions: p rows for the model's p outputs, entries finite, at least one
+// non-zero direction.
 Status validate_rigid_outputs(const Eigen::MatrixXd& r, const StateSpace& sys,
                               const std::string& where);
+// An orthonormal basis of their span (rank-revealing QR): what the synthesis keeps out and the
+// validation measures, whatever the directions' scales.
+Eigen::MatrixXd rigid_output_basis(const Eigen::MatrixXd& r);
 // The disturbances appended as inputs m .. m+q-1, for operations that treat every input alike
 // (d2c, the synthesis blend constraints); and back: inputs from `inputs` on become w's Bw, Dw.
 // Unnamed disturbances are named "disturbance k" when the model's inputs have names; the split

@@ -31,9 +31,9 @@ struct ValidationOptions {
   double rigid_pole_floor_rad_s = 1e-3;  // denominator floor for poles at the origin
   double spillover_tolerance = 1e-6;     // allowed drop of another mode's damping (absolute)
   double disturbance_feedthrough_tolerance = 1e-6;  // ||G Dw|| / (||G|| ||Dw||), Frobenius
-  double rigid_outputs_tolerance = 1e-6;            // ||G R|| / (||G|| ||R||), when R is given
-  double max_gain_norm = 1e3;                       // ||G||_2 bound
-  double gain_margin_db = 6.0;                      // MIL-F-9490D
+  double rigid_outputs_tolerance = 1e-6;  // ||G Q|| / (||G|| ||Q||), Q a basis of R, if given
+  double max_gain_norm = 1e3;             // ||G||_2 bound
+  double gain_margin_db = 6.0;            // MIL-F-9490D
   double phase_margin_deg = 45.0;
   double margin_min_rad_s = 1e-2;  // frequency grid for the broken-loop responses
   double margin_max_rad_s = 2e3;

@@ -109,31 +109,32 @@ lti::Disturbances unit_columns(lti::Disturbances w) {
 }
 
 // What the blends keep out besides D: the disturbances at unit columns, and an orthonormal basis
-// of the rigid-body output directions as never-driven inputs (zero Bw).
+// of the rigid-body output directions as never-driven inputs (zero Bw). Every extra input is
+// named when any is.
 lti::Disturbances kept_out(const lti::Disturbances& disturbances, const Eigen::MatrixXd& rigid,
                            Eigen::Index states) {
   lti::Disturbances w = unit_columns(disturbances);
   if (rigid.cols() == 0)
     return w;
-  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(rigid);
-  const Eigen::MatrixXd basis =
-      qr.householderQ() * Eigen::MatrixXd::Identity(rigid.rows(), qr.rank());
+  const Eigen::MatrixXd basis = lti::rigid_output_basis(rigid);
   const Eigen::Index q = w.count();
+  std::vector<std::string> names;
+  for (Eigen::Index k = 0; k < q; ++k)
+    names.push_back(lti::disturbance_name(w, k));
+  for (Eigen::Index k = 0; k < basis.cols(); ++k)
+    names.push_back("rigid output " + std::to_string(k + 1));
   w.Bw.conservativeResize(states, q + basis.cols());
   w.Bw.rightCols(basis.cols()).setZero();
   w.Dw.conservativeResize(rigid.rows(), q + basis.cols());
   w.Dw.rightCols(basis.cols()) = basis;
-  if (!w.names.empty()) {
-    for (Eigen::Index k = 0; k < basis.cols(); ++k)
-      w.names.push_back("rigid output " + std::to_string(k + 1));
-  }
+  w.names = std::move(names);
   return w;
 }
 
 // The design model carries the disturbances (and rigid-body output directions) as further
 // inputs, which it never drives: the blends' L D = 0 over all inputs then holds for them as well.
 // Their rows of G stay zero.
-void drop_disturbance_rows(GainSet& gains, Eigen::Index inputs) {
+void drop_kept_out_rows(GainSet& gains, Eigen::Index inputs) {
   gains.G = gains.G.topRows(inputs).eval();
   for (ModeGain& mode : gains.modes)
     mode.K = mode.K.head(inputs).eval();
@@ -339,7 +340,7 @@ Result<GainSet> synthesize(const lti::StateSpace& sys, const SynthesisOptions& o
     if (!short_of_goal)
       break;
   }
-  drop_disturbance_rows(out, sys.inputs());
+  drop_kept_out_rows(out, sys.inputs());
   return out;
 }
 

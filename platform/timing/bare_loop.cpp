@@ -2,6 +2,8 @@
 
 #include <time.h>
 
+#include <algorithm>
+
 namespace midaas::platform {
 namespace {
 
@@ -34,8 +36,10 @@ void run_bare_loop(Nanoseconds first_deadline, Nanoseconds period, Nanoseconds e
     // passed by less than a period is slept for anyway (returns at once, a late wake).
     if (woke >= next + p) {
       const std::int64_t skipped = (woke - next + p - 1) / p;  // first deadline >= woke
+      // Only deadlines before the end count as missed; the loop is over after them.
+      const std::int64_t left = next < end.count() ? (end.count() - next + p - 1) / p : 0;
+      out.missed_periods += static_cast<std::uint64_t>(std::min(skipped, left));
       next += skipped * p;
-      out.missed_periods += static_cast<std::uint64_t>(skipped);
     }
   }
 }

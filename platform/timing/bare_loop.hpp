@@ -1,10 +1,11 @@
 #pragma once
 // The floor: a bare clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME) loop with no work, measured
 // the same way as the loop's timer (lateness = wake - deadline; deadlines that passed during a
-// late wake are skipped, no burst). Real-time tests and `midaas bench loop` run it on the same
-// core, priority and rate as the loop, in the same run (beside it or in alternation), and judge the
-// loop against it: whatever the bare loop sees is the machine's (host stalls, SMIs, the
-// hypervisor), not the code's.
+// late wake are skipped, no burst). It runs on the loop's core and rate in the same run, and the
+// loop is judged against it: whatever the bare loop sees is the machine's (host stalls, SMIs, the
+// hypervisor), not the code's. `midaas bench loop` alternates it with the loop at the loop's
+// priority; the timing test runs it beside the loop, one priority above, its grid shifted by half
+// a period.
 //
 // Runs on the calling thread (set it up with platform/rt first); no allocation.
 
@@ -18,7 +19,7 @@ namespace midaas::platform {
 struct BareLoopResult {
   DurationHistogram lateness;  // one sample per wake
   std::uint64_t wakes = 0;
-  std::uint64_t missed_periods = 0;  // deadlines skipped because a wake came a period late
+  std::uint64_t missed_periods = 0;  // deadlines before the end skipped: a wake came a period late
 };
 
 // Sleeps on the grid first_deadline + period * k, k = 0, 1, ... for every deadline before `end`

@@ -6,7 +6,10 @@ _ok = True
 
 
 def load(*files):
-    return [json.load(open(f)) for f in files]
+    def one(name):
+        with open(name) as f:
+            return json.load(f)
+    return [one(f) for f in files]
 
 
 def check(what, cond, detail):

@@ -236,6 +236,9 @@ TEST(RigidOutputsErrors, WrongRowsNonFiniteAndBadJson) {
   write_mat(dir / "nan.mat", nan);
   expect_error(read_rigid_outputs(dir / "nan.mat", s), dir / "nan.mat",
                "rigid_outputs(3,2) is nan");
+  write_mat(dir / "zero.mat", Eigen::MatrixXd::Zero(s.outputs(), 2));
+  expect_error(read_rigid_outputs(dir / "zero.mat", s), dir / "zero.mat",
+               "rigid_outputs has no non-zero direction");
 
   const StateSpace one = one_state();
   const auto check = [&](const char* name, const std::string& extra, const std::string& why) {

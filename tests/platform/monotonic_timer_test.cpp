@@ -120,5 +120,15 @@ TEST(BareLoopMonotonic, SleepsOnTheGivenGridForEveryDeadlineBeforeTheEnd) {
   });
 }
 
+TEST(BareLoopMonotonic, ALateWakeCountsOnlyTheDeadlinesBeforeTheEndAsMissed) {
+  MonotonicClock clock;
+  const Nanoseconds period = milliseconds{1};
+  const Nanoseconds first = clock.now() - microseconds{2'300};  // already 2.3 periods late
+  BareLoopResult out;
+  run_bare_loop(first, period, first + microseconds{1'500}, out);  // deadlines first, first + 1
+  EXPECT_EQ(out.wakes, 1u);
+  EXPECT_EQ(out.missed_periods, 1u) << "a deadline at or after the end is not a missed one";
+}
+
 }  // namespace
 }  // namespace midaas::platform

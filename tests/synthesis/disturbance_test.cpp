@@ -150,7 +150,8 @@ Truth truth() {
 }
 
 // The same airframe with its rigid-body modes misread at the sensors: C is off by 20 % of its
-// size, in the rigid-body states only (the structural modes read as they are).
+// size, in the rigid-body states only (the structural modes, not orthogonal to them, read less
+// than 0.1 % differently).
 lti::StateSpace misread(const Truth& t) {
   auto split = split_rigid_body(t.sys.A, four_targets().rigid_max_rad_s);
   EXPECT_TRUE(split.ok());
@@ -192,13 +193,16 @@ TEST(SynthesisRigidOutputs, KeptOutTheRealRigidBodyStaysWhereItWas) {
   // On the real airframe: G C V = 0 keeps the rigid invariant subspace invariant.
   const Verdict on_truth = validate(t.sys, *kept_out, o);
   EXPECT_LT(on_truth.rigid_max_relative_change, 1e-8);
+  std::size_t targets_seen = 0;
   for (const TrackedMode& m : on_truth.structural) {
     for (const ModeGain& g : kept_out->modes) {
       if (std::abs(m.open - g.target.pole) < 1e-6 * std::abs(m.open)) {
+        ++targets_seen;
         EXPECT_GE(damping_of(m.closed), 0.9 * o.target_damping) << g.target.frequency_hz;
       }
     }
   }
+  EXPECT_EQ(targets_seen, kept_out->modes.size());
 }
 
 TEST(SynthesisRigidOutputs, GainDoesNotDependOnTheirScaleOrBasis) {
@@ -226,6 +230,30 @@ TEST(SynthesisRigidOutputs, MisshapenOrNonFiniteAreAnError) {
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.error().message.find("rigid_outputs(1,1) is nan"), std::string::npos)
       << bad.error().message;
+  auto zero = synthesize(t.sys, four_targets(), {}, Eigen::MatrixXd::Zero(t.R.rows(), 3));
+  ASSERT_FALSE(zero.ok()) << "directions that keep nothing out must not pass as kept out";
+  EXPECT_NE(zero.error().message.find("rigid_outputs has no non-zero direction"), std::string::npos)
+      << zero.error().message;
+}
+
+// Both kinds together (the extra input columns of both, with their names): each is kept out.
+TEST(SynthesisRigidOutputs, KeptOutBesideTheDisturbances) {
+  const Truth t = truth();
+  const lti::StateSpace id = misread(t);
+  const lti::Disturbances w = gusts(id);
+  const SynthesisOptions o = four_targets();
+  auto g = synthesize(id, o, w, t.R);
+  ASSERT_TRUE(g.ok()) << g.error().message;
+  EXPECT_EQ(g->G.rows(), id.inputs());
+  EXPECT_LT(relative(g->G, w.Dw), 1e-9);
+  EXPECT_LT(relative(g->G, t.R), 1e-9);
+  const Verdict v = validate(id, *g, o, w, t.R);
+  EXPECT_TRUE(v.valid) << v.failures();
+  for (const char* check : {"disturbance feed-through", "rigid-body outputs"}) {
+    const Check* c = find_check(v, check);
+    ASSERT_NE(c, nullptr) << check;
+    EXPECT_TRUE(c->passed) << c->detail;
+  }
 }
 
 }  // namespace

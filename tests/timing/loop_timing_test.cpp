@@ -125,7 +125,8 @@ struct StepCommand {
 
 struct LoopSliceResult {
   DurationHistogram lateness;
-  DurationHistogram bare;  // the bare loop beside it
+  DurationHistogram bare;            // the bare loop beside it
+  std::uint64_t bare_deadlines = 0;  // it woke for or counted missed
   DurationHistogram compute;
   std::uint64_t run = 0;            // steps executed
   std::uint64_t missed_in_run = 0;  // Tick::missed_periods of executed steps
@@ -260,14 +261,23 @@ LoopSliceResult loop_slice(double period_s, std::int64_t slice_ns) {
     std::this_thread::yield();
   }
 
-  // Both grids start a little ahead, so both threads are up and waiting by then.
-  const Nanoseconds origin = clock.now() + Nanoseconds(20'000'000);
-  const Nanoseconds end = origin + Nanoseconds(slice_ns);
+  // Both grids start a few periods after both threads are up: each waits for the origin after
+  // its real-time set-up, so that neither records its start-up as lateness.
+  std::atomic<int> ready{0};
+  std::atomic<std::int64_t> origin_ns{0};
+  const auto wait_for_origin = [&] {
+    ready.fetch_add(1);
+    origin_ns.wait(0);
+    return Nanoseconds(origin_ns.load());
+  };
   platform::BareLoopResult bare;
-  auto floor = platform::start_rt_thread(rt_config(kLoopCpu, kLoopPriority + 1), [&] {
-    platform::run_bare_loop(origin + period / 2, period, end, bare);
+  auto bare_thread = platform::start_rt_thread(rt_config(kLoopCpu, kLoopPriority + 1), [&] {
+    const Nanoseconds origin = wait_for_origin();
+    platform::run_bare_loop(origin + period / 2, period, origin + Nanoseconds(slice_ns), bare);
   });
   auto t = platform::start_rt_thread(rt_config(kLoopCpu, kLoopPriority), [&] {
+    const Nanoseconds origin = wait_for_origin();
+    const Nanoseconds end = origin + Nanoseconds(slice_ns);
     timer.start(origin);
     loop->start(origin.count());
     platform::ScopedAllocationCheck check;
@@ -301,15 +311,23 @@ LoopSliceResult loop_slice(double period_s, std::int64_t slice_ns) {
     }
     out.allocations = check.allocations();
   });
-  out.rt_ok = t.ok() && t->report.fifo_applied && t->report.affinity_applied && floor.ok() &&
-              floor->report.fifo_applied && floor->report.affinity_applied;
-  if (t.ok()) {
-    t->thread.join();
+  const int started = (bare_thread.ok() ? 1 : 0) + (t.ok() ? 1 : 0);
+  while (ready.load() < started) {
+    std::this_thread::yield();
   }
-  if (floor.ok()) {
-    floor->thread.join();
+  origin_ns.store(clock.now().count() + 4 * period.count());
+  origin_ns.notify_all();
+  for (auto* thread : {&bare_thread, &t}) {
+    if (thread->ok()) {
+      thread->value().thread.join();
+    } else {
+      ADD_FAILURE() << "loop or bare-loop thread: " << thread->error().message;
+    }
   }
+  out.rt_ok = t.ok() && t->report.fifo_applied && t->report.affinity_applied && bare_thread.ok() &&
+              bare_thread->report.fifo_applied && bare_thread->report.affinity_applied;
   out.bare = bare.lateness;
+  out.bare_deadlines = bare.wakes + bare.missed_periods;
   loop_done.store(true, std::memory_order_release);
   plant->thread.join();
 
@@ -340,8 +358,12 @@ struct RateFigures {
   std::uint64_t steps = 0, missed = 0, overruns = 0;
 };
 
-void check_slice(const LoopSliceResult& r, int slice) {
+void check_slice(const LoopSliceResult& r, std::int64_t period_ns, std::int64_t slice_ns,
+                 int slice) {
   SCOPED_TRACE("slice " + std::to_string(slice));
+  // The bare loop ran the whole slice: its deadlines origin + period / 2 + k period < end.
+  EXPECT_EQ(r.bare_deadlines,
+            static_cast<std::uint64_t>((slice_ns - period_ns / 2 + period_ns - 1) / period_ns));
   EXPECT_EQ(r.allocations, 0u) << "the loop thread allocated";
   // The forced overruns (2.5 periods each: at least 2 periods missed) were counted, the last one
   // by the tick that ended the slice. A host stall can skip the slice's last step before it
@@ -383,7 +405,7 @@ void run_rate(double rate_hz, int slices, std::int64_t slice_ns, const char* nam
   for (int i = 0; i < slices; ++i) {
     const LoopSliceResult r = loop_slice(period_s, slice_ns);
     rt_ok = rt_ok && r.rt_ok;
-    check_slice(r, i);
+    check_slice(r, std::llround(period_s * 1e9), slice_ns, i);
     f.bare.merge(r.bare);
     f.loop.merge(r.lateness);
     f.compute.merge(r.compute);

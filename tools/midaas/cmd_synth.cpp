@@ -270,7 +270,8 @@ void run(const SynthCli& cli) {
   if (!cli.rigid_outputs.empty()) {
     rigid_outputs = borrowed_rigid_outputs(cli.rigid_outputs, sys.value());
     std::cout << "rigid-body output directions kept out of every blend (L R = 0): "
-              << rigid_outputs.cols() << " from " << cli.rigid_outputs << "\n";
+              << lti::rigid_output_basis(rigid_outputs).cols() << " from " << cli.rigid_outputs
+              << "\n";
   }
   syn::SynthesisOptions options;
   if (!cli.config.empty()) {
