@@ -1,5 +1,6 @@
 #include "adapt/synthesis/validation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -41,6 +42,36 @@ void add_kept_out(Verdict& v, const char* name, const std::string& symbol, const
   add(v, name, rel <= tolerance, rel, tolerance,
       "||G " + symbol + "|| = " + fmt(direct, 3) + " (relative " + fmt(rel, 3) + ", tolerance " +
           fmt(tolerance, 3) + ")");
+}
+
+// The gain set over `other`'s inputs, matched by name (both unnamed: the same count, in order).
+Result<GainSet> over_inputs_of(const lti::StateSpace& other, const GainSet& gains) {
+  GainSet out = gains;
+  out.input_names = other.input_names;
+  if (gains.input_names.empty() || other.input_names.empty()) {
+    if (gains.G.rows() != other.inputs()) {
+      return make_error("stability check", "G has " + std::to_string(gains.G.rows()) +
+                                               " rows, the model " +
+                                               std::to_string(other.inputs()) + " inputs");
+    }
+    return out;
+  }
+  out.G = Eigen::MatrixXd::Zero(other.inputs(), gains.G.cols());
+  out.synthesis_inputs.clear();
+  for (std::size_t k = 0; k < gains.input_names.size(); ++k) {
+    const auto it =
+        std::find(other.input_names.begin(), other.input_names.end(), gains.input_names[k]);
+    if (it == other.input_names.end()) {
+      return make_error("stability check",
+                        "the gain input '" + gains.input_names[k] + "' is not an input there");
+    }
+    const auto j = static_cast<Eigen::Index>(it - other.input_names.begin());
+    out.G.row(j) = gains.G.row(static_cast<Eigen::Index>(k));
+    const auto& used = gains.synthesis_inputs;
+    if (std::find(used.begin(), used.end(), static_cast<Eigen::Index>(k)) != used.end())
+      out.synthesis_inputs.push_back(j);
+  }
+  return out;
 }
 
 }  // namespace
@@ -223,6 +254,34 @@ Verdict validate(const lti::StateSpace& sys, const GainSet& gains, const Synthes
   for (const Check& c : v.checks)
     v.valid = v.valid && c.passed;
   return v;
+}
+
+Check stability_on(const lti::StateSpace& other, const GainSet& gains,
+                   const SynthesisOptions& options, const std::string& label) {
+  Check c;
+  c.name = "closed-loop stability on " + label;
+  c.limit = -options.validation.stability_margin;
+  auto mapped = over_inputs_of(other, gains);
+  if (!mapped.ok()) {
+    c.detail = mapped.error().message;
+    return c;
+  }
+  const Verdict v = validate(other, mapped.value(), options);
+  for (const Check& k : v.checks) {
+    if (k.name == "closed-loop stability") {
+      c.passed = k.passed;
+      c.value = k.value;
+      c.detail = k.detail;
+      return c;
+    }
+  }
+  c.detail = "no closed loop: " + v.failures();
+  return c;
+}
+
+void add_check(Verdict& verdict, Check check) {
+  verdict.valid = verdict.valid && check.passed;
+  verdict.checks.push_back(std::move(check));
 }
 
 }  // namespace midaas::synthesis

@@ -46,4 +46,15 @@ Verdict validate(const lti::StateSpace& sys, const GainSet& gains, const Synthes
                  const lti::Disturbances& disturbances = {},
                  const Eigen::MatrixXd& rigid_outputs = {});
 
+// The gain set on another model of the aircraft over the same sensors (the nominal model, for a
+// set designed on an identified one), as the check "closed-loop stability on <label>": the other
+// model's non-rigid closed-loop poles must have Re <= -stability_margin. A model identified from a
+// band-limited record cannot show the structural modes above its band; the nominal model shows
+// what G does to them. G's rows go to the other model's inputs of the same names (zero rows for
+// its other inputs); a gain input it lacks fails the check with its name.
+Check stability_on(const lti::StateSpace& other, const GainSet& gains,
+                   const SynthesisOptions& options, const std::string& label);
+// Adds a check to a verdict (valid only while every check passes).
+void add_check(Verdict& verdict, Check check);
+
 }  // namespace midaas::synthesis

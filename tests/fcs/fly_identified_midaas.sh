@@ -4,7 +4,8 @@
 # 5.58 and 8.01 Hz modes synthesised on that model with the blends keeping out the rigid-body
 # output directions of the sensor positions and the gust feed-through (`--rigid-outputs` and
 # `--disturbances` from the model export: an identified model knows neither; the default
-# acceptance must pass, or no gain file is written), then flown in the tracking task's
+# acceptance and the closed-loop stability on the export, `--check-on`, must pass, or no gain
+# file is written), then flown in the tracking task's
 # turbulence (`midaas fly`, lockstep) against SAS only: stable, rigid tracking within 5 %, the
 # 5.58 Hz response lower, and both modes at zeta >= 0.08 on the truth model with these gains.
 #   fly_identified_midaas.sh MIDAAS_BIN SCENARIO_DIR WORK_DIR
@@ -18,7 +19,7 @@ cd "$work"
   --config "$scenarios/identification_options.json" --out id.mat >identify.log
 "$midaas" model export --aircraft fa18c --config full-stores --out nominal.json >/dev/null
 "$midaas" synth --model id.mat --modes 5.6,8.0 --rigid-outputs nominal.json \
-  --disturbances nominal.json --out G.mat >synth.log
+  --disturbances nominal.json --check-on nominal.json --out G.mat >synth.log
 grep -q "kept out of every blend (L Dw = 0): gust_u_m_s gust_v_m_s gust_w_m_s" synth.log
 grep -q "rigid-body output directions kept out of every blend (L R = 0): 12 from" synth.log
 grep -q "validation: all .* checks passed" synth.log

@@ -31,6 +31,7 @@
 #include "adapt/synthesis/closed_loop.hpp"
 #include "adapt/synthesis/pole_tracking.hpp"
 #include "adapt/synthesis/synthesize.hpp"
+#include "adapt/synthesis/validation.hpp"
 #endif
 
 namespace midaas::ssid {
@@ -342,20 +343,66 @@ INSTANTIATE_TEST_SUITE_P(Flights, AircraftIdentification, testing::ValuesIn(all_
 // flying in turbulence needs, it is unreachable even on the truth (adapt/synthesis/README.md).
 class AircraftFigure10 : public testing::TestWithParam<Case> {};
 
-TEST_P(AircraftFigure10, GainsDesignedOnTheIdentifiedModelDampTheTruth) {
-  const auto& ac = truth_model();
-  const auto& id = flight(GetParam()).id;
-  ASSERT_TRUE(id.ok()) << id.error().message;
-  auto cont = lti::d2c(id->model);
-  ASSERT_TRUE(cont.ok()) << cont.error().message;
-  cont->input_names = {"stabilator_cmd", "aileron_cmd", "rudder_cmd"};
-  cont->output_names = ac.continuous.output_names;
+synthesis::SynthesisOptions figure10_options() {
   synthesis::SynthesisOptions so;
   so.targets.frequencies_hz = {kProblemHz[0], kProblemHz[1]};
-  auto gains = synthesis::synthesize(*cont, so, {}, ac.rigid_body_outputs());
-  ASSERT_TRUE(gains.ok()) << gains.error().message;
+  return so;
+}
+
+// The 5.58 + 8.01 Hz gains designed on the flight's identified model, the rigid-body output
+// directions of the sensor positions kept out.
+Result<synthesis::GainSet> figure10_gains(const Case& c) {
+  const auto& ac = truth_model();
+  const auto& id = flight(c).id;
+  if (!id.ok())
+    return id.error();
+  auto cont = lti::d2c(id->model);
+  if (!cont.ok())
+    return cont.error();
+  cont->input_names = {"stabilator_cmd", "aileron_cmd", "rudder_cmd"};
+  cont->output_names = ac.continuous.output_names;
+  return synthesis::synthesize(*cont, figure10_options(), {}, ac.rigid_body_outputs());
+}
+
+Eigen::MatrixXd over_truth_inputs(const synthesis::GainSet& gains) {
+  const auto& ac = truth_model();
   Eigen::MatrixXd g = Eigen::MatrixXd::Zero(ac.continuous.inputs(), ac.continuous.outputs());
-  g.topRows(kSurfaces) = gains->G;
+  g.topRows(kSurfaces) = gains.G;
+  return g;
+}
+
+// Largest real part of the truth's closed-loop poles with G.
+double truth_abscissa(const Eigen::MatrixXd& g, std::complex<double>* at = nullptr) {
+  auto cl = synthesis::close_loop(truth_model().continuous, g);
+  EXPECT_TRUE(cl.ok());
+  if (!cl.ok())
+    return std::numeric_limits<double>::infinity();
+  const Eigen::VectorXcd poles = Eigen::EigenSolver<Eigen::MatrixXd>(cl->A).eigenvalues();
+  Index k = 0;
+  poles.real().maxCoeff(&k);
+  if (at)
+    *at = poles(k);
+  return poles(k).real();
+}
+
+// The nominal model of other stores (clean) at the same condition: the model a flight computer
+// can check a set designed on an identified model against (closed-loop stability), as `midaas
+// synth --check-on` does.
+const plant::AircraftModel& other_stores_model() {
+  static const plant::AircraftModel model = [] {
+    auto m = plant::reference_aircraft("clean", identification_scenario().condition);
+    EXPECT_TRUE(m.ok()) << m.error().message;
+    return m.ok() ? *m : plant::reference_aircraft();
+  }();
+  return model;
+}
+
+TEST_P(AircraftFigure10, GainsDesignedOnTheIdentifiedModelDampTheTruth) {
+  const auto& ac = truth_model();
+  auto gains = figure10_gains(GetParam());
+  ASSERT_TRUE(gains.ok()) << gains.error().message;
+  const synthesis::SynthesisOptions so = figure10_options();
+  const Eigen::MatrixXd g = over_truth_inputs(*gains);
   const std::string label = label_of(GetParam());
   const Eigen::MatrixXd gust = ac.gust_disturbances().Dw;
   std::printf("[%s] ||G|| %.1f, gust feed-through ||G Dw|| %.3g (relative %.2g)\n", label.c_str(),
@@ -388,16 +435,35 @@ TEST_P(AircraftFigure10, GainsDesignedOnTheIdentifiedModelDampTheTruth) {
       EXPECT_LT(moved, 0.02) << "rigid " << names[i];
     }
   }
-  auto cl = synthesis::close_loop(ac.continuous, g);
-  ASSERT_TRUE(cl.ok());
-  const Eigen::VectorXcd poles = Eigen::EigenSolver<Eigen::MatrixXd>(cl->A).eigenvalues();
-  Index k = 0;
-  poles.real().maxCoeff(&k);
-  EXPECT_LT(poles(k).real(), 0.0) << "closed loop unstable at " << std::abs(poles(k)) / (2 * M_PI)
-                                  << " Hz";
+  std::complex<double> worst;
+  EXPECT_LT(truth_abscissa(g, &worst), 0.0)
+      << "closed loop unstable at " << std::abs(worst) / (2 * M_PI) << " Hz";
+  // A good set also passes the check a flight computer makes against a nominal model.
+  const synthesis::Check gate =
+      synthesis::stability_on(other_stores_model().continuous, *gains, so, "clean stores");
+  EXPECT_TRUE(gate.passed) << gate.detail;
 }
 
 INSTANTIATE_TEST_SUITE_P(Flights, AircraftFigure10, testing::ValuesIn(all_cases()), case_name);
+
+// What the identified model cannot show: the design of open-loop seed 18 destabilises a
+// 28-30 Hz mode of the truth (wing 2nd torsion), above the identification band, and so fails
+// Figure 10. The nominal model of other stores shows it: the stability check against it fails.
+// Over seeds 1-42 that check catches 10 of the 12 such designs and refuses 3 of the 72 good ones
+// (adapt/synthesis/README.md).
+TEST(AircraftFigure10Gate, ANominalModelOfOtherStoresCatchesWhatTheIdentifiedModelCannotShow) {
+  auto gains = figure10_gains(Case{false, 18});
+  ASSERT_TRUE(gains.ok()) << gains.error().message;
+  std::complex<double> worst;
+  const double truth = truth_abscissa(over_truth_inputs(*gains), &worst);
+  std::printf("[open loop seed 18] truth closed loop: largest real part %.3f at %.2f Hz\n", truth,
+              std::abs(worst) / (2 * M_PI));
+  EXPECT_GT(truth, 0.0) << "this flight's design was expected to destabilise the truth";
+  const synthesis::Check gate = synthesis::stability_on(other_stores_model().continuous, *gains,
+                                                        figure10_options(), "clean stores");
+  std::printf("[open loop seed 18] %s: %s\n", gate.name.c_str(), gate.detail.c_str());
+  EXPECT_FALSE(gate.passed);
+}
 #endif
 
 }  // namespace

@@ -3,6 +3,7 @@
 midaas_gtest(NAME test_synthesis LABEL unit
              SOURCES output_blend_test.cpp lqr_test.cpp closed_loop_test.cpp synthesis_test.cpp
                      bad_input_test.cpp conjugate_pairs_test.cpp disturbance_test.cpp
+                     stability_on_test.cpp
              DEPS midaas::synthesis)
 midaas_gtest(NAME test_synthesis_compleib LABEL unit SOURCES compleib_test.cpp
              DEPS midaas::synthesis)

@@ -3,7 +3,7 @@
 # the synthesis on it (whatever the verdict) instead of refusing the model. With --disturbances
 # it keeps the exported aircraft's gust feed-through out of the blends (the identified model
 # cannot know it), with --rigid-outputs the exported rigid-body output directions (from the sensor
-# positions); a donor over other sensors, or without what is asked of it, is refused by name; a
+# positions), with --check-on the closed loop on the export checked too; a donor over other sensors, or without what is asked of it, is refused by name; a
 # discrete model with its own disturbances converts them with its inputs.
 #   synth_identified_model.sh MIDAAS SCENARIO_DIR WORK_DIR
 set -euo pipefail
@@ -45,12 +45,13 @@ PY
 check_passed "$work/G_gusts.json" "disturbance feed-through"
 set +e
 "$midaas" synth --model "$work/id.mat" --modes 5.6 --rigid-outputs "$work/nominal.json" \
-  --out "$work/G_rigid.mat" >"$work/synth_rigid.log" 2>&1
+  --check-on "$work/nominal.json" --out "$work/G_rigid.mat" >"$work/synth_rigid.log" 2>&1
 set -e
 cat "$work/synth_rigid.log"
 grep -q "rigid-body output directions kept out of every blend (L R = 0): 12 from" \
   "$work/synth_rigid.log"
 check_passed "$work/G_rigid.json" "rigid-body outputs"
+check_passed "$work/G_rigid.json" "closed-loop stability on $work/nominal.json"
 # Refused: a donor whose sensors differ (one output renamed), and one without what is asked.
 /usr/bin/python3 - "$work" <<'PY'
 import json, sys
@@ -69,7 +70,7 @@ expect_refused() {
   cat "$work/refused.log"
   [ "$rc" -eq 2 ] && grep -qF -- "$flag $work/$donor: $why" "$work/refused.log"
 }
-for flag in --disturbances --rigid-outputs; do
+for flag in --disturbances --rigid-outputs --check-on; do
   expect_refused "$flag" other_sensors.json "output 5 is 'renamed' there"
 done
 expect_refused --disturbances bare.json "declares no disturbance inputs"

@@ -1,8 +1,7 @@
 // `midaas synth --model M.mat [--modes auto | 5.6,8.0,9.8] [--rho R] [--config cfg.json]
-//  [--disturbances NOMINAL.mat] [--rigid-outputs NOMINAL.mat] [--out G.mat] [--plots DIR]`: MIDAAS
-//  gain synthesis
-// (midaas::synthesis), validation, and the notch baseline side by side (midaas::baseline).
-// Writes G only when the set validates.
+//  [--disturbances NOMINAL.mat] [--rigid-outputs NOMINAL.mat] [--check-on NOMINAL.mat]
+//  [--out G.mat] [--plots DIR]`: MIDAAS gain synthesis (midaas::synthesis), validation, and the
+// notch baseline side by side (midaas::baseline). Writes G only when the set validates.
 #include <unistd.h>
 
 #include <algorithm>
@@ -46,7 +45,7 @@ using Clock = std::chrono::steady_clock;
 }
 
 struct SynthCli {
-  std::string model, modes = "auto", config, disturbances, rigid_outputs, out, plots;
+  std::string model, modes = "auto", config, disturbances, rigid_outputs, check_on, out, plots;
   double rho = 0.0;
 };
 
@@ -295,8 +294,12 @@ void run(const SynthCli& cli) {
     fail(gains.error().message + " (no gain file written)", 3);
   const double t_synth = std::chrono::duration<double>(Clock::now() - t0).count();
   t0 = Clock::now();
-  const syn::Verdict verdict =
+  syn::Verdict verdict =
       syn::validate(sys.value(), gains.value(), options, disturbances.value(), rigid_outputs);
+  if (!cli.check_on.empty()) {
+    syn::add_check(verdict, syn::stability_on(sensor_donor("--check-on", cli.check_on, sys.value()),
+                                              gains.value(), options, cli.check_on));
+  }
   const double t_valid = std::chrono::duration<double>(Clock::now() - t0).count();
   t0 = Clock::now();
   const base::ComparisonOptions copt;
@@ -410,6 +413,9 @@ void setup(CLI::App& root) {
       "--disturbances", cli->disturbances,
       "model file whose disturbance feed-through Dw (same sensors) the blends keep out, "
       "e.g. the nominal aircraft's gusts for an identified model");
+  cmd->add_option("--check-on", cli->check_on,
+                  "model file (same sensors) whose closed loop with G must also be stable, e.g. "
+                  "the nominal export for a set designed on an identified model");
   cmd->add_option("--rigid-outputs", cli->rigid_outputs,
                   "model file whose rigid-body output directions rigid_outputs (same sensors) the "
                   "blends keep out, e.g. the nominal export for an identified model");
