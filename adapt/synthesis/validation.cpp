@@ -44,34 +44,82 @@ void add_kept_out(Verdict& v, const char* name, const std::string& symbol, const
           fmt(tolerance, 3) + ")");
 }
 
-// The gain set over `other`'s inputs, matched by name (both unnamed: the same count, in order).
-Result<GainSet> over_inputs_of(const lti::StateSpace& other, const GainSet& gains) {
-  GainSet out = gains;
-  out.input_names = other.input_names;
-  if (gains.input_names.empty() || other.input_names.empty()) {
-    if (gains.G.rows() != other.inputs()) {
-      return make_error("stability check", "G has " + std::to_string(gains.G.rows()) +
-                                               " rows, the model " +
-                                               std::to_string(other.inputs()) + " inputs");
+// Closed-loop poles against the open loop's: each open-loop rigid pole takes its nearest unused
+// closed-loop pole (the largest relative move of those); the others are the non-rigid ones.
+struct PoleComparison {
+  double rigid_max_relative_change = 0.0;
+  double nonrigid_abscissa = -std::numeric_limits<double>::infinity();
+  Eigen::Index nonrigid = 0;
+};
+
+PoleComparison compare_poles(const Eigen::VectorXcd& open, const Eigen::VectorXcd& closed,
+                             const SynthesisOptions& options) {
+  PoleComparison out;
+  std::vector<bool> used(static_cast<size_t>(closed.size()), false);
+  for (Eigen::Index i = 0; i < open.size(); ++i) {
+    if (std::abs(open(i)) >= options.rigid_max_rad_s)
+      continue;
+    Eigen::Index best = -1;
+    double best_d = std::numeric_limits<double>::infinity();
+    for (Eigen::Index j = 0; j < closed.size(); ++j) {
+      if (used[size_t(j)])
+        continue;
+      const double d = std::abs(closed(j) - open(i));
+      if (d < best_d) {
+        best_d = d;
+        best = j;
+      }
     }
-    return out;
+    if (best >= 0)
+      used[size_t(best)] = true;
+    const double rel =
+        best_d / std::max(std::abs(open(i)), options.validation.rigid_pole_floor_rad_s);
+    out.rigid_max_relative_change = std::max(out.rigid_max_relative_change, rel);
   }
-  out.G = Eigen::MatrixXd::Zero(other.inputs(), gains.G.cols());
-  out.synthesis_inputs.clear();
-  for (std::size_t k = 0; k < gains.input_names.size(); ++k) {
-    const auto it =
-        std::find(other.input_names.begin(), other.input_names.end(), gains.input_names[k]);
-    if (it == other.input_names.end()) {
-      return make_error("stability check",
-                        "the gain input '" + gains.input_names[k] + "' is not an input there");
-    }
-    const auto j = static_cast<Eigen::Index>(it - other.input_names.begin());
-    out.G.row(j) = gains.G.row(static_cast<Eigen::Index>(k));
-    const auto& used = gains.synthesis_inputs;
-    if (std::find(used.begin(), used.end(), static_cast<Eigen::Index>(k)) != used.end())
-      out.synthesis_inputs.push_back(j);
+  for (Eigen::Index j = 0; j < closed.size(); ++j) {
+    if (used[size_t(j)])
+      continue;
+    out.nonrigid_abscissa = std::max(out.nonrigid_abscissa, closed(j).real());
+    ++out.nonrigid;
   }
   return out;
+}
+
+// G over `other`'s inputs, its rows matched by name (neither side named: the same count, in
+// order). Names must be unique and name every row.
+Result<Eigen::MatrixXd> over_inputs_of(const lti::StateSpace& other, const GainSet& gains,
+                                       const std::string& label) {
+  const auto& mine = gains.input_names;
+  const auto& theirs = other.input_names;
+  const std::string where = "stability check on " + label;
+  if (mine.empty() && theirs.empty()) {
+    if (gains.G.rows() != other.inputs()) {
+      return make_error(where, "G has " + std::to_string(gains.G.rows()) + " rows, the model " +
+                                   std::to_string(other.inputs()) + " inputs");
+    }
+    return gains.G;
+  }
+  if (mine.empty() || theirs.empty() || static_cast<Eigen::Index>(mine.size()) != gains.G.rows()) {
+    return make_error(where, "inputs cannot be matched by name (the gain set names " +
+                                 std::to_string(mine.size()) + " of its " +
+                                 std::to_string(gains.G.rows()) + " inputs, the model " +
+                                 std::to_string(theirs.size()) + ")");
+  }
+  Eigen::MatrixXd G = Eigen::MatrixXd::Zero(other.inputs(), gains.G.cols());
+  std::vector<bool> taken(theirs.size(), false);
+  for (std::size_t k = 0; k < mine.size(); ++k) {
+    const auto first = std::find(theirs.begin(), theirs.end(), mine[k]);
+    if (first == theirs.end())
+      return make_error(where, "the gain input '" + mine[k] + "' is not an input of the model");
+    if (std::find(first + 1, theirs.end(), mine[k]) != theirs.end())
+      return make_error(where, "the model names two inputs '" + mine[k] + "'");
+    const auto j = static_cast<std::size_t>(first - theirs.begin());
+    if (taken[j])
+      return make_error(where, "the gain set names two inputs '" + mine[k] + "'");
+    taken[j] = true;
+    G.row(static_cast<Eigen::Index>(j)) = gains.G.row(static_cast<Eigen::Index>(k));
+  }
+  return G;
 }
 
 }  // namespace
@@ -134,39 +182,15 @@ Verdict validate(const lti::StateSpace& sys, const GainSet& gains, const Synthes
   const Eigen::VectorXcd& open = open_poles.value();
   const Eigen::VectorXcd& closed = closed_poles.value();
 
-  // Rigid-body poles: each open-loop rigid pole against its nearest unused closed-loop pole.
-  std::vector<bool> used(static_cast<size_t>(closed.size()), false);
-  for (Eigen::Index i = 0; i < open.size(); ++i) {
-    if (std::abs(open(i)) >= options.rigid_max_rad_s)
-      continue;
-    Eigen::Index best = -1;
-    double best_d = std::numeric_limits<double>::infinity();
-    for (Eigen::Index j = 0; j < closed.size(); ++j) {
-      if (used[size_t(j)])
-        continue;
-      const double d = std::abs(closed(j) - open(i));
-      if (d < best_d) {
-        best_d = d;
-        best = j;
-      }
-    }
-    if (best >= 0)
-      used[size_t(best)] = true;
-    const double rel = best_d / std::max(std::abs(open(i)), vo.rigid_pole_floor_rad_s);
-    v.rigid_max_relative_change = std::max(v.rigid_max_relative_change, rel);
-  }
+  const PoleComparison poles = compare_poles(open, closed, options);
+  v.rigid_max_relative_change = poles.rigid_max_relative_change;
   add(v, "rigid-body poles", v.rigid_max_relative_change <= vo.rigid_pole_tolerance,
       v.rigid_max_relative_change, vo.rigid_pole_tolerance,
       "max relative change " + fmt(v.rigid_max_relative_change, 3) + " (tolerance " +
           fmt(vo.rigid_pole_tolerance, 3) + ")");
 
   // Stability with margin over the non-rigid poles (MIDAAS leaves rigid poles where they are).
-  v.closed_loop_abscissa = -std::numeric_limits<double>::infinity();
-  for (Eigen::Index j = 0; j < closed.size(); ++j) {
-    if (used[size_t(j)])
-      continue;
-    v.closed_loop_abscissa = std::max(v.closed_loop_abscissa, closed(j).real());
-  }
+  v.closed_loop_abscissa = poles.nonrigid_abscissa;
   add(v, "closed-loop stability", v.closed_loop_abscissa <= -vo.stability_margin,
       v.closed_loop_abscissa, -vo.stability_margin,
       "largest real part of the non-rigid closed-loop poles " + fmt(v.closed_loop_abscissa) +
@@ -261,21 +285,35 @@ Check stability_on(const lti::StateSpace& other, const GainSet& gains,
   Check c;
   c.name = "closed-loop stability on " + label;
   c.limit = -options.validation.stability_margin;
-  auto mapped = over_inputs_of(other, gains);
-  if (!mapped.ok()) {
-    c.detail = mapped.error().message;
+  if (other.is_discrete()) {
+    c.detail = label + " is discrete (Ts = " + fmt(other.Ts) + " s); convert it with d2c first";
     return c;
   }
-  const Verdict v = validate(other, mapped.value(), options);
-  for (const Check& k : v.checks) {
-    if (k.name == "closed-loop stability") {
-      c.passed = k.passed;
-      c.value = k.value;
-      c.detail = k.detail;
-      return c;
-    }
+  auto G = over_inputs_of(other, gains, label);
+  if (!G.ok()) {
+    c.detail = G.error().message;
+    return c;
   }
-  c.detail = "no closed loop: " + v.failures();
+  auto cl = close_loop(other, G.value());
+  if (!cl.ok()) {
+    c.detail = cl.error().message;
+    return c;
+  }
+  auto open = eigenvalues_of(other.A);
+  auto closed = eigenvalues_of(cl->A);
+  if (!open.ok() || !closed.ok()) {
+    c.detail = (open.ok() ? closed : open).error().message;
+    return c;
+  }
+  const PoleComparison poles = compare_poles(open.value(), closed.value(), options);
+  if (poles.nonrigid == 0) {
+    c.detail = label + " has no pole outside the rigid-body radius: nothing to check";
+    return c;
+  }
+  c.value = poles.nonrigid_abscissa;
+  c.passed = c.value <= c.limit;
+  c.detail = "largest real part of the non-rigid closed-loop poles " + fmt(c.value) +
+             " (must be <= " + fmt(c.limit) + ")";
   return c;
 }
 

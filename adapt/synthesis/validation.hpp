@@ -48,10 +48,13 @@ Verdict validate(const lti::StateSpace& sys, const GainSet& gains, const Synthes
 
 // The gain set on another model of the aircraft over the same sensors (the nominal model, for a
 // set designed on an identified one), as the check "closed-loop stability on <label>": the other
-// model's non-rigid closed-loop poles must have Re <= -stability_margin. A model identified from a
+// model's non-rigid closed-loop poles must have Re <= -stability_margin (its rigid-body poles are
+// not judged: they are the rigid-body output directions' business). A model identified from a
 // band-limited record cannot show the structural modes above its band; the nominal model shows
 // what G does to them. G's rows go to the other model's inputs of the same names (zero rows for
-// its other inputs); a gain input it lacks fails the check with its name.
+// its other inputs; both unnamed: in order). The check fails, saying why, for a gain input the
+// model lacks, a name given twice, inputs named on one side only, a discrete model (convert it
+// first) or a model with no non-rigid pole.
 Check stability_on(const lti::StateSpace& other, const GainSet& gains,
                    const SynthesisOptions& options, const std::string& label);
 // Adds a check to a verdict (valid only while every check passes).

@@ -23,6 +23,8 @@ cd "$work"
 grep -q "kept out of every blend (L Dw = 0): gust_u_m_s gust_v_m_s gust_w_m_s" synth.log
 grep -q "rigid-body output directions kept out of every blend (L R = 0): 12 from" synth.log
 grep -q "validation: all .* checks passed" synth.log
+/usr/bin/python3 -c "import json, sys; c = {c['name']: c for c in json.load(open('G.json'))['checks']}
+sys.exit(0 if c['closed-loop stability on nominal.json']['passed'] else 1)"
 secs=10
 "$midaas" fly --gains none --modes-of G.mat --seconds $secs --summary sas.json >/dev/null
 "$midaas" fly --gains G.mat --seconds $secs --summary midaas.json >midaas.log

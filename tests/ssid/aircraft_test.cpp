@@ -80,13 +80,16 @@ plant::Scenario identification_scenario() {
   return sc.ok() ? *sc : plant::Scenario{};
 }
 
+// The reference aircraft in `configuration` at the identification scenario's condition (a build
+// error fails the test that asked; the default aircraft stands in so that it can go on).
+plant::AircraftModel aircraft_in(const std::string& configuration) {
+  auto m = plant::reference_aircraft(configuration, identification_scenario().condition);
+  EXPECT_TRUE(m.ok()) << m.error().message;
+  return m.ok() ? *m : plant::reference_aircraft();
+}
+
 const plant::AircraftModel& truth_model() {
-  static const plant::AircraftModel model = [] {
-    const auto sc = identification_scenario();
-    auto m = plant::reference_aircraft(sc.configuration, sc.condition);
-    EXPECT_TRUE(m.ok()) << m.error().message;
-    return m.ok() ? *m : plant::reference_aircraft();
-  }();
+  static const plant::AircraftModel model = aircraft_in(identification_scenario().configuration);
   return model;
 }
 
@@ -374,7 +377,7 @@ Eigen::MatrixXd over_truth_inputs(const synthesis::GainSet& gains) {
 // Largest real part of the truth's closed-loop poles with G.
 double truth_abscissa(const Eigen::MatrixXd& g, std::complex<double>* at = nullptr) {
   auto cl = synthesis::close_loop(truth_model().continuous, g);
-  EXPECT_TRUE(cl.ok());
+  EXPECT_TRUE(cl.ok()) << (cl.ok() ? "" : cl.error().message);
   if (!cl.ok())
     return std::numeric_limits<double>::infinity();
   const Eigen::VectorXcd poles = Eigen::EigenSolver<Eigen::MatrixXd>(cl->A).eigenvalues();
@@ -389,11 +392,7 @@ double truth_abscissa(const Eigen::MatrixXd& g, std::complex<double>* at = nullp
 // can check a set designed on an identified model against (closed-loop stability), as `midaas
 // synth --check-on` does.
 const plant::AircraftModel& other_stores_model() {
-  static const plant::AircraftModel model = [] {
-    auto m = plant::reference_aircraft("clean", identification_scenario().condition);
-    EXPECT_TRUE(m.ok()) << m.error().message;
-    return m.ok() ? *m : plant::reference_aircraft();
-  }();
+  static const plant::AircraftModel model = aircraft_in("clean");
   return model;
 }
 

@@ -78,9 +78,44 @@ TEST(StabilityOn, RowsGoToTheInputsOfTheSameNameAndAMissingOneIsNamed) {
   other.input_names[1] = "canard_cmd";  // stabilator_cmd is gone
   const Check missing = stability_on(other, d.gains, four_targets(), "other.mat");
   EXPECT_FALSE(missing.passed);
-  EXPECT_NE(missing.detail.find("the gain input 'stabilator_cmd' is not an input there"),
+  EXPECT_NE(missing.detail.find("the gain input 'stabilator_cmd' is not an input of the model"),
             std::string::npos)
       << missing.detail;
+  other.input_names[1] = "stabilator_cmd";
+  other.input_names[4] = "aileron_cmd";  // now named twice there
+  const Check twice = stability_on(other, d.gains, four_targets(), "other.mat");
+  EXPECT_FALSE(twice.passed);
+  EXPECT_NE(twice.detail.find("the model names two inputs 'aileron_cmd'"), std::string::npos)
+      << twice.detail;
+  other.input_names.clear();  // named on one side only: no matching by position
+  const Check unnamed = stability_on(other, d.gains, four_targets(), "other.mat");
+  EXPECT_FALSE(unnamed.passed);
+  EXPECT_NE(unnamed.detail.find("cannot be matched by name"), std::string::npos) << unnamed.detail;
+}
+
+TEST(StabilityOn, ADiscreteModelOrOneWithoutNonRigidPolesIsNoPass) {
+  const Designed d = designed();
+  lti::StateSpace discrete = d.sys;
+  discrete.Ts = 0.004;  // its poles all lie inside the rigid-body radius: nothing would be judged
+  const Check c = stability_on(discrete, d.gains, four_targets(), "id.mat");
+  EXPECT_FALSE(c.passed);
+  EXPECT_NE(c.detail.find("id.mat is discrete"), std::string::npos) << c.detail;
+  lti::StateSpace slow = d.sys;
+  slow.A *= 1e-3;
+  const Check none = stability_on(slow, d.gains, four_targets(), "slow.mat");
+  EXPECT_FALSE(none.passed);
+  EXPECT_NE(none.detail.find("no pole outside the rigid-body radius"), std::string::npos)
+      << none.detail;
+}
+
+TEST(StabilityOn, APassingCheckDoesNotMakeAnInvalidVerdictValid) {
+  Designed d = designed();
+  Verdict v = d.verdict;
+  v.checks.push_back({"something else", false, 0, 0, "failed"});
+  v.valid = false;
+  add_check(v, stability_on(d.sys, d.gains, four_targets(), "same.mat"));
+  EXPECT_TRUE(v.checks.back().passed);
+  EXPECT_FALSE(v.valid);
 }
 
 }  // namespace

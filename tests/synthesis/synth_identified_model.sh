@@ -3,7 +3,8 @@
 # the synthesis on it (whatever the verdict) instead of refusing the model. With --disturbances
 # it keeps the exported aircraft's gust feed-through out of the blends (the identified model
 # cannot know it), with --rigid-outputs the exported rigid-body output directions (from the sensor
-# positions), with --check-on the closed loop on the export checked too; a donor over other sensors, or without what is asked of it, is refused by name; a
+# positions), with --check-on the closed loop on the export checked too (a model whose actuators
+# act the other way fails it: no gain file); a donor over other sensors, or without what is asked of it, is refused by name; a
 # discrete model with its own disturbances converts them with its inputs.
 #   synth_identified_model.sh MIDAAS SCENARIO_DIR WORK_DIR
 set -euo pipefail
@@ -51,7 +52,27 @@ cat "$work/synth_rigid.log"
 grep -q "rigid-body output directions kept out of every blend (L R = 0): 12 from" \
   "$work/synth_rigid.log"
 check_passed "$work/G_rigid.json" "rigid-body outputs"
-check_passed "$work/G_rigid.json" "closed-loop stability on $work/nominal.json"
+/usr/bin/python3 - "$work/G_rigid.json" "closed-loop stability on $work/nominal.json" <<'PY'
+import json, sys
+c = {c["name"]: c for c in json.load(open(sys.argv[1]))["checks"]}[sys.argv[2]]
+print(sys.argv[2] + ":", c["passed"], c["value"])
+sys.exit(0 if c["passed"] and c["value"] < 0 else 1)
+PY
+/usr/bin/python3 - "$work" <<'PY'
+import json, sys
+import numpy as np
+j = json.load(open(sys.argv[1] + "/nominal.json"))
+j["B"], j["D"] = (-np.array(j[k]) for k in ("B", "D"))
+j["B"], j["D"] = j["B"].tolist(), j["D"].tolist()
+json.dump(j, open(sys.argv[1] + "/reversed.json", "w"))
+PY
+rc=0
+"$midaas" synth --model "$work/id.mat" --modes 5.6 --rigid-outputs "$work/nominal.json" \
+  --check-on "$work/reversed.json" --out "$work/G_reversed.mat" >"$work/synth_reversed.log" 2>&1 ||
+  rc=$?
+cat "$work/synth_reversed.log"
+[ "$rc" -eq 4 ] && grep -qF "closed-loop stability on $work/reversed.json: largest real part" \
+  "$work/synth_reversed.log" && [ ! -e "$work/G_reversed.mat" ]
 # Refused: a donor whose sensors differ (one output renamed), and one without what is asked.
 /usr/bin/python3 - "$work" <<'PY'
 import json, sys

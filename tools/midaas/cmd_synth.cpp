@@ -15,6 +15,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -181,10 +182,10 @@ void write_plots(const std::string& dir, const lti::StateSpace& sys, const syn::
 // them), read for what it declares about them; `flag` names the option in every error.
 lti::StateSpace sensor_donor(const std::string& flag, const std::string& file,
                              const lti::StateSpace& design) {
+  const std::string where = flag + " " + file + ": ";
   auto donor = lti::read_model(file);
   if (!donor.ok())
-    fail(donor.error().message, 2);
-  const std::string where = flag + " " + file + ": ";
+    fail(where + donor.error().message, 2);
   if (donor->outputs() != design.outputs()) {
     fail(where + std::to_string(donor->outputs()) + " outputs, the model has " +
              std::to_string(design.outputs()),
@@ -227,6 +228,20 @@ Eigen::MatrixXd borrowed_rigid_outputs(const std::string& file, const lti::State
   if (r->cols() == 0)
     fail("--rigid-outputs " + file + ": declares no rigid_outputs", 2);
   return std::move(r).value();
+}
+
+// --check-on FILE: a model over the same sensors whose closed loop with G must be stable too (the
+// nominal export for a set designed on an identified model); a discrete one is converted.
+lti::StateSpace stability_model(const std::string& file, const lti::StateSpace& design) {
+  lti::StateSpace m = sensor_donor("--check-on", file, design);
+  if (!m.is_discrete())
+    return m;
+  auto cont = lti::d2c(m);
+  if (!cont.ok())
+    fail("--check-on " + file +
+             ": discrete model has no continuous equivalent: " + cont.error().message,
+         2);
+  return std::move(cont).value();
 }
 
 void run(const SynthCli& cli) {
@@ -272,6 +287,9 @@ void run(const SynthCli& cli) {
               << lti::rigid_output_basis(rigid_outputs).cols() << " from " << cli.rigid_outputs
               << "\n";
   }
+  std::optional<lti::StateSpace> check_model;
+  if (!cli.check_on.empty())
+    check_model = stability_model(cli.check_on, sys.value());
   syn::SynthesisOptions options;
   if (!cli.config.empty()) {
     auto o = syn::load_options(cli.config);
@@ -296,9 +314,8 @@ void run(const SynthCli& cli) {
   t0 = Clock::now();
   syn::Verdict verdict =
       syn::validate(sys.value(), gains.value(), options, disturbances.value(), rigid_outputs);
-  if (!cli.check_on.empty()) {
-    syn::add_check(verdict, syn::stability_on(sensor_donor("--check-on", cli.check_on, sys.value()),
-                                              gains.value(), options, cli.check_on));
+  if (check_model) {
+    syn::add_check(verdict, syn::stability_on(*check_model, gains.value(), options, cli.check_on));
   }
   const double t_valid = std::chrono::duration<double>(Clock::now() - t0).count();
   t0 = Clock::now();
