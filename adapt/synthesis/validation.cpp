@@ -165,7 +165,8 @@ Verdict validate(const lti::StateSpace& sys, const GainSet& gains, const Synthes
     }
     // Rigid-body motion in the blended signals feeds back into the rigid body, whatever the
     // model says its rigid modes look like.
-    add_kept_out(v, "rigid-body outputs", "R", gains.G, rigid_outputs, vo.rigid_outputs_tolerance);
+    add_kept_out(v, "rigid-body outputs", "Q", gains.G, lti::rigid_output_basis(rigid_outputs),
+                 vo.rigid_outputs_tolerance);
   }
   auto cl = close_loop(sys, gains.G);
   if (!cl.ok()) {

@@ -40,8 +40,8 @@ struct Verdict {
 };
 
 // With disturbances: also "disturbance feed-through", ||G Dw|| relative to ||G|| ||Dw||; with
-// rigid_outputs (columns, lti::validate_rigid_outputs): also "rigid-body outputs", ||G R||
-// relative to ||G|| ||R||.
+// rigid_outputs (columns, lti::validate_rigid_outputs): also "rigid-body outputs", ||G Q||
+// relative to ||G|| ||Q||, Q their orthonormal basis (so their scales do not matter).
 Verdict validate(const lti::StateSpace& sys, const GainSet& gains, const SynthesisOptions& options,
                  const lti::Disturbances& disturbances = {},
                  const Eigen::MatrixXd& rigid_outputs = {});

@@ -179,6 +179,13 @@ TEST(SynthesisRigidOutputs, KeptOutTheRealRigidBodyStaysWhereItWas) {
   ASSERT_NE(c, nullptr);
   EXPECT_FALSE(c->passed) << c->detail;
   EXPECT_FALSE(unaware.valid);
+  // The check measures the directions, not R's columns: one column x 1e3 gives the same value.
+  Eigen::MatrixXd rescaled = t.R;
+  rescaled.col(0) *= 1e3;
+  const Verdict rescaled_verdict = validate(id, *plain, o, {}, rescaled);
+  const Check* same = find_check(rescaled_verdict, "rigid-body outputs");
+  ASSERT_NE(same, nullptr);
+  EXPECT_NEAR(same->value, c->value, 1e-12 * c->value);
 
   auto kept_out = synthesize(id, o, {}, t.R);
   ASSERT_TRUE(kept_out.ok()) << kept_out.error().message;
