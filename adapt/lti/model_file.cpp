@@ -333,11 +333,13 @@ Result<Disturbances> read_declared(const Has& has, const Matrix& matrix, const S
   return w;
 }
 
-// Calls read(has, matrix, strings), the by-name accessors of the opened .mat or parsed JSON file
-// (ext is one of the two), and returns its result; an open or parse error instead.
+// Calls read(has, matrix, strings), the by-name accessors of the opened .mat or parsed JSON file,
+// and returns its result; an unknown extension, open or parse error instead.
 template <class T, class Read>
-Result<T> read_variables(const std::filesystem::path& file, const std::string& ext,
-                         const Read& read) {
+Result<T> read_variables(const std::filesystem::path& file, const Read& read) {
+  const std::string ext = lower_extension(file);
+  if (ext != ".mat" && ext != ".json")
+    return unknown_extension(file, ext);
   if (ext == ".mat") {
     Result<MatFileReader> opened = MatFileReader::open(file);
     if (!opened)
@@ -399,12 +401,8 @@ Status write_model(const StateSpace& sys, const std::filesystem::path& file,
 }
 
 Result<Disturbances> read_disturbances(const std::filesystem::path& file, const StateSpace& sys) {
-  const std::string ext = lower_extension(file);
-  if (ext != ".mat" && ext != ".json") {
-    return unknown_extension(file, ext);
-  }
   Result<Disturbances> w = read_variables<Disturbances>(
-      file, ext, [&](const auto& has, const auto& matrix, const auto& strings) {
+      file, [&](const auto& has, const auto& matrix, const auto& strings) {
         return read_declared(has, matrix, strings, file.string());
       });
   if (!w)
@@ -420,12 +418,9 @@ Result<Disturbances> read_disturbances(const std::filesystem::path& file, const 
 
 Result<Eigen::MatrixXd> read_rigid_outputs(const std::filesystem::path& file,
                                            const StateSpace& sys) {
-  const std::string ext = lower_extension(file);
-  if (ext != ".mat" && ext != ".json")
-    return unknown_extension(file, ext);
   using Declared = std::optional<Eigen::MatrixXd>;
   Result<Declared> r = read_variables<Declared>(
-      file, ext, [](const auto& has, const auto& matrix, const auto&) -> Result<Declared> {
+      file, [](const auto& has, const auto& matrix, const auto&) -> Result<Declared> {
         if (!has("rigid_outputs"))
           return Declared{};
         Result<Eigen::MatrixXd> m = matrix("rigid_outputs");
