@@ -353,8 +353,8 @@ synthesis::SynthesisOptions figure10_options() {
 }
 
 // The 5.58 + 8.01 Hz gains designed on the flight's identified model, the rigid-body output
-// directions of the sensor positions kept out.
-Result<synthesis::GainSet> figure10_gains(const Case& c) {
+// directions of the sensor positions kept out (or not: the contrast the test prints).
+Result<synthesis::GainSet> figure10_gains(const Case& c, bool keep_rigid_outputs_out = true) {
   const auto& ac = truth_model();
   const auto& id = flight(c).id;
   if (!id.ok())
@@ -364,7 +364,9 @@ Result<synthesis::GainSet> figure10_gains(const Case& c) {
     return cont.error();
   cont->input_names = {"stabilator_cmd", "aileron_cmd", "rudder_cmd"};
   cont->output_names = ac.continuous.output_names;
-  return synthesis::synthesize(*cont, figure10_options(), {}, ac.rigid_body_outputs());
+  return synthesis::synthesize(
+      *cont, figure10_options(), {},
+      keep_rigid_outputs_out ? ac.rigid_body_outputs() : Eigen::MatrixXd{});
 }
 
 Eigen::MatrixXd over_truth_inputs(const synthesis::GainSet& gains) {
@@ -396,6 +398,31 @@ const plant::AircraftModel& other_stores_model() {
   return model;
 }
 
+// The targets' and the rigid-body poles of the truth, open loop and with G (followed from G = 0).
+struct TruthPole {
+  std::string name;
+  std::complex<double> open, closed;
+  bool target = false;
+  double moved() const { return std::abs(closed - open) / std::abs(open); }
+};
+
+std::vector<TruthPole> truth_poles(const Eigen::MatrixXd& g) {
+  const auto& ac = truth_model();
+  std::vector<TruthPole> out;
+  for (const double hz : figure10_options().targets.frequencies_hz)
+    out.push_back({nearest_mode(ac, hz).label, nearest_mode(ac, hz).pole, {}, true});
+  for (const auto& rb : ac.rigid_poles)
+    out.push_back({rb.name, rb.pole, {}, false});
+  std::vector<std::complex<double>> start;
+  for (const TruthPole& p : out)
+    start.push_back(p.open);
+  auto tracked = synthesis::track_poles_dense(ac.continuous, g, start, 40);
+  EXPECT_TRUE(tracked.ok()) << (tracked.ok() ? "" : tracked.error().message);
+  for (std::size_t i = 0; tracked.ok() && i < out.size(); ++i)
+    out[i].closed = (*tracked)[i];
+  return out;
+}
+
 TEST_P(AircraftFigure10, GainsDesignedOnTheIdentifiedModelDampTheTruth) {
   const auto& ac = truth_model();
   auto gains = figure10_gains(GetParam());
@@ -407,40 +434,43 @@ TEST_P(AircraftFigure10, GainsDesignedOnTheIdentifiedModelDampTheTruth) {
   std::printf("[%s] ||G|| %.1f, gust feed-through ||G Dw|| %.3g (relative %.2g)\n", label.c_str(),
               gains->G.norm(), (gains->G * gust).norm(),
               (gains->G * gust).norm() / (gains->G.norm() * gust.norm()));
-
-  std::vector<std::complex<double>> start;
-  std::vector<std::string> names;
-  for (const double hz : so.targets.frequencies_hz) {
-    start.push_back(nearest_mode(ac, hz).pole);
-    names.push_back(nearest_mode(ac, hz).label);
-  }
-  const std::size_t flexible = start.size();
-  for (const auto& rb : ac.rigid_poles) {
-    start.push_back(rb.pole);
-    names.push_back(rb.name);
-  }
-  auto tracked = synthesis::track_poles_dense(ac.continuous, g, start, 40);
-  ASSERT_TRUE(tracked.ok()) << tracked.error().message;
-  for (std::size_t i = 0; i < start.size(); ++i) {
-    const auto z = (*tracked)[i];
-    const double zeta = -z.real() / std::abs(z);
-    const double moved = std::abs(z - start[i]) / std::abs(start[i]);
+  for (const TruthPole& p : truth_poles(g)) {
+    const double zeta = -p.closed.real() / std::abs(p.closed);
     std::printf("[%s] %-34s open %.4f Hz zeta %.4f -> closed %.4f Hz zeta %.4f (moved %.4f)\n",
-                label.c_str(), names[i].c_str(), std::abs(start[i]) / (2 * M_PI),
-                -start[i].real() / std::abs(start[i]), std::abs(z) / (2 * M_PI), zeta, moved);
-    if (i < flexible) {
-      EXPECT_GE(zeta, 0.08) << names[i];
+                label.c_str(), p.name.c_str(), std::abs(p.open) / (2 * M_PI),
+                -p.open.real() / std::abs(p.open), std::abs(p.closed) / (2 * M_PI), zeta,
+                p.moved());
+    if (p.target) {
+      EXPECT_GE(zeta, 0.08) << p.name;
     } else {
-      EXPECT_LT(moved, 0.02) << "rigid " << names[i];
+      EXPECT_LT(p.moved(), 0.02) << "rigid " << p.name;
     }
   }
   std::complex<double> worst;
-  EXPECT_LT(truth_abscissa(g, &worst), 0.0)
-      << "closed loop unstable at " << std::abs(worst) / (2 * M_PI) << " Hz";
+  const double abscissa = truth_abscissa(g, &worst);
   // A good set also passes the check a flight computer makes against a nominal model.
   const synthesis::Check gate =
       synthesis::stability_on(other_stores_model().continuous, *gains, so, "clean stores");
+  std::printf("[%s] truth closed loop: largest real part %.3f at %.2f Hz | %s: %s (%.3f)\n",
+              label.c_str(), abscissa, std::abs(worst) / (2 * M_PI), gate.name.c_str(),
+              gate.passed ? "passed" : "failed", gate.value);
+  EXPECT_LT(abscissa, 0.0) << "closed loop unstable at " << std::abs(worst) / (2 * M_PI) << " Hz";
   EXPECT_TRUE(gate.passed) << gate.detail;
+  // The contrast: the same design keeping out only the identified model's own rigid modes.
+  auto plain = figure10_gains(GetParam(), false);
+  ASSERT_TRUE(plain.ok()) << plain.error().message;
+  const Eigen::MatrixXd gp = over_truth_inputs(*plain);
+  const TruthPole* most = nullptr;
+  const std::vector<TruthPole> plain_poles = truth_poles(gp);
+  for (const TruthPole& p : plain_poles) {
+    if (!p.target && (!most || p.moved() > most->moved()))
+      most = &p;
+  }
+  ASSERT_NE(most, nullptr);
+  std::printf(
+      "[%s] without the rigid-body output directions: %s moved %.4f, truth closed loop "
+      "largest real part %.3f\n",
+      label.c_str(), most->name.c_str(), most->moved(), truth_abscissa(gp));
 }
 
 INSTANTIATE_TEST_SUITE_P(Flights, AircraftFigure10, testing::ValuesIn(all_cases()), case_name);
@@ -448,8 +478,8 @@ INSTANTIATE_TEST_SUITE_P(Flights, AircraftFigure10, testing::ValuesIn(all_cases(
 // What the identified model cannot show: the design of open-loop seed 18 destabilises a
 // 28-30 Hz mode of the truth (wing 2nd torsion), above the identification band, and so fails
 // Figure 10. The nominal model of other stores shows it: the stability check against it fails.
-// Over seeds 1-42 that check catches 10 of the 12 such designs and refuses 3 of the 72 good ones
-// (adapt/synthesis/README.md).
+// Over seeds 1-42 that check catches 10 of the 12 such designs and refuses 3 of the 72 others
+// (each Figure-10 case prints its truth closed loop and the check; adapt/synthesis/README.md).
 TEST(AircraftFigure10Gate, ANominalModelOfOtherStoresCatchesWhatTheIdentifiedModelCannotShow) {
   auto gains = figure10_gains(Case{false, 18});
   ASSERT_TRUE(gains.ok()) << gains.error().message;

@@ -10,6 +10,7 @@
 //   poles then stay where they were, and the validation's "rigid-body outputs" check says so.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <limits>
 #include <random>
 
@@ -199,6 +200,8 @@ TEST(SynthesisRigidOutputs, KeptOutTheRealRigidBodyStaysWhereItWas) {
   EXPECT_TRUE(c->passed) << c->detail;
   // On the real airframe: G C V = 0 keeps the rigid invariant subspace invariant.
   const Verdict on_truth = validate(t.sys, *kept_out, o);
+  std::printf("real rigid poles, largest relative move: %.3g without R, %.3g with it\n",
+              plain_on_truth.rigid_max_relative_change, on_truth.rigid_max_relative_change);
   EXPECT_LT(on_truth.rigid_max_relative_change, 1e-8);
   std::size_t targets_seen = 0;
   for (const TrackedMode& m : on_truth.structural) {
