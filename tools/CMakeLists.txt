@@ -5,7 +5,7 @@ target_include_directories(midaas PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(midaas PRIVATE CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json
                                      Eigen3::Eigen)
 # Link every project library that exists; components appear as their folders fill in.
-foreach(lib midaas::platform midaas::lti midaas::ssid midaas::synthesis midaas::baseline
+foreach(lib midaas::platform midaas::lti midaas::ssid midaas::synthesis midaas::envelope midaas::baseline
             midaas::plant midaas::fcs midaas::hal midaas::hal_can midaas::hal_dds
             midaas::hal_loopback midaas::plant_node midaas::fcs_app)
   if(TARGET ${lib})

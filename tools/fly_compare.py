@@ -1,12 +1,17 @@
 #!/usr/bin/python3
-"""The demo's comparison table from `midaas fly --summary` files:
-   fly_compare.py SAS.json [MIDAAS.json]
-Per problem mode: truth damping (open loop, with G on the truth model) and RMS modal velocity;
-flexible acceleration RMS; rigid-body tracking error; stability verdict; loop compute time."""
+"""The demo's comparison table from `midaas fly --summary` files (and their `--out` telemetry):
+   fly_compare.py SAS.json [MIDAAS.json [SAS.csv MIDAAS.csv]]
+Per problem mode: truth damping (open loop, with G on the truth model), the resonant response
+(RMS modal velocity) and the accelerometers band-passed to +/- 15 % around it; rigid-body tracking
+error; steps at a surface limit; stability verdict; loop compute time. Ends with one line saying
+which of issue 11's flight targets were met."""
 import json
 import sys
 
+from flight_metrics import band_accel_rms
+
 runs = [json.load(open(p)) for p in sys.argv[1:3]]
+csvs = sys.argv[3:5] if len(sys.argv) >= 5 else []
 names = ["SAS only", "SAS + MIDAAS"][: len(runs)]
 
 
@@ -21,24 +26,36 @@ def row(label, values, fmt="{:14.5g}", change=True):
 print("== flights compared (truth figures from the plant node)")
 print(f"{'':38s}" + "".join(f"{n:>14s}" for n in names) + ("    change" if len(runs) == 2 else ""))
 for i, m in enumerate(runs[0]["modes"]):
-    label = f"{m['label'][:26]} {m['hz']:.2f} Hz"
-    print(label)
+    print(f"{m['label'][:26]} {m['hz']:.2f} Hz")
     row("  truth damping zeta", [r["modes"][i]["zeta_closed"] for r in runs], "{:14.4f}", False)
-    row("  modal velocity RMS", [r["modes"][i]["eta_dot_rms"] for r in runs])
-    row("  its flexible accel RMS (m/s^2)", [r["modes"][i]["accel_rms"] for r in runs])
-row("flexible accel RMS (m/s^2)", [r["flex_accel_rms"] for r in runs])
-# The accelerometers' flexible content by mode (SAS only): the problem modes need not dominate it.
-shares = sorted(runs[0]["all_modes"], key=lambda m: -m["accel_rms"])[:3]
-print("  largest shares (SAS only): " + ", ".join(
-    f"{m['label']} {m['hz']:.2f} Hz {m['accel_rms']:.3g}" for m in shares))
+    row("  resonant response: modal velocity RMS", [r["modes"][i]["eta_dot_rms"] for r in runs])
+    if csvs:
+        row("  accel band-passed +/-15 % (m/s^2)", [band_accel_rms(c, m["hz"]) for c in csvs])
+row("flexible accel RMS, all modes (m/s^2)", [r["flex_accel_rms"] for r in runs])
 row("rigid tracking error RMS (rad)", [r["tracking_rms"] for r in runs])
+for k, name in enumerate(("stabilator", "aileron", "rudder")):
+    row(f"steps at a {name} limit", [float(r["saturated_steps"][k]) for r in runs], "{:14.0f}",
+        False)
 row("closed-loop spectral radius", [r["spectral_radius"] for r in runs], "{:14.6f}", False)
 print(f"{'closed loop stable':38s}" + "".join(f"{('yes' if r['stable'] else 'NO'):>14s}"
                                              for r in runs))
 row("loop compute p50 (us)", [r["compute_p50_us"] for r in runs], "{:14.2f}", False)
 row("loop compute p99 (us)", [r["compute_p99_us"] for r in runs], "{:14.2f}", False)
 if len(runs) == 2:
-    fs, fm = runs[0]["flex_accel_rms"], runs[1]["flex_accel_rms"]
-    ts, tm = runs[0]["tracking_rms"], runs[1]["tracking_rms"]
-    print(f"MIDAAS: flexible response {100 * (1 - fm / fs):.1f} % lower (target >= 50 %), "
-          f"tracking error {100 * (tm - ts) / ts:+.2f} % (target within 5 %)")
+    sas, mid = runs
+    met, missed = [], []
+    for s, m in zip(sas["modes"], mid["modes"]):
+        fall = 1 - m["eta_dot_rms"] / s["eta_dot_rms"]
+        what = f"{m['hz']:.2f} Hz zeta {m['zeta_closed']:.3f} resonant response -{100 * fall:.0f} %"
+        if m["zeta_closed"] >= 0.10:
+            (met if fall >= 0.40 else missed).append(what)
+        else:
+            missed.append(what + " (below zeta 0.10)")
+    tracking = (mid["tracking_rms"] - sas["tracking_rms"]) / sas["tracking_rms"]
+    (met if abs(tracking) <= 0.05 else missed).append(f"tracking {100 * tracking:+.2f} %")
+    sat = all(a <= b for a, b in zip(mid["saturated_steps"], sas["saturated_steps"]))
+    (met if sat else missed).append("surface limits " + ("no more often" if sat else "more often")
+                                    + " than SAS only")
+    (met if mid["stable"] else missed).append("stable" if mid["stable"] else "UNSTABLE")
+    print("MIDAAS: met: " + "; ".join(met) + (" | not met: " + "; ".join(missed) if missed else
+                                               " | every target met"))

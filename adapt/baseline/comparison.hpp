@@ -14,7 +14,7 @@
 #include "adapt/baseline/notch_filter.hpp"
 #include "adapt/lti/state_space.hpp"
 #include "adapt/synthesis/synthesize.hpp"
-#include "adapt/synthesis/validation.hpp"
+#include "adapt/synthesis/verdict.hpp"
 #include "platform/core/result.hpp"
 
 namespace midaas::baseline {

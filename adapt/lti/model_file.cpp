@@ -229,6 +229,29 @@ Result<StateSpace> read_json(const std::filesystem::path& file) {
   return sys;
 }
 
+// The declared activity variables by file name (activity_model.hpp), in one list for both formats;
+// state indices 1-based as MATLAB counts, 0 for none.
+std::vector<std::pair<std::string, Eigen::MatrixXd>> activity_variables(const ActivityModel& a) {
+  std::vector<std::pair<std::string, Eigen::MatrixXd>> out;
+  const ShapingFilter& f = a.disturbance_filter;
+  if (!f.empty()) {
+    out.emplace_back("disturbance_filter_A", f.A);
+    out.emplace_back("disturbance_filter_B", f.B);
+    out.emplace_back("disturbance_filter_C", f.C);
+    out.emplace_back("disturbance_filter_D", f.D);
+  }
+  if (a.sensor_noise.size() > 0) {
+    out.emplace_back("sensor_noise", a.sensor_noise);
+    out.emplace_back("sensor_noise_rate_hz",
+                     Eigen::MatrixXd::Constant(1, 1, a.sensor_noise_rate_hz));
+  }
+  if (a.has_actuators()) {
+    out.emplace_back("actuator_states", (a.actuator_states.array() + 1).cast<double>().matrix());
+    out.emplace_back("actuator_limits", a.actuator_limits);
+  }
+  return out;
+}
+
 nlohmann::json json_rows(const Eigen::MatrixXd& m) {
   nlohmann::json rows = nlohmann::json::array();
   for (Eigen::Index r = 0; r < m.rows(); ++r) {
@@ -241,7 +264,7 @@ nlohmann::json json_rows(const Eigen::MatrixXd& m) {
 }
 
 Status write_json(const StateSpace& sys, const Disturbances& w, const Eigen::MatrixXd& rigid,
-                  const std::filesystem::path& file) {
+                  const ActivityModel& activity, const std::filesystem::path& file) {
   nlohmann::json j;
   j["A"] = json_rows(sys.A);
   j["B"] = json_rows(sys.B);
@@ -255,6 +278,8 @@ Status write_json(const StateSpace& sys, const Disturbances& w, const Eigen::Mat
   }
   if (rigid.cols() > 0)
     j["rigid_outputs"] = json_rows(rigid);
+  for (const auto& [name, m] : activity_variables(activity))
+    j[name] = json_rows(m);
   j["Ts"] = sys.Ts;
   if (!sys.input_names.empty())
     j["input_names"] = sys.input_names;
@@ -273,7 +298,7 @@ Status write_json(const StateSpace& sys, const Disturbances& w, const Eigen::Mat
 }
 
 Status write_mat(const StateSpace& sys, const Disturbances& dist, const Eigen::MatrixXd& rigid,
-                 const std::filesystem::path& file) {
+                 const ActivityModel& activity, const std::filesystem::path& file) {
   Result<MatFileWriter> created = MatFileWriter::create(file);
   if (!created)
     return created.error();
@@ -289,6 +314,8 @@ Status write_mat(const StateSpace& sys, const Disturbances& dist, const Eigen::M
     if (Status s = w.matrix("rigid_outputs", rigid); !s)
       return s;
   }
+  if (Status s = write_activity_model(w, activity); !s)
+    return s;
   if (Status s = w.scalar("Ts", sys.Ts); !s)
     return s;
   for (auto [name, v] :
@@ -381,7 +408,8 @@ Result<StateSpace> read_model(const std::filesystem::path& file) {
 }
 
 Status write_model(const StateSpace& sys, const std::filesystem::path& file,
-                   const Disturbances& disturbances, const Eigen::MatrixXd& rigid_outputs) {
+                   const Disturbances& disturbances, const Eigen::MatrixXd& rigid_outputs,
+                   const ActivityModel& activity) {
   if (Status s = validate(sys, file.string()); !s)
     return s;
   if (!disturbances.empty()) {
@@ -392,11 +420,13 @@ Status write_model(const StateSpace& sys, const std::filesystem::path& file,
     if (Status s = validate_rigid_outputs(rigid_outputs, sys, file.string()); !s)
       return s;
   }
+  if (Status s = validate(activity, sys, disturbances.count(), file.string()); !s)
+    return s;
   const std::string ext = lower_extension(file);
   if (ext == ".mat")
-    return write_mat(sys, disturbances, rigid_outputs, file);
+    return write_mat(sys, disturbances, rigid_outputs, activity, file);
   if (ext == ".json")
-    return write_json(sys, disturbances, rigid_outputs, file);
+    return write_json(sys, disturbances, rigid_outputs, activity, file);
   return unknown_extension(file, ext);
 }
 
@@ -435,6 +465,75 @@ Result<Eigen::MatrixXd> read_rigid_outputs(const std::filesystem::path& file,
   if (Status s = validate_rigid_outputs(**r, sys, file.string()); !s)
     return s.error();
   return std::move(**r);
+}
+
+Status write_activity_model(MatFileWriter& out, const ActivityModel& activity) {
+  for (const auto& [name, m] : activity_variables(activity)) {
+    if (Status s = out.matrix(name, m); !s)
+      return s;
+  }
+  return {};
+}
+
+Result<ActivityModel> read_activity_model(const std::filesystem::path& file, const StateSpace& sys,
+                                          Eigen::Index disturbances) {
+  const std::string where = file.string();
+  Result<ActivityModel> a = read_variables<ActivityModel>(
+      file, [&](const auto& has, const auto& matrix, const auto&) -> Result<ActivityModel> {
+        ActivityModel out;
+        auto read = [&](const char* name, Eigen::MatrixXd& into) -> Status {
+          Result<Eigen::MatrixXd> m = matrix(name);
+          if (!m)
+            return m.error();
+          into = std::move(*m);
+          return {};
+        };
+        const char* filter[] = {"disturbance_filter_A", "disturbance_filter_B",
+                                "disturbance_filter_C", "disturbance_filter_D"};
+        Eigen::MatrixXd* parts[] = {&out.disturbance_filter.A, &out.disturbance_filter.B,
+                                    &out.disturbance_filter.C, &out.disturbance_filter.D};
+        int declared = 0;
+        for (const char* name : filter)
+          declared += has(name) ? 1 : 0;
+        if (declared != 0 && declared != 4)
+          return make_error(where, "disturbance_filter needs all of _A, _B, _C and _D");
+        for (int k = 0; k < declared; ++k) {
+          if (Status s = read(filter[k], *parts[k]); !s)
+            return s.error();
+        }
+        if (has("sensor_noise") != has("sensor_noise_rate_hz"))
+          return make_error(where, "sensor_noise and sensor_noise_rate_hz come together");
+        if (has("sensor_noise")) {
+          Eigen::MatrixXd noise, rate;
+          if (Status s = read("sensor_noise", noise); !s)
+            return s.error();
+          if (Status s = read("sensor_noise_rate_hz", rate); !s)
+            return s.error();
+          if (noise.cols() != 1 || rate.size() != 1)
+            return make_error(where,
+                              "sensor_noise must be p x 1 and sensor_noise_rate_hz a scalar");
+          out.sensor_noise = noise.col(0);
+          out.sensor_noise_rate_hz = rate(0, 0);
+        }
+        if (has("actuator_states") != has("actuator_limits"))
+          return make_error(where, "actuator_states and actuator_limits come together");
+        if (has("actuator_states")) {
+          Eigen::MatrixXd states;
+          if (Status s = read("actuator_states", states); !s)
+            return s.error();
+          if (Status s = read("actuator_limits", out.actuator_limits); !s)
+            return s.error();
+          if ((states.array() != states.array().round()).any())
+            return make_error(where, "actuator_states must hold whole state numbers");
+          out.actuator_states = (states.array() - 1.0).cast<int>().matrix();
+        }
+        return out;
+      });
+  if (!a)
+    return a.error();
+  if (Status s = validate(*a, sys, disturbances, where); !s)
+    return s.error();
+  return a;
 }
 
 }  // namespace midaas::lti

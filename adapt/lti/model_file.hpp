@@ -6,6 +6,7 @@
 
 #include <filesystem>
 
+#include "adapt/lti/activity_model.hpp"
 #include "adapt/lti/mat_file.hpp"
 #include "adapt/lti/state_space.hpp"
 #include "platform/core/result.hpp"
@@ -14,10 +15,16 @@ namespace midaas::lti {
 
 Result<StateSpace> read_model(const std::filesystem::path& file);
 // With disturbances (non-empty): also Bw, Dw and disturbance_names; with rigid_outputs (columns):
-// also rigid_outputs.
+// also rigid_outputs; with an activity model, its declared variables (activity_model.hpp).
 Status write_model(const StateSpace& sys, const std::filesystem::path& file,
-                   const Disturbances& disturbances = {},
-                   const Eigen::MatrixXd& rigid_outputs = {});
+                   const Disturbances& disturbances = {}, const Eigen::MatrixXd& rigid_outputs = {},
+                   const ActivityModel& activity = {});
+// The activity variables alone, into a .mat another writer is filling (plant_sim's export).
+Status write_activity_model(MatFileWriter& out, const ActivityModel& activity);
+// What the surface-activity check needs (activity_model.hpp), checked against `sys` and its
+// `disturbances` inputs; nothing declared: an empty model.
+Result<ActivityModel> read_activity_model(const std::filesystem::path& file, const StateSpace& sys,
+                                          Eigen::Index disturbances);
 // The disturbance variables alone, into a .mat another writer is filling (plant_sim's export).
 Status write_disturbances(MatFileWriter& out, const Disturbances& disturbances);
 // The model's rigid-body output directions (.mat variable / JSON field rigid_outputs, see

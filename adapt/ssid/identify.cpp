@@ -10,6 +10,7 @@
 #include "adapt/ssid/hankel_correlation.hpp"
 #include "adapt/ssid/output_equation.hpp"
 #include "adapt/ssid/subspace.hpp"
+#include "platform/core/blas_threads.hpp"
 
 namespace midaas::ssid {
 
@@ -25,6 +26,7 @@ double since(Clock::time_point t0) {
 }  // namespace
 
 Result<Identification> identify(const IoData& data, double Ts, const IdentifyOptions& o) {
+  platform::ensure_blas_threads();
   if (auto st = validate(data, "ssid data"); !st)
     return st.error();
   if (!(Ts > 0.0) || !std::isfinite(Ts))

@@ -22,11 +22,24 @@ json row(const Eigen::RowVectorXd& r) {
   return a;
 }
 
+json checks_json(const std::vector<Check>& checks) {
+  json out = json::array();
+  for (const Check& c : checks) {
+    out.push_back({{"name", c.name},
+                   {"passed", c.passed},
+                   {"value", finite_or_null(c.value)},
+                   {"limit", finite_or_null(c.limit)},
+                   {"detail", c.detail}});
+  }
+  return out;
+}
+
 }  // namespace
 
 json gain_set_to_json(const GainSet& gains, const Verdict& verdict) {
   json j;
   j["valid"] = verdict.valid;
+  j["goals_met"] = verdict.goals_met() && gains.left_out.empty();
   j["convention"] = "u = -G y";
   j["input_names"] = gains.input_names;
   j["output_names"] = gains.output_names;
@@ -50,28 +63,30 @@ json gain_set_to_json(const GainSet& gains, const Verdict& verdict) {
     e["rho_automatic"] = m.design.rho_automatic;
     e["kl_iterations"] = m.design.kl_iterations;
     e["sign_cycle"] = m.design.sign_cycle;
+    e["status"] = goal_status_name(m.status);
+    e["binding"] = m.binding;
     e["K"] = row(m.K.transpose());
     e["L"] = row(m.L);
     modes.push_back(e);
   }
   j["modes"] = modes;
-  j["notes"] = gains.notes;
-  json checks = json::array();
-  for (const Check& c : verdict.checks) {
-    checks.push_back({{"name", c.name},
-                      {"passed", c.passed},
-                      {"value", finite_or_null(c.value)},
-                      {"limit", finite_or_null(c.limit)},
-                      {"detail", c.detail}});
+  json left_out = json::array();
+  for (const LeftOutMode& l : gains.left_out) {
+    left_out.push_back({{"frequency_hz", l.target.frequency_hz},
+                        {"damping_open", l.target.damping},
+                        {"reason", l.reason}});
   }
-  j["checks"] = checks;
+  j["left_out"] = left_out;
+  j["notes"] = gains.notes;
+  j["checks"] = checks_json(verdict.checks);
+  j["goals"] = checks_json(verdict.goals);  // passed: the goal met
   return j;
 }
 
 Status write_gain_set(const std::filesystem::path& file, const GainSet& gains,
                       const Verdict& verdict) {
   if (!verdict.valid) {
-    return make_error(file.string(), "refusing to write a gain set that failed validation:\n" +
+    return make_error(file.string(), "refusing to write a gain set outside the safety envelope:\n" +
                                          verdict.failures());
   }
   auto writer = lti::MatFileWriter::create(file);

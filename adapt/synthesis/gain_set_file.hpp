@@ -8,7 +8,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "adapt/synthesis/synthesize.hpp"
-#include "adapt/synthesis/validation.hpp"
+#include "adapt/synthesis/verdict.hpp"
 #include "platform/core/result.hpp"
 
 namespace midaas::synthesis {

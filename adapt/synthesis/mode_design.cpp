@@ -304,6 +304,11 @@ Result<ModeSetup> set_up_mode(const lti::StateSpace& sys, const std::vector<Eige
   return ModeSetup{std::move(Br), std::move(lqr.value()), k, std::move(blend.value())};
 }
 
+Result<ModeDesign> finish_design(ModeDesign out, const Iterate& best, const ModeProblem& mode,
+                                 const std::vector<std::complex<double>>& track,
+                                 const SynthesisOptions& options, int lqr_iterations,
+                                 int lqr_solves, const std::string& where);
+
 // One blend rule (fit or modal_filter) on a set-up mode.
 Result<ModeDesign> design_with(const ModeSetup& setup, BlendRule rule, const lti::StateSpace& sys,
                                const RigidBodySplit& split,
@@ -349,6 +354,9 @@ Result<ModeDesign> design_with(const ModeSetup& setup, BlendRule rule, const lti
   out.eigenvector_condition = eb.condition;
   int lqr_iterations = 0, lqr_solves = 0;
   Iterate best;
+  auto finish = [&](const Iterate& chosen) {
+    return finish_design(out, chosen, mode, track, options, lqr_iterations, lqr_solves, where);
+  };
   if (options.rho) {
     auto it = mode.iterate(*options.rho, K0, false, lqr_iterations, lqr_solves);
     if (!it.ok())
@@ -364,14 +372,41 @@ Result<ModeDesign> design_with(const ModeSetup& setup, BlendRule rule, const lti
     Eigen::VectorXd K_warm = K0;
     bool warm_is_lqr = false;
     std::vector<CrossingSample> samples;  // every rho tried, in order
+    // The most damping any converged design within the gain bound gave: what the mode gets when
+    // the goal is out of reach (a goal, not a requirement; ALGORITHM.md section 8).
+    std::optional<Iterate> reachable;
+    double reachable_rho = 0.0;
     auto run = [&](double rho) -> Result<Iterate> {
       auto it = mode.iterate(rho, K_warm, warm_is_lqr, lqr_iterations, lqr_solves);
       if (it.ok()) {
         K_warm = it->K;
         warm_is_lqr = true;
         samples.push_back({rho, it->damping - goal});
+        if (it->K.norm() <= options.max_mode_gain &&
+            (!reachable || it->damping > reachable->damping)) {
+          reachable = it.value();
+          reachable_rho = rho;
+        }
       }
       return it;
+    };
+    // The goal is out of reach: the best reachable design, and why the goal is not met. When the
+    // gain bound stops the search at beyond_rho, the most damping within it lies where ||K|| meets
+    // the bound: narrowed on log rho (||K|| falls as rho rises along the family).
+    auto short_of_goal = [&](const std::string& why,
+                             double beyond_rho = 0.0) -> Result<ModeDesign> {
+      for (double within = reachable_rho, beyond = beyond_rho;
+           reachable && beyond > 0.0 && within / beyond > options.rho_ratio_tolerance;) {
+        const double mid = std::sqrt(within * beyond);
+        auto at = run(mid);
+        (at.ok() && at->K.norm() <= options.max_mode_gain ? within : beyond) = mid;
+      }
+      if (!reachable || !(reachable->damping > damping_of(mode.pole())))
+        return make_error(where, why);
+      out.goal_met = false;
+      out.shortfall = why;
+      out.rho = reachable_rho;
+      return finish(*reachable);
     };
     double rho = std::clamp(options.rho_initial, options.rho_min, options.rho_max);
     auto first = run(rho);
@@ -407,12 +442,12 @@ Result<ModeDesign> design_with(const ModeSetup& setup, BlendRule rule, const lti
           msg.precision(4);
           msg << "target damping " << goal << " unreachable: best " << best_damping
               << " at rho = " << options.rho_min;
-          return make_error(where, msg.str());
+          return short_of_goal(msg.str());
         }
         lo = std::max(lo / 10.0, options.rho_min);
         auto it = run(lo);
         if (!it.ok())
-          return it.error();
+          return short_of_goal(it.error().message);
         best_damping = std::max(best_damping, it->damping);
         if (it->damping >= goal) {
           at_lo = it.value();
@@ -424,7 +459,7 @@ Result<ModeDesign> design_with(const ModeSetup& setup, BlendRule rule, const lti
           msg << "target damping " << goal << " unreachable within the gain bound: zeta "
               << it->damping << " at ||K|| = " << it->K.norm() << " > max_mode_gain "
               << options.max_mode_gain;
-          return make_error(where, msg.str());
+          return short_of_goal(msg.str(), lo);
         }
         hi = lo;
       }
@@ -457,9 +492,18 @@ Result<ModeDesign> design_with(const ModeSetup& setup, BlendRule rule, const lti
       std::ostringstream msg;
       msg << "target damping needs ||K|| = " << best.K.norm() << " > max_mode_gain "
           << options.max_mode_gain;
-      return make_error(where, msg.str());
+      return short_of_goal(msg.str(), lo);
     }
   }
+  return finish(best);
+}
+
+// The design's record from its chosen iterate, with every tracked pole through its closure.
+Result<ModeDesign> finish_design(ModeDesign out, const Iterate& best, const ModeProblem& mode,
+                                 const std::vector<std::complex<double>>& track,
+                                 const SynthesisOptions& options, int lqr_iterations,
+                                 int lqr_solves, const std::string& where) {
+  const Eigenbasis& eb = mode.lqr().basis();
   out.K = best.K;
   out.L = best.blend.L;
   out.pole_closed = best.pole;
@@ -498,11 +542,15 @@ Result<ModeDesign> design_mode(const lti::StateSpace& sys, const std::vector<Eig
   if (options.blend_rule != BlendRule::automatic)
     return design_with(*setup, options.blend_rule, sys, split, track, options, where);
   auto fitted = design_with(*setup, BlendRule::fit, sys, split, track, options, where);
-  if (fitted.ok())
+  if (fitted.ok() && fitted->goal_met)
     return fitted;
   auto filtered = design_with(*setup, BlendRule::modal_filter, sys, split, track, options, where);
-  if (filtered.ok())
+  // Short of the goal with both: the one that damps more.
+  if (filtered.ok() && (!fitted.ok() || filtered->goal_met ||
+                        damping_of(filtered->pole_closed) > damping_of(fitted->pole_closed)))
     return filtered;
+  if (fitted.ok())
+    return fitted;
   // Both messages already start with the mode ("mode 9.802 Hz: ..."): name it once.
   std::string second = filtered.error().message;
   if (const std::string prefix = where + ": "; second.rfind(prefix, 0) == 0)

@@ -32,6 +32,10 @@ struct ModeDesign {
   LyapunovPath lyapunov_path = LyapunovPath::eigenbasis;
   double eigenvector_condition = 0.0;
   std::vector<std::complex<double>> tracked_closed;  // `track` poles after closing this loop
+  // With rho automatic: whether the damping goal was reached; if not, the design is the most
+  // damping one within the gain bound and `shortfall` says what stopped the search.
+  bool goal_met = true;
+  std::string shortfall;
 };
 
 double damping_of(std::complex<double> pole);

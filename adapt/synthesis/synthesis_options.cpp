@@ -114,6 +114,8 @@ Result<SynthesisOptions> options_from_json(const json& j, const std::string& whe
   MIDAAS_READ(j, "rho_max", o.rho_max);
   MIDAAS_READ(j, "rho_initial", o.rho_initial);
   MIDAAS_READ(j, "rho_ratio_tolerance", o.rho_ratio_tolerance);
+  MIDAAS_READ(j, "safe_rho_ratio", o.safe_rho_ratio);
+  MIDAAS_READ(j, "min_damping_gain", o.min_damping_gain);
   MIDAAS_READ(j, "max_mode_gain", o.max_mode_gain);
   MIDAAS_READ_CHOICE(j, "alpha_rule", o.alpha_rule, kAlphaRules);
   MIDAAS_READ_CHOICE(j, "blend_rule", o.blend_rule, kBlendRules);
@@ -138,6 +140,7 @@ Result<SynthesisOptions> options_from_json(const json& j, const std::string& whe
       MIDAAS_READ(t, "damping_threshold", o.targets.damping_threshold);
       MIDAAS_READ(t, "min_relative_peak", o.targets.min_relative_peak);
       MIDAAS_READ(t, "frequencies_hz", o.targets.frequencies_hz);
+      MIDAAS_READ(t, "explicit_match_tolerance", o.targets.explicit_match_tolerance);
       if (auto s = unknown_keys(t, known, where); !s.ok())
         return s.error();
     }
@@ -178,8 +181,11 @@ Result<SynthesisOptions> options_from_json(const json& j, const std::string& whe
       MIDAAS_READ(v, "stability_margin", x.stability_margin);
       MIDAAS_READ(v, "rigid_pole_tolerance", x.rigid_pole_tolerance);
       MIDAAS_READ(v, "rigid_pole_floor_rad_s", x.rigid_pole_floor_rad_s);
-      MIDAAS_READ(v, "spillover_tolerance", x.spillover_tolerance);
-      MIDAAS_READ(v, "disturbance_feedthrough_tolerance", x.disturbance_feedthrough_tolerance);
+      MIDAAS_READ(v, "spillover_retained", x.spillover_retained);
+      MIDAAS_READ(v, "damping_floor", x.damping_floor);
+      MIDAAS_READ(v, "activity_sigmas", x.activity_sigmas);
+      MIDAAS_READ(v, "activity_authority_share", x.activity_authority_share);
+      MIDAAS_READ(v, "nominal_rigid_pole_tolerance", x.nominal_rigid_pole_tolerance);
       MIDAAS_READ(v, "rigid_outputs_tolerance", x.rigid_outputs_tolerance);
       MIDAAS_READ(v, "max_gain_norm", x.max_gain_norm);
       MIDAAS_READ(v, "gain_margin_db", x.gain_margin_db);
@@ -195,6 +201,15 @@ Result<SynthesisOptions> options_from_json(const json& j, const std::string& whe
   }
   if (auto s = unknown_keys(j, known, where); !s.ok())
     return s.error();
+  const ValidationOptions& vo = o.validation;
+  if (!(vo.spillover_retained > 0.0 && vo.spillover_retained <= 1.0))
+    return make_error(where, "validation.spillover_retained must be in (0, 1]");
+  if (!(vo.damping_floor >= 0.0 && vo.damping_floor < 1.0))
+    return make_error(where, "validation.damping_floor must be in [0, 1)");
+  if (!(vo.activity_sigmas > 0.0 && vo.activity_authority_share > 0.0))
+    return make_error(where, "validation.activity_sigmas and activity_authority_share must be > 0");
+  if (!(vo.nominal_rigid_pole_tolerance > 0.0))
+    return make_error(where, "validation.nominal_rigid_pole_tolerance must be > 0");
   if (!(o.target_damping > 0.0 && o.target_damping < 1.0)) {
     return make_error(where, "target_damping must be in (0, 1)");
   }
@@ -209,6 +224,10 @@ Result<SynthesisOptions> options_from_json(const json& j, const std::string& whe
     return make_error(where, "max_nesting_sweeps must be >= 1");
   if (!(o.rho_ratio_tolerance > 1.0))  // the rho search narrows hi/lo below it: must exceed 1
     return make_error(where, "rho_ratio_tolerance must be > 1");
+  if (!(o.safe_rho_ratio > 1.0))
+    return make_error(where, "safe_rho_ratio must be > 1");
+  if (!(o.min_damping_gain >= 0.0))
+    return make_error(where, "min_damping_gain must be >= 0");
   if (!(o.kl_tolerance >= kMinKlTolerance)) {
     return make_error(where,
                       "kl_tolerance must be >= 1e-6 (the LQR's cost resolution cannot verify a "
@@ -250,6 +269,8 @@ json options_to_json(const SynthesisOptions& o) {
   j["rho_max"] = o.rho_max;
   j["rho_initial"] = o.rho_initial;
   j["rho_ratio_tolerance"] = o.rho_ratio_tolerance;
+  j["safe_rho_ratio"] = o.safe_rho_ratio;
+  j["min_damping_gain"] = o.min_damping_gain;
   j["max_mode_gain"] = o.max_mode_gain;
   j["alpha_rule"] = name_of(kAlphaRules, o.alpha_rule);
   j["blend_rule"] = blend_rule_name(o.blend_rule);
@@ -264,7 +285,8 @@ json options_to_json(const SynthesisOptions& o) {
                   {"band_max_hz", o.targets.band_max_hz},
                   {"damping_threshold", o.targets.damping_threshold},
                   {"min_relative_peak", o.targets.min_relative_peak},
-                  {"frequencies_hz", o.targets.frequencies_hz}};
+                  {"frequencies_hz", o.targets.frequencies_hz},
+                  {"explicit_match_tolerance", o.targets.explicit_match_tolerance}};
   j["lqr"] = {{"max_iterations", o.lqr.descent.max_iterations},
               {"max_halvings", o.lqr.descent.max_halvings},
               {"armijo", o.lqr.descent.armijo},
@@ -279,8 +301,11 @@ json options_to_json(const SynthesisOptions& o) {
   j["validation"] = {{"stability_margin", v.stability_margin},
                      {"rigid_pole_tolerance", v.rigid_pole_tolerance},
                      {"rigid_pole_floor_rad_s", v.rigid_pole_floor_rad_s},
-                     {"spillover_tolerance", v.spillover_tolerance},
-                     {"disturbance_feedthrough_tolerance", v.disturbance_feedthrough_tolerance},
+                     {"spillover_retained", v.spillover_retained},
+                     {"damping_floor", v.damping_floor},
+                     {"activity_sigmas", v.activity_sigmas},
+                     {"activity_authority_share", v.activity_authority_share},
+                     {"nominal_rigid_pole_tolerance", v.nominal_rigid_pole_tolerance},
                      {"rigid_outputs_tolerance", v.rigid_outputs_tolerance},
                      {"max_gain_norm", v.max_gain_norm},
                      {"gain_margin_db", v.gain_margin_db},

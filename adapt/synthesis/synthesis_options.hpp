@@ -22,15 +22,26 @@ struct TargetSelection {
   double damping_threshold = 0.025;    // ... with open-loop damping below this ...
   double min_relative_peak = 0.0;      // ... whose modal peak is at least this fraction of the
                                        // largest candidate's (0 keeps every lightly damped mode)
-  std::vector<double> frequencies_hz;  // explicit list: nearest lightly damped mode to each
+  std::vector<double> frequencies_hz;  // explicit list: nearest structural mode to each (within
+                                       // explicit_match_tolerance, relative), whatever its damping
+  double explicit_match_tolerance = 0.10;
 };
 
 struct ValidationOptions {
   double stability_margin = 1e-3;        // non-rigid closed-loop poles: Re(lambda) <= -margin
   double rigid_pole_tolerance = 1e-6;    // relative change of each rigid-body pole
   double rigid_pole_floor_rad_s = 1e-3;  // denominator floor for poles at the origin
-  double spillover_tolerance = 1e-6;     // allowed drop of another mode's damping (absolute)
-  double disturbance_feedthrough_tolerance = 1e-6;  // ||G Dw|| / (||G|| ||Dw||), Frobenius
+  // Spill-over (ALGORITHM.md 10): a non-target structural mode keeps this share of its open-loop
+  // damping, and one that met the floor in open loop (MIL-A-8870C g >= 0.03) still meets it.
+  double spillover_retained = 2.0 / 3.0;
+  double damping_floor = 0.015;
+  // Surface activity in turbulence and sensor noise: activity_sigmas x RMS within this share of
+  // each surface's position and rate authority (the rest is left to SAS and pilot).
+  double activity_sigmas = 3.0;
+  double activity_authority_share = 0.25;
+  // Rigid-body poles of a nominal model a set is also judged on (envelope_on): a set designed on
+  // an identified model moves them a little (its rigid directions are estimates).
+  double nominal_rigid_pole_tolerance = 0.05;
   double rigid_outputs_tolerance = 1e-6;  // ||G Q|| / (||G|| ||Q||), Q a basis of R, if given
   double max_gain_norm = 1e3;             // ||G||_2 bound
   double gain_margin_db = 6.0;            // MIL-F-9490D
@@ -61,10 +72,12 @@ struct SynthesisOptions {
   double rho_max = 1e6;
   double rho_initial = 1.0;
   double rho_ratio_tolerance = 1.02;  // the rho search stops at hi/lo below this
+  double safe_rho_ratio = 1.2;        // the search for the best safe damping stops at hi/lo below
+  double min_damping_gain = 1e-3;     // a target gaining less damping safely is left out
   double max_mode_gain = 1e3;         // ||K_i|| bound in the rho search
   AlphaRule alpha_rule = AlphaRule::zero_at_origin;
   BlendRule blend_rule = BlendRule::automatic;  // the fit; the modal filter where it falls short
-  StateBasis state_basis = StateBasis::modal_inputs;  // canonical coordinates (README)
+  StateBasis state_basis = StateBasis::modal_balanced;  // canonical coordinates (README)
   double blend_ridge = 1e-8;             // modal filter: ridge relative to the mean leakage weight
   double rank_tolerance = 1e-10;         // pseudo-inverse / null space (relative)
   double reachability_tolerance = 1e-8;  // |y B| / (||y|| ||B||) below: unreachable mode

@@ -12,6 +12,7 @@
 #include "adapt/synthesis/closed_loop.hpp"
 #include "adapt/synthesis/eigenbasis.hpp"
 #include "adapt/synthesis/rigid_body.hpp"
+#include "platform/core/blas_threads.hpp"
 
 namespace midaas::synthesis {
 namespace {
@@ -30,67 +31,243 @@ std::string fmt(double v, int precision = 4) {
   return s.str();
 }
 
-// One pass's gains: G = sum K_i L_i over the designed targets, and every target's pole after all
-// closures.
+// One pass's gains: G = sum K_i L_i over the designed targets, the targets left out, and every
+// target's pole after all closures.
 struct Sweep {
   Eigen::MatrixXd G;
   std::vector<ModeGain> modes;
+  std::vector<LeftOutMode> left_out;
   std::vector<cd> tracked;
 };
 
+// What one pass designs on: the (canonical) design model and what is fixed about it.
+struct SweepProblem {
+  const lti::StateSpace& model;
+  const RigidBodySplit& split;
+  const std::vector<Eigen::Index>& inputs;
+  const std::vector<TargetMode>& targets;
+  std::vector<cd> others;     // the other structural poles of the open loop (Im > 0)
+  Eigen::Index model_inputs;  // the caller's inputs: G's rows the judge sees
+  const CandidateJudge& judge;
+};
+
+// The structural poles of the open loop that are not targets.
+std::vector<cd> other_structural_poles(const lti::StateSpace& sys,
+                                       const std::vector<TargetMode>& targets,
+                                       const SynthesisOptions& options) {
+  std::vector<cd> out;
+  auto poles = eigenvalues_of(sys.A);
+  if (!poles.ok())
+    return out;
+  for (cd p : poles.value()) {
+    if (p.imag() <= 0.0 || std::abs(p) < options.rigid_max_rad_s ||
+        std::abs(p) / (2.0 * std::numbers::pi) > options.structural_max_hz)
+      continue;
+    const bool target = std::any_of(targets.begin(), targets.end(), [&](const TargetMode& t) {
+      return std::abs(t.pole - p) <= 1e-6 * std::abs(p);
+    });
+    if (!target)
+      out.push_back(p);
+  }
+  return out;
+}
+
+// A design of target i on the current loop, judged: its rank-one tracking gives every structural
+// pole after the closure (the other targets first, then the other modes).
+struct JudgedDesign {
+  ModeDesign design;
+  CandidateJudgement judgement;
+};
+
+class TargetSearch {
+ public:
+  TargetSearch(const SweepProblem& problem, const lti::StateSpace& current,
+               const Eigen::MatrixXd& G, const std::vector<cd>& tracked,
+               const std::vector<cd>& others_now, size_t i, const SynthesisOptions& options)
+      : p_(problem), current_(current), G_(G), tracked_(tracked), i_(i), options_(options) {
+    for (size_t j = 0; j < tracked.size(); ++j) {
+      if (j != i)
+        track_.push_back(tracked[j]);
+    }
+    track_.insert(track_.end(), others_now.begin(), others_now.end());
+  }
+
+  const std::vector<cd>& track() const { return track_; }
+
+  // At the automatic rho for the goal (rho unset) or at a given rho.
+  Result<JudgedDesign> at(std::optional<double> rho) const {
+    SynthesisOptions o = options_;
+    if (rho)
+      o.rho = rho;
+    auto design = design_mode(current_, p_.inputs, p_.split, tracked_[i_], track_, o);
+    if (!design.ok())
+      return design.error();
+    JudgedDesign out{std::move(design.value()), {}};
+    if (p_.judge)
+      out.judgement = judge(out.design);
+    return out;
+  }
+
+ private:
+  CandidateJudgement judge(const ModeDesign& d) const {
+    Eigen::VectorXd K = Eigen::VectorXd::Zero(p_.model.B.cols());
+    for (size_t j = 0; j < p_.inputs.size(); ++j)
+      K(p_.inputs[j]) = d.K(static_cast<Eigen::Index>(j));
+    const Eigen::MatrixXd G = (G_ + K * d.L).topRows(p_.model_inputs);
+    std::vector<TrackedMode> structural;
+    size_t k = 0;
+    for (size_t j = 0; j < p_.targets.size(); ++j) {
+      const cd closed = j == i_ ? d.pole_closed : d.tracked_closed[k++];
+      structural.push_back({p_.targets[j].pole, closed, true});
+    }
+    for (size_t j = 0; j < p_.others.size(); ++j)
+      structural.push_back({p_.others[j], d.tracked_closed[k++], false});
+    return p_.judge(G, structural);
+  }
+
+  const SweepProblem& p_;
+  const lti::StateSpace& current_;
+  const Eigen::MatrixXd& G_;
+  const std::vector<cd>& tracked_;
+  size_t i_;
+  const SynthesisOptions& options_;
+  std::vector<cd> track_;
+};
+
+// Target i's design with the most damping up to the goal that the judge calls safe: the goal's
+// design if safe; else rho raised by decades until safe, then the bracket narrowed on log rho to
+// safe_rho_ratio (damping falls and the envelope's margins grow as rho rises along one design
+// family). Unset when no design gains damping safely; `why` then says what binds.
+std::optional<JudgedDesign> best_safe_design(const TargetSearch& search, JudgedDesign goal,
+                                             cd pole_now, const SynthesisOptions& options,
+                                             std::string& why) {
+  if (goal.judgement.safe)
+    return goal;
+  why = goal.judgement.binding;
+  double unsafe = goal.design.rho;
+  std::optional<JudgedDesign> safe;
+  for (double rho = unsafe * 10.0; rho <= options.rho_max; rho *= 10.0) {
+    auto d = search.at(rho);
+    if (d.ok() && d->judgement.safe) {
+      safe = std::move(d.value());
+      break;
+    }
+    if (d.ok())
+      why = d->judgement.binding;
+    unsafe = rho;
+  }
+  if (!safe)
+    return std::nullopt;
+  while (safe->design.rho / unsafe > options.safe_rho_ratio) {
+    const double mid = std::sqrt(safe->design.rho * unsafe);
+    auto d = search.at(mid);
+    if (d.ok() && d->judgement.safe) {
+      safe = std::move(d.value());
+    } else {
+      if (d.ok())
+        why = d->judgement.binding;
+      unsafe = mid;
+    }
+  }
+  if (!(damping_of(safe->design.pole_closed) > damping_of(pole_now) + options.min_damping_gain))
+    return std::nullopt;
+  return safe;
+}
+
+// Each tracked pole moved to the nearest unused pole of `sys` in its half plane.
+Status snap_to_poles(const lti::StateSpace& sys, std::vector<cd>& targets,
+                     std::vector<cd>& others) {
+  auto poles = eigenvalues_of(sys.A);
+  if (!poles.ok())
+    return poles.error();
+  std::vector<bool> used(static_cast<size_t>(poles->size()), false);
+  for (std::vector<cd>* list : {&targets, &others}) {
+    for (cd& p : *list) {
+      Eigen::Index best = -1;
+      for (Eigen::Index k = 0; k < poles->size(); ++k) {
+        const cd q = (*poles)(k);
+        if (used[size_t(k)] || (q.imag() > 0.0) != (p.imag() > 0.0))
+          continue;
+        if (best < 0 || std::abs(q - p) < std::abs((*poles)(best)-p))
+          best = k;
+      }
+      if (best >= 0) {
+        used[size_t(best)] = true;
+        p = (*poles)(best);
+      }
+    }
+  }
+  return {};
+}
+
 // One pass over the targets in order, each designed (for goal + its margin) on the closed loop
-// of the ones before; appends its stage times. The tracked poles are the designed ones only if
-// `final_poles` (a dense eigenvalue check).
-Result<Sweep> design_sweep(const lti::StateSpace& model, const RigidBodySplit& split,
-                           const std::vector<Eigen::Index>& inputs,
-                           const std::vector<TargetMode>& targets,
-                           const std::vector<double>& margins, const SynthesisOptions& options,
-                           const std::string& label, bool final_poles,
+// of the ones before; appends its stage times.
+Result<Sweep> design_sweep(const SweepProblem& problem, const std::vector<double>& margins,
+                           const SynthesisOptions& options, const std::string& label,
                            std::vector<StageTime>& times) {
+  const lti::StateSpace& model = problem.model;
+  const std::vector<TargetMode>& targets = problem.targets;
   lti::StateSpace current = model;  // nested closed loop, all inputs
   Sweep out;
   std::vector<cd>& tracked = out.tracked;
   for (const TargetMode& t : targets)
     tracked.push_back(t.pole);
+  std::vector<cd> others_now = problem.others;
   out.G = Eigen::MatrixXd::Zero(model.B.cols(), model.C.rows());
   for (size_t i = 0; i < targets.size(); ++i) {
     const auto t0 = Clock::now();
-    std::vector<cd> later(tracked.begin() + static_cast<std::ptrdiff_t>(i) + 1, tracked.end());
     SynthesisOptions mode_options = options;
     mode_options.damping_margin = margins[i];
-    auto design = design_mode(current, inputs, split, tracked[i], later, mode_options);
-    if (!design.ok())
-      return design.error();
+    const TargetSearch search(problem, current, out.G, tracked, others_now, i, mode_options);
+    auto goal = search.at(options.rho);
+    if (!goal.ok()) {
+      if (!problem.judge)
+        return goal.error();
+      out.left_out.push_back({targets[i], goal.error().message});
+      continue;
+    }
     ModeGain mg;
     mg.target = targets[i];
-    mg.design = design.value();
+    mg.status = goal->design.goal_met ? GoalStatus::met : GoalStatus::best_safe;
+    mg.binding = goal->design.shortfall;
+    if (problem.judge) {
+      std::string why;
+      const bool goal_safe = goal->judgement.safe;
+      auto safe = best_safe_design(search, std::move(goal.value()), tracked[i], options, why);
+      if (!safe) {
+        out.left_out.push_back({targets[i], "no damping gain inside the envelope: " + why});
+        continue;
+      }
+      mg.design = std::move(safe->design);
+      if (!goal_safe) {
+        mg.status = GoalStatus::best_safe;
+        mg.binding = why;
+      }
+    } else {
+      mg.design = std::move(goal->design);
+    }
     mg.K = Eigen::VectorXd::Zero(model.B.cols());
-    for (size_t j = 0; j < inputs.size(); ++j)
-      mg.K(inputs[j]) = mg.design.K(static_cast<Eigen::Index>(j));
+    for (size_t j = 0; j < problem.inputs.size(); ++j)
+      mg.K(problem.inputs[j]) = mg.design.K(static_cast<Eigen::Index>(j));
     mg.L = mg.design.L;
-    tracked[i] = mg.design.pole_closed;
-    for (size_t j = 0; j < later.size(); ++j)
-      tracked[i + 1 + j] = mg.design.tracked_closed[j];
+    // The search's track list: the other targets, then the other modes.
+    size_t k = 0;
+    for (size_t j = 0; j < tracked.size(); ++j)
+      tracked[j] = j == i ? mg.design.pole_closed : mg.design.tracked_closed[k++];
+    for (cd& p : others_now)
+      p = mg.design.tracked_closed[k++];
     auto next = close_loop(current, mg.K * mg.L);
     if (!next.ok())
       return next.error();
     current = std::move(next.value());
+    // The rank-one tracking is accurate to a fraction of the gap to the neighbours; anchoring on
+    // the closed loop's poles keeps the next closure's tracking from drifting.
+    if (auto s = snap_to_poles(current, tracked, others_now); !s.ok())
+      return s.error();
     out.G += mg.K * mg.L;
     out.modes.push_back(std::move(mg));
     times.push_back(
         {"design mode " + fmt(targets[i].frequency_hz, 3) + " Hz" + label, seconds_since(t0)});
-  }
-  // The designed targets after the later closures: the nearest closed-loop pole (they move by
-  // a fraction of the gap to their neighbours; the validation tracks them exactly).
-  if (final_poles && targets.size() > 1) {
-    auto poles = eigenvalues_of(current.A);
-    if (!poles.ok())
-      return poles.error();
-    for (size_t i = 0; i + 1 < targets.size(); ++i) {
-      Eigen::Index k = 0;
-      (poles.value().array() - tracked[i]).abs().minCoeff(&k);
-      tracked[i] = poles.value()(k);
-    }
   }
   return out;
 }
@@ -221,18 +398,19 @@ Result<std::vector<TargetMode>> select_targets(const lti::StateSpace& sys,
                                                 " Hz");
     }
   } else {
+    // An explicit frequency names a mode: the nearest structural one, however damped (an
+    // operator asks for 8.0 Hz because of that mode, not because of its damping).
     for (double want : t.frequencies_hz) {
       const Candidate* best = nullptr;
       for (const Candidate& c : structural) {
-        if (c.zeta >= t.damping_threshold)
-          continue;
         if (!best || std::abs(c.f - want) < std::abs(best->f - want))
           best = &c;
       }
-      if (!best) {
-        return make_error("target selection", "no lightly damped structural mode (zeta < " +
-                                                  fmt(t.damping_threshold) + ") near " + fmt(want) +
-                                                  " Hz");
+      if (!best || std::abs(best->f - want) > t.explicit_match_tolerance * want) {
+        return make_error("target selection",
+                          "no structural mode within " + fmt(100.0 * t.explicit_match_tolerance) +
+                              " % of " + fmt(want) + " Hz" +
+                              (best ? " (nearest " + fmt(best->f) + " Hz)" : ""));
       }
       for (const TargetMode& m : out) {
         if (m.pole == best->pole) {
@@ -254,9 +432,37 @@ Result<std::vector<TargetMode>> select_targets(const lti::StateSpace& sys,
   return out;
 }
 
-Result<GainSet> synthesize(const lti::StateSpace& sys, const SynthesisOptions& options,
-                           const lti::Disturbances& disturbances,
-                           const Eigen::MatrixXd& rigid_outputs) {
+const char* goal_status_name(GoalStatus s) {
+  switch (s) {
+    case GoalStatus::met:
+      return "goal met";
+    case GoalStatus::best_safe:
+      return "best safe";
+    case GoalStatus::left_out:
+      return "left out";
+  }
+  return "?";
+}
+
+namespace {
+
+// What every design on `sys` starts from: the design model (disturbances and rigid-body output
+// directions as never-driven inputs, in the canonical basis unless state_basis is model), its
+// rigid-body split, the synthesis inputs and the targets.
+struct Prepared {
+  lti::StateSpace design_sys;
+  std::optional<CanonicalModel> canonical;
+  RigidBodySplit split;
+  std::vector<Eigen::Index> inputs;
+  std::vector<TargetMode> targets;
+  std::vector<StageTime> times;
+  const lti::StateSpace& model() const { return canonical ? canonical->sys : design_sys; }
+};
+
+Result<Prepared> prepare(const lti::StateSpace& sys, const SynthesisOptions& options,
+                         const lti::Disturbances& disturbances,
+                         const Eigen::MatrixXd& rigid_outputs) {
+  platform::ensure_blas_threads();
   if (auto s = check_model_shapes(sys, "synthesis model"); !s.ok())
     return s.error();
   if (sys.is_discrete()) {
@@ -272,50 +478,77 @@ Result<GainSet> synthesize(const lti::StateSpace& sys, const SynthesisOptions& o
         !s.ok())
       return s.error();
   }
-  const lti::StateSpace design_sys =
+  Prepared p;
+  p.design_sys =
       disturbances.empty() && rigid_outputs.cols() == 0
           ? sys
           : lti::with_disturbance_inputs(sys, kept_out(disturbances, rigid_outputs, sys.states()));
-  GainSet out;
-  out.input_names = sys.input_names;
-  out.output_names = sys.output_names;
   auto t0 = Clock::now();
   auto used = synthesis_inputs(sys, options);
   if (!used.ok())
     return used.error();
-  out.synthesis_inputs = used.value();
+  p.inputs = used.value();
   // In a canonical basis the design no longer depends on the model's state coordinates; G is
   // over the model's inputs and outputs, which a state transformation leaves alone.
-  std::optional<CanonicalModel> canonical;  // none: design in the model's own coordinates
   if (options.state_basis != StateBasis::model) {
-    auto c = canonical_basis(design_sys, out.synthesis_inputs, options.rigid_max_rad_s,
+    auto c = canonical_basis(p.design_sys, p.inputs, options.rigid_max_rad_s,
                              options.rank_tolerance, options.state_basis);
     if (!c.ok())
       return c.error();
-    canonical.emplace(std::move(c).value());
-    out.times.push_back({"canonical basis", seconds_since(t0)});
+    p.canonical.emplace(std::move(c).value());
+    p.split = p.canonical->split;
+    p.times.push_back({"canonical basis", seconds_since(t0)});
     t0 = Clock::now();
+  } else {
+    auto split = split_rigid_body(sys.A, options.rigid_max_rad_s);
+    if (!split.ok())
+      return split.error();
+    p.split = std::move(split).value();
   }
-  const lti::StateSpace& model = canonical ? canonical->sys : design_sys;
-  auto split = canonical ? Result<RigidBodySplit>(canonical->split)
-                         : split_rigid_body(sys.A, options.rigid_max_rad_s);
-  if (!split.ok())
-    return split.error();
   auto targets = select_targets(sys, options);  // poles do not depend on the basis
   if (!targets.ok())
     return targets.error();
-  out.times.push_back({"modal analysis + targets", seconds_since(t0)});
+  p.targets = std::move(targets).value();
+  p.times.push_back({"modal analysis + targets", seconds_since(t0)});
+  return p;
+}
+
+SweepProblem sweep_problem(const Prepared& pre, const lti::StateSpace& sys,
+                           const SynthesisOptions& options, const CandidateJudge& judge) {
+  return {pre.model(),
+          pre.split,
+          pre.inputs,
+          pre.targets,
+          other_structural_poles(pre.model(), pre.targets, options),
+          sys.inputs(),
+          judge};
+}
+
+}  // namespace
+
+Result<GainSet> synthesize(const lti::StateSpace& sys, const SynthesisOptions& options,
+                           const lti::Disturbances& disturbances,
+                           const Eigen::MatrixXd& rigid_outputs, const CandidateJudge& judge) {
+  auto prepared = prepare(sys, options, disturbances, rigid_outputs);
+  if (!prepared.ok())
+    return prepared.error();
+  const Prepared& pre = prepared.value();
+  GainSet out;
+  out.input_names = sys.input_names;
+  out.output_names = sys.output_names;
+  out.synthesis_inputs = pre.inputs;
+  out.times = pre.times;
 
   // Sweeps: a target that a later closure pulls below the goal is designed again with its own
   // nesting margin raised by its shortfall plus damping_margin, margin_i += (target_damping -
   // zeta_i) + damping_margin (the damping_margin guess corrected per mode by the measured pull).
-  std::vector<double> margins(targets->size(), options.damping_margin);
+  const SweepProblem problem = sweep_problem(pre, sys, options, judge);
+  std::vector<double> margins(pre.targets.size(), options.damping_margin);
   for (int sweep = 1;; ++sweep) {
     // A fixed rho does not depend on the margin: another sweep would repeat this one.
     const bool last = options.rho || sweep >= options.max_nesting_sweeps;
     const std::string label = sweep > 1 ? " (sweep " + std::to_string(sweep) + ")" : "";
-    auto done = design_sweep(model, split.value(), out.synthesis_inputs, targets.value(), margins,
-                             options, label, !last, out.times);
+    auto done = design_sweep(problem, margins, options, label, out.times);
     if (!done.ok()) {
       if (sweep == 1)
         return done.error();
@@ -327,12 +560,19 @@ Result<GainSet> synthesize(const lti::StateSpace& sys, const SynthesisOptions& o
     }
     out.G = std::move(done->G);
     out.modes = std::move(done->modes);
+    out.left_out = std::move(done->left_out);
     if (last)
       break;
+    // Only a target that met its goal and was pulled below it by later closures is redesigned
+    // with a larger margin; one held back by the envelope or the gain bound would gain nothing.
     bool short_of_goal = false;
     for (size_t i = 0; i < margins.size(); ++i) {
       const double zeta = damping_of(done->tracked[i]);
-      if (zeta < options.target_damping) {
+      const auto designed =
+          std::find_if(out.modes.begin(), out.modes.end(),
+                       [&](const ModeGain& m) { return m.target.pole == pre.targets[i].pole; });
+      if (designed != out.modes.end() && designed->status == GoalStatus::met &&
+          zeta < options.target_damping) {
         short_of_goal = true;
         margins[i] += options.target_damping + options.damping_margin - zeta;
       }
@@ -341,6 +581,41 @@ Result<GainSet> synthesize(const lti::StateSpace& sys, const SynthesisOptions& o
       break;
   }
   drop_kept_out_rows(out, sys.inputs());
+  return out;
+}
+
+Result<std::vector<TargetFront>> tradeoff_fronts(const lti::StateSpace& sys,
+                                                 const SynthesisOptions& options,
+                                                 const lti::Disturbances& disturbances,
+                                                 const Eigen::MatrixXd& rigid_outputs,
+                                                 const CandidateJudge& judge, int points) {
+  auto prepared = prepare(sys, options, disturbances, rigid_outputs);
+  if (!prepared.ok())
+    return prepared.error();
+  const Prepared& pre = prepared.value();
+  const lti::StateSpace& model = pre.model();
+  const SweepProblem problem = sweep_problem(pre, sys, options, judge);
+  std::vector<cd> open;
+  for (const TargetMode& t : pre.targets)
+    open.push_back(t.pole);
+  const Eigen::MatrixXd none = Eigen::MatrixXd::Zero(model.B.cols(), model.C.rows());
+  std::vector<TargetFront> out;
+  for (size_t i = 0; i < pre.targets.size(); ++i) {
+    TargetFront front{pre.targets[i], {}};
+    const TargetSearch search(problem, model, none, open, problem.others, i, options);
+    // From a decade more gain than the goal needs (or the gain bound) to four decades less.
+    auto goal = search.at(std::nullopt);
+    const double rho0 = goal.ok() ? goal->design.rho : options.rho_initial;
+    for (int k = 0; k < points; ++k) {
+      const double rho = rho0 * std::pow(10.0, -1.0 + 5.0 * k / std::max(1, points - 1));
+      auto d = search.at(std::clamp(rho, options.rho_min, options.rho_max));
+      if (!d.ok())
+        continue;
+      front.points.push_back(
+          {d->design.rho, damping_of(d->design.pole_closed), d->design.K.norm(), d->judgement});
+    }
+    out.push_back(std::move(front));
+  }
   return out;
 }
 

@@ -392,6 +392,19 @@ Result<AircraftConfig> parse_aircraft_config(const std::string& json_text,
   PLANT_CHECK(check_positive(eng, "thrust_per_unit_throttle_n", thrust));
   c.engine = {tau, thrust};
 
+  if (root.has("sensor_noise")) {
+    PLANT_TRY(sn, root.object("sensor_noise"));
+    PLANT_TRY(rate, sn.number("rate_rad_s"));
+    PLANT_TRY(velocity, sn.number("velocity_m_s"));
+    PLANT_TRY(accel, sn.number("accel_m_s2"));
+    PLANT_TRY(hz, sn.number("sample_rate_hz"));
+    PLANT_CHECK(check_range(sn, "rate_rad_s", rate, 0.0, 1.0));
+    PLANT_CHECK(check_range(sn, "velocity_m_s", velocity, 0.0, 10.0));
+    PLANT_CHECK(check_range(sn, "accel_m_s2", accel, 0.0, 10.0));
+    PLANT_CHECK(check_positive(sn, "sample_rate_hz", hz));
+    c.sensor_noise = {rate, velocity, accel, hz};
+  }
+
   PLANT_TRY(st, root.object("structure"));
   PLANT_TRY(fus, st.object("fuselage"));
   PLANT_TRY(half, fus.number("half_length_m"));

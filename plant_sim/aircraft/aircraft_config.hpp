@@ -57,6 +57,12 @@ struct ActuatorConfig {
   double position_min_rad = 0, position_max_rad = 0, rate_limit_rad_s = 0;
 };
 
+// The installed sensors' white noise: RMS per sample at their sample rate, by quantity (optional
+// in the config; all zero when absent).
+struct SensorNoiseSpec {
+  double rate_rad_s = 0, velocity_m_s = 0, accel_m_s2 = 0, sample_rate_hz = 0;
+};
+
 struct EngineConfig {
   double time_constant_s = 1.0, thrust_per_unit_throttle_n = 0;
 };
@@ -137,6 +143,7 @@ struct AircraftConfig {
   UnsteadyAero unsteady;
   std::array<ActuatorConfig, kSurfaceCount> actuators;
   EngineConfig engine;
+  SensorNoiseSpec sensor_noise;
   ElementGeometry geometry;
   std::vector<PointOnStructure> sensors;
   std::vector<AeroPanel> aero_panels;

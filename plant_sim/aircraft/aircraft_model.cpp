@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "plant_sim/aircraft/try.hpp"
+#include "plant_sim/aircraft/turbulence.hpp"
 
 namespace midaas::plant {
 namespace {
@@ -59,6 +60,34 @@ AirData air_data(double altitude_m, double mach) {
 
 lti::Disturbances AircraftModel::gust_disturbances() const {
   return {gust_input, gust_feedthrough, {"gust_u_m_s", "gust_v_m_s", "gust_w_m_s"}};
+}
+
+lti::ActivityModel AircraftModel::activity_model() const {
+  lti::ActivityModel a;
+  a.disturbance_filter = dryden_shaping_filter(moderate_turbulence_sigma(air.altitude_m),
+                                               kDrydenScaleLength_m, air.airspeed);
+  const SensorNoiseSpec& n = sensor_noise;
+  if (n.sample_rate_hz > 0.0) {
+    a.sensor_noise.resize(static_cast<Eigen::Index>(channels.size()));
+    for (std::size_t k = 0; k < channels.size(); ++k) {
+      const int q = channels[k].quantity_index / 3;  // rates, velocities, accelerations
+      a.sensor_noise(static_cast<Eigen::Index>(k)) =
+          q == 0 ? n.rate_rad_s : (q == 1 ? n.velocity_m_s : n.accel_m_s2);
+    }
+    a.sensor_noise_rate_hz = n.sample_rate_hz;
+  }
+  a.actuator_states = Eigen::MatrixXi::Constant(kInputCount, 2, -1);
+  a.actuator_limits = Eigen::MatrixXd::Zero(kInputCount, 2);
+  for (int s = 0; s < kSurfaceCount; ++s) {
+    const auto surface = static_cast<Surface>(s);
+    const ActuatorConfig& act = actuators[static_cast<std::size_t>(s)];
+    a.actuator_states(s, 0) = layout.surface_position(surface);
+    a.actuator_states(s, 1) = layout.surface_rate(surface);
+    a.actuator_limits(s, 0) =
+        std::min(std::abs(act.position_min_rad), std::abs(act.position_max_rad));
+    a.actuator_limits(s, 1) = act.rate_limit_rad_s;
+  }
+  return a;
 }
 
 Eigen::MatrixXd AircraftModel::rigid_body_outputs() const {
@@ -336,6 +365,7 @@ Result<AircraftModel> build_aircraft(const AircraftConfig& cfg, const std::strin
   model.air = air_data(fc->altitude_m, fc->mach);
   model.actuators = cfg.actuators;
   model.engine = cfg.engine;
+  model.sensor_noise = cfg.sensor_noise;
 
   const int N = static_cast<int>(modes.size());
   StateLayout& L = model.layout;

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "adapt/lti/activity_model.hpp"
 #include "adapt/lti/state_space.hpp"
 #include "plant_sim/aircraft/aircraft_config.hpp"
 #include "plant_sim/aircraft/mode_shape.hpp"
@@ -95,6 +96,7 @@ struct AircraftModel {
   std::vector<std::string> locations;      // sensor locations in order
   std::array<ActuatorConfig, kSurfaceCount> actuators;
   EngineConfig engine;
+  SensorNoiseSpec sensor_noise;
   // Turbulence: gust velocities (u_g, v_g, w_g, m/s, body axes) enter like inputs.
   Eigen::MatrixXd gust_input;        // n x 3
   Eigen::MatrixXd gust_feedthrough;  // p x 3 (accelerometers)
@@ -109,6 +111,11 @@ struct AircraftModel {
   // w' gives, at a sensor at r, rates w, velocity v + w x r and acceleration a + w' x r (columns
   // w, v, a, w'; the quadratic w x (w x r) vanishes in the linear model).
   Eigen::MatrixXd rigid_body_outputs() const;
+  // What the surface-activity check needs (lti/activity_model.hpp): the moderate-turbulence
+  // Dryden filter of the flight condition for the three gusts (plant_sim/aircraft/turbulence.hpp),
+  // the sensors' noise, and each surface's actuator states with its authority (the smaller of the
+  // two position limits, the rate limit); throttle has no actuator state.
+  lti::ActivityModel activity_model() const;
 };
 
 // Assembles the model. configuration: a name in config.configurations ("" = default);

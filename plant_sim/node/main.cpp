@@ -26,6 +26,7 @@
 #include "hal/dds/dds_link.hpp"
 #include "plant_sim/aircraft/reference_aircraft.hpp"
 #include "plant_sim/node/plant_station.hpp"
+#include "platform/core/blas_threads.hpp"
 #include "platform/timing/monotonic_clock.hpp"
 #include "platform/timing/periodic_timer.hpp"
 
@@ -68,6 +69,7 @@ bool parse_timed(const std::string& text, midaas::plant::Surface& s, double& t) 
 int main(int argc, char** argv) {
   namespace plant = midaas::plant;
   namespace platform = midaas::platform;
+  platform::set_blas_threads(platform::default_blas_threads());  // it shares the cores too
   CLI::App app{"midaas-plant: the reference aircraft on CAN (actuator ECUs) and DDS (sensors)"};
   std::string scenario_path = MIDAAS_PLANT_SCENARIO_DIR "/tracking_task.json";
   std::string configuration = "full-stores";

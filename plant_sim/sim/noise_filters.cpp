@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "adapt/lti/discretize.hpp"
+#include "plant_sim/aircraft/turbulence.hpp"
 
 namespace midaas::plant {
 
@@ -61,23 +62,8 @@ Result<DiscreteNoiseFilter> make_dryden_filter(bool longitudinal, double sigma, 
                                                double Ts) {
   if (!(sigma >= 0 && L > 0 && V > 0))
     return make_error("turbulence", "need sigma >= 0, L > 0");
-  const double tau = L / V;
-  Eigen::Matrix2d A = Eigen::Matrix2d::Zero();
-  Eigen::Vector2d B = Eigen::Vector2d::Zero();
-  Eigen::RowVector2d C = Eigen::RowVector2d::Zero();
-  if (longitudinal) {
-    // H_u(s) = sigma sqrt(2 L / (pi V)) / (1 + tau s); second state unused (decays).
-    A << -1 / tau, 0, 0, -1;
-    B << 1 / tau, 0;
-    C << sigma * std::sqrt(2 * L / (std::numbers::pi * V)), 0;
-  } else {
-    // H(s) = sigma sqrt(L / (pi V)) (1 + sqrt(3) tau s) / (1 + tau s)^2, controllable form.
-    const double k = sigma * std::sqrt(L / (std::numbers::pi * V));
-    A << 0, 1, -1 / (tau * tau), -2 / tau;
-    B << 0, 1;
-    C << k / (tau * tau), k * std::sqrt(3.0) * tau / (tau * tau);
-  }
-  return DiscreteNoiseFilter::create(A, B, C, Ts);
+  const DrydenComponent c = dryden_component(longitudinal, sigma, L, V);
+  return DiscreteNoiseFilter::create(c.A, c.B, c.C, Ts);
 }
 
 }  // namespace midaas::plant

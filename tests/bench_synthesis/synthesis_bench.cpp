@@ -12,8 +12,8 @@
 
 #include <Eigen/Core>
 
+#include "adapt/envelope/validation.hpp"
 #include "adapt/synthesis/synthesize.hpp"
-#include "adapt/synthesis/validation.hpp"
 #include "plant_sim/aircraft/reference_aircraft.hpp"
 
 namespace {
@@ -72,7 +72,7 @@ void validation(benchmark::State& state, std::vector<double> modes,
   }
   bool valid = false;
   for (auto _ : state) {
-    const syn::Verdict v = syn::validate(sys, g.value(), o);
+    const syn::Verdict v = midaas::envelope::validate(sys, g.value(), o);
     benchmark::DoNotOptimize(v.valid);
     valid = v.valid;
   }

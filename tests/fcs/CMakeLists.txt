@@ -20,11 +20,10 @@ add_test(NAME fcs_fly_sas_only
                  ${CMAKE_CURRENT_BINARY_DIR}/fly_sas_only)
 add_test(NAME fcs_fly_open_loop_pilot_judged_unstable
          COMMAND $<TARGET_FILE:midaas> fly --seconds 20 --pilot open-loop)
-# MIDAAS gains in turbulence: the set designed without the gust inputs diverges (and flies in calm
-# air); with them declared the synthesis gives only gains that fly.
+# The default gain set (best damping inside the safety envelope) flown in light turbulence against
+# SAS only: the resonant response of each mode it takes to zeta 0.10.
 add_test(NAME fcs_fly_midaas_turbulence
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fly_midaas_turbulence.sh $<TARGET_FILE:midaas>
-                 ${PROJECT_SOURCE_DIR}/plant_sim/node/scenarios/tracking_task.json
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fly_default_set.sh $<TARGET_FILE:midaas>
                  ${CMAKE_CURRENT_BINARY_DIR}/fly_midaas_turbulence)
 # The adaptive path through the command line: identified model -> MIDAAS gains -> flown.
 add_test(NAME fcs_fly_identified_midaas

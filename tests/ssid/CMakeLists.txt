@@ -13,8 +13,8 @@ if(TARGET midaas::plant AND TARGET midaas::fcs)
   # Paper Figure 10 (gains synthesised on the identified model damp the truth), for the 5.58 and
   # 8.01 Hz modes, and the nominal-model stability check on a design that fails it: 7 more cases,
   # ~0.7 s each.
-  if(TARGET midaas::synthesis)
-    target_link_libraries(test_ssid_aircraft PRIVATE midaas::synthesis)
+  if(TARGET midaas::envelope)
+    target_link_libraries(test_ssid_aircraft PRIVATE midaas::synthesis midaas::envelope)
     target_compile_definitions(test_ssid_aircraft PRIVATE MIDAAS_SSID_HAVE_SYNTHESIS)
   endif()
 endif()

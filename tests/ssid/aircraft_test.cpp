@@ -28,10 +28,10 @@
 #include "plant_sim/aircraft/reference_aircraft.hpp"
 #include "plant_sim/sim/scenario.hpp"
 #ifdef MIDAAS_SSID_HAVE_SYNTHESIS
+#include "adapt/envelope/validation.hpp"
 #include "adapt/synthesis/closed_loop.hpp"
 #include "adapt/synthesis/pole_tracking.hpp"
 #include "adapt/synthesis/synthesize.hpp"
-#include "adapt/synthesis/validation.hpp"
 #endif
 
 namespace midaas::ssid {
@@ -423,6 +423,18 @@ std::vector<TruthPole> truth_poles(const Eigen::MatrixXd& g) {
   return out;
 }
 
+// The stability check of the nominal-model judgement (envelope_on), the part these gates are about.
+synthesis::Check nominal_stability(const lti::StateSpace& nominal, const synthesis::GainSet& gains,
+                                   const synthesis::SynthesisOptions& o, const std::string& label) {
+  synthesis::Verdict v;
+  envelope::envelope_on(v, {nominal, {}, {}, label}, gains, o);
+  for (const synthesis::Check& c : v.checks) {
+    if (c.name == "closed-loop stability on " + label)
+      return c;
+  }
+  return {"closed-loop stability on " + label, false, 0, 0, v.failures()};
+}
+
 TEST_P(AircraftFigure10, GainsDesignedOnTheIdentifiedModelDampTheTruth) {
   const auto& ac = truth_model();
   auto gains = figure10_gains(GetParam());
@@ -450,7 +462,7 @@ TEST_P(AircraftFigure10, GainsDesignedOnTheIdentifiedModelDampTheTruth) {
   const double abscissa = truth_abscissa(g, &worst);
   // A good set also passes the check a flight computer makes against a nominal model.
   const synthesis::Check gate =
-      synthesis::stability_on(other_stores_model().continuous, *gains, so, "clean stores");
+      nominal_stability(other_stores_model().continuous, *gains, so, "clean stores");
   std::printf("[%s] truth closed loop: largest real part %.3f at %.2f Hz | %s: %s (%.3f)\n",
               label.c_str(), abscissa, std::abs(worst) / (2 * M_PI), gate.name.c_str(),
               gate.passed ? "passed" : "failed", gate.value);
@@ -488,8 +500,8 @@ TEST(AircraftFigure10Gate, ANominalModelOfOtherStoresCatchesWhatTheIdentifiedMod
   std::printf("[open loop seed 18] truth closed loop: largest real part %.3f at %.2f Hz\n", truth,
               std::abs(worst) / (2 * M_PI));
   EXPECT_GT(truth, 0.0) << "this flight's design was expected to destabilise the truth";
-  const synthesis::Check gate = synthesis::stability_on(other_stores_model().continuous, *gains,
-                                                        figure10_options(), "clean stores");
+  const synthesis::Check gate = nominal_stability(other_stores_model().continuous, *gains,
+                                                  figure10_options(), "clean stores");
   std::printf("[open loop seed 18] %s: %s\n", gate.name.c_str(), gate.detail.c_str());
   EXPECT_FALSE(gate.passed);
 }

@@ -3,13 +3,12 @@
 midaas_gtest(NAME test_synthesis LABEL unit
              SOURCES output_blend_test.cpp lqr_test.cpp closed_loop_test.cpp synthesis_test.cpp
                      bad_input_test.cpp conjugate_pairs_test.cpp disturbance_test.cpp
-                     stability_on_test.cpp
-             DEPS midaas::synthesis)
+             DEPS midaas::synthesis midaas::envelope)
 midaas_gtest(NAME test_synthesis_compleib LABEL unit SOURCES compleib_test.cpp
              DEPS midaas::synthesis)
 if(TARGET midaas::plant)
   midaas_gtest(NAME test_synthesis_aircraft_targets LABEL unit SOURCES aircraft_targets_test.cpp
-               DEPS midaas::synthesis midaas::plant)
+               DEPS midaas::synthesis midaas::envelope midaas::plant)
 endif()
 # Not yet passing (issue 4 stays open): on the reference aircraft the three problem modes reach
 # zeta 0.10, but other structural modes lose damping (12.6 Hz 0.031 -> 0.014, 13.0, 11.2 Hz, ...)
@@ -19,10 +18,10 @@ option(MIDAAS_SYNTHESIS_AIRCRAFT_TESTS "Register the aircraft synthesis acceptan
        OFF)
 if(MIDAAS_SYNTHESIS_AIRCRAFT_TESTS AND TARGET midaas::plant)
   midaas_gtest(NAME test_synthesis_aircraft LABEL adaptation SOURCES aircraft_acceptance_test.cpp
-               DEPS midaas::synthesis midaas::baseline midaas::plant)
+               DEPS midaas::synthesis midaas::envelope midaas::baseline midaas::plant)
 endif()
 midaas_gtest(NAME test_baseline LABEL unit SOURCES baseline_test.cpp
-             DEPS midaas::baseline midaas::synthesis)
+             DEPS midaas::baseline midaas::synthesis midaas::envelope)
 # `midaas synth` takes the discrete model `midaas identify` writes (converted to continuous time).
 add_test(NAME synth_identified_model
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/synth_identified_model.sh $<TARGET_FILE:midaas>

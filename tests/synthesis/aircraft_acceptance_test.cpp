@@ -8,13 +8,15 @@
 #include <iostream>
 
 #include "adapt/baseline/comparison.hpp"
+#include "adapt/envelope/validation.hpp"
 #include "adapt/synthesis/mode_design.hpp"
 #include "adapt/synthesis/synthesize.hpp"
-#include "adapt/synthesis/validation.hpp"
 #include "plant_sim/aircraft/reference_aircraft.hpp"
 
 namespace midaas::synthesis {
 namespace {
+
+using envelope::validate;
 
 class ReferenceAircraft : public ::testing::Test {
  protected:

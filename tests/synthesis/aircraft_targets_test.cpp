@@ -9,14 +9,16 @@
 #include <limits>
 #include <numbers>
 
+#include "adapt/envelope/validation.hpp"
 #include "adapt/synthesis/eigenbasis.hpp"
 #include "adapt/synthesis/mode_design.hpp"
 #include "adapt/synthesis/synthesize.hpp"
-#include "adapt/synthesis/validation.hpp"
 #include "plant_sim/aircraft/reference_aircraft.hpp"
 
 namespace midaas::synthesis {
 namespace {
+
+using envelope::validate;
 
 // The three problem modes of the full-stores aircraft (plant_sim/docs/fa18c_model.md).
 constexpr double kProblemHz[] = {5.576, 8.009, 9.802};

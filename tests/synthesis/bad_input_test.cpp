@@ -3,16 +3,18 @@
 
 #include <filesystem>
 
+#include "adapt/envelope/validation.hpp"
 #include "adapt/synthesis/gain_set_file.hpp"
 #include "adapt/synthesis/synthesis_options.hpp"
 #include "adapt/synthesis/synthesize.hpp"
-#include "adapt/synthesis/validation.hpp"
 #include "synthetic_models.hpp"
 
 #include <nlohmann/json.hpp>
 
 namespace midaas::synthesis {
 namespace {
+
+using envelope::validate;
 
 void expect_error(const Result<GainSet>& r, const std::string& fragment) {
   ASSERT_FALSE(r.ok()) << "expected failure containing '" << fragment << "'";
@@ -62,14 +64,32 @@ TEST(BadInput, LqrThatDoesNotConverge) {
   expect_error(synthesize(test::make_aeroelastic_model({}), o), "LQR did not converge");
 }
 
+// A goal out of reach is a goal missed, not an error: the mode gets the most damping within the
+// gain bound, and says what stopped it.
 TEST(BadInput, UnreachableDampingGoal) {
   SynthesisOptions o;
   o.targets.frequencies_hz = {8.0};
   o.target_damping = 0.6;
   o.max_mode_gain = 0.5;
   auto r = synthesize(test::make_aeroelastic_model({}), o);
-  expect_error(r, "max_mode_gain");
-  // Both blend rules failed; the message names the mode once, then each rule's reason.
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  ASSERT_EQ(r->modes.size(), 1u);
+  const ModeGain& m = r->modes[0];
+  EXPECT_EQ(m.status, GoalStatus::best_safe);
+  EXPECT_FALSE(m.design.goal_met);
+  EXPECT_NE(m.binding.find("max_mode_gain"), std::string::npos) << m.binding;
+  EXPECT_LE(m.design.K.norm(), o.max_mode_gain);
+  EXPECT_GT(damping_of(m.design.pole_closed), m.target.damping);
+  EXPECT_LT(damping_of(m.design.pole_closed), o.target_damping);
+}
+
+// No converged design at all (the LQR stopped after one step at every rho): an error that names
+// the mode once, then each blend rule's reason.
+TEST(BadInput, NoDesignNamesBothBlendRules) {
+  SynthesisOptions o;
+  o.targets.frequencies_hz = {8.0};
+  o.lqr.descent.max_iterations = 1;
+  auto r = synthesize(test::make_aeroelastic_model({}), o);
   ASSERT_FALSE(r.ok());
   const std::string& msg = r.error().message;
   EXPECT_NE(msg.find("; with the modal filter: "), std::string::npos) << msg;
@@ -142,14 +162,14 @@ TEST(BadInput, ConfigErrorsNameTheField) {
   EXPECT_DOUBLE_EQ(ok->targets.band_max_hz, 25.0);
   // Round trip, with non-default values so that a field written or read wrongly shows.
   SynthesisOptions changed;
-  changed.state_basis = StateBasis::modal_balanced;
+  changed.state_basis = StateBasis::modal_inputs;
   changed.max_nesting_sweeps = 5;
-  changed.validation.disturbance_feedthrough_tolerance = 1e-4;
+  changed.validation.spillover_retained = 0.5;
   auto round = options_from_json(options_to_json(changed), "changed");
   ASSERT_TRUE(round.ok()) << round.error().message;
-  EXPECT_EQ(round->state_basis, StateBasis::modal_balanced);
+  EXPECT_EQ(round->state_basis, StateBasis::modal_inputs);
   EXPECT_EQ(round->max_nesting_sweeps, 5);
-  EXPECT_EQ(round->validation.disturbance_feedthrough_tolerance, 1e-4);
+  EXPECT_EQ(round->validation.spillover_retained, 0.5);
   EXPECT_EQ(options_to_json(round.value()), options_to_json(changed));
 }
 

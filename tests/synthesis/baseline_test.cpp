@@ -4,8 +4,8 @@
 #include <numbers>
 
 #include "adapt/baseline/comparison.hpp"
+#include "adapt/envelope/validation.hpp"
 #include "adapt/synthesis/synthesize.hpp"
-#include "adapt/synthesis/validation.hpp"
 #include "synthetic_models.hpp"
 
 namespace midaas::baseline {
@@ -46,7 +46,7 @@ TEST(NotchComparison, MidaasBarelyTouchesRigidLoopsWhileNotchLags) {
   o.targets.frequencies_hz = {5.6, 8.0, 9.8};
   auto gains = synthesis::synthesize(sys, o);
   ASSERT_TRUE(gains.ok()) << gains.error().message;
-  const synthesis::Verdict v = synthesis::validate(sys, gains.value(), o);
+  const synthesis::Verdict v = envelope::validate(sys, gains.value(), o);
   ComparisonOptions c;
   c.loops = {{"pitch", "s0", "stabilator_cmd"}, {"roll", "s2", "aileron_cmd"}};
   auto cmp = compare_with_notch(sys, gains.value(), v, c);

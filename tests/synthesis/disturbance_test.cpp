@@ -1,8 +1,8 @@
 // What every blend keeps out besides D.
 // - Disturbance inputs (gusts, lti::Disturbances): declared, they are kept out of every blend
-//   (G Dw = 0, the validation's "disturbance feed-through" check) while the targets are still
-//   damped and the rigid body kept; G stays over the commanded inputs. Undeclared, the same blends
-//   pass the feed-through, which the check catches.
+//   (G Dw = 0) while the targets are still damped and the rigid body kept; G stays over the
+//   commanded inputs. Undeclared, the same blends pass the feed-through. (The envelope judges
+//   what that does to the surfaces in turbulence: tests/envelope, "surface activity".)
 // - Rigid-body output directions R (lti::validate_rigid_outputs): on a model whose rigid-body
 //   modes read wrongly at the sensors (as a short record identifies them), the blends keep the
 //   model's own rigid directions out but pass the real ones, and the real rigid body moves. Given
@@ -14,13 +14,15 @@
 #include <limits>
 #include <random>
 
+#include "adapt/envelope/validation.hpp"
 #include "adapt/synthesis/rigid_body.hpp"
 #include "adapt/synthesis/synthesize.hpp"
-#include "adapt/synthesis/validation.hpp"
 #include "synthetic_models.hpp"
 
 namespace midaas::synthesis {
 namespace {
+
+using envelope::validate;
 
 // More sensors than synthesis_test.cpp's model: each disturbance takes a blend direction.
 test::SyntheticSpec spec() {
@@ -74,11 +76,6 @@ TEST(SynthesisDisturbances, FeedThroughIsKeptOutOfEveryBlend) {
   auto plain = synthesize(sys, o);
   ASSERT_TRUE(plain.ok()) << plain.error().message;
   EXPECT_GT(relative(plain->G, w.Dw), 1e-3) << "undeclared, the blends pass the gusts";
-  const Verdict unaware = validate(sys, *plain, o, w);
-  const Check* c = find_check(unaware, "disturbance feed-through");
-  ASSERT_NE(c, nullptr);
-  EXPECT_FALSE(c->passed) << c->detail;
-  EXPECT_FALSE(unaware.valid);
 
   auto kept_out = synthesize(sys, o, w);
   ASSERT_TRUE(kept_out.ok()) << kept_out.error().message;
@@ -88,7 +85,6 @@ TEST(SynthesisDisturbances, FeedThroughIsKeptOutOfEveryBlend) {
   EXPECT_LT(relative(kept_out->G, w.Dw), 1e-9);
   const Verdict v = validate(sys, *kept_out, o, w);
   EXPECT_TRUE(v.valid) << v.failures();
-  ASSERT_NE(find_check(v, "disturbance feed-through"), nullptr);
   EXPECT_LT(v.rigid_max_relative_change, 1e-9);
   ASSERT_EQ(kept_out->modes.size(), 4u);
   for (const TrackedMode& t : v.structural) {
@@ -129,7 +125,7 @@ TEST(SynthesisDisturbances, MisshapenDisturbancesAreAnError) {
   // Validation names the problem instead of judging a gain set against the wrong sensors.
   const Verdict v = validate(sys, *good, four_targets(), w);
   EXPECT_FALSE(v.valid);
-  const Check* c = find_check(v, "disturbance feed-through");
+  const Check* c = find_check(v, "disturbances");
   ASSERT_NE(c, nullptr);
   EXPECT_FALSE(c->passed);
   EXPECT_NE(c->detail.find("Dw p x q"), std::string::npos) << c->detail;
@@ -259,11 +255,9 @@ TEST(SynthesisRigidOutputs, KeptOutBesideTheDisturbances) {
   EXPECT_LT(relative(g->G, t.R), 1e-9);
   const Verdict v = validate(id, *g, o, w, t.R);
   EXPECT_TRUE(v.valid) << v.failures();
-  for (const char* check : {"disturbance feed-through", "rigid-body outputs"}) {
-    const Check* c = find_check(v, check);
-    ASSERT_NE(c, nullptr) << check;
-    EXPECT_TRUE(c->passed) << c->detail;
-  }
+  const Check* c = find_check(v, "rigid-body outputs");
+  ASSERT_NE(c, nullptr);
+  EXPECT_TRUE(c->passed) << c->detail;
 }
 
 }  // namespace

@@ -24,7 +24,7 @@ namespace {
 using cd = std::complex<double>;
 
 // The 5.6 Hz mode of the 16-sensor synthetic model `seed` at a fixed rho, with the fit blend,
-// on the canonical model exactly as synthesize designs its first mode.
+// on the canonical model (modal_inputs) exactly as synthesize designs its first mode.
 struct Case {
   lti::StateSpace sys;
   CanonicalModel canonical;
@@ -41,6 +41,7 @@ Case five_point_six_hz(unsigned seed, double rho) {
   c.sys = test::make_aeroelastic_model(spec);
   c.options.rho = rho;
   c.options.blend_rule = BlendRule::fit;
+  c.options.state_basis = StateBasis::modal_inputs;  // the basis these figures were measured in
   c.options.targets.frequencies_hz = {5.6};
   c.options.targets.damping_threshold = 0.05;
   c.inputs = synthesis_inputs(c.sys, c.options).value();

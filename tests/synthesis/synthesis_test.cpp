@@ -11,6 +11,7 @@
 #include <string>
 #include <utility>
 
+#include "adapt/envelope/validation.hpp"
 #include "adapt/synthesis/canonical_basis.hpp"
 #include "adapt/synthesis/closed_loop.hpp"
 #include "adapt/synthesis/crossing_search.hpp"
@@ -18,11 +19,12 @@
 #include "adapt/synthesis/gain_set_file.hpp"
 #include "adapt/synthesis/mode_design.hpp"
 #include "adapt/synthesis/synthesize.hpp"
-#include "adapt/synthesis/validation.hpp"
 #include "synthetic_models.hpp"
 
 namespace midaas::synthesis {
 namespace {
+
+using envelope::validate;
 
 using cd = std::complex<double>;
 
@@ -108,16 +110,17 @@ TEST(Synthesis, FlutterModeIsStabilisedAndDamped) {
   EXPECT_LT(v.closed_loop_abscissa, 0.0);
 }
 
-// A re-sweep that fails keeps the last complete sweep's gains and says why. 21 sensors, seed 5:
-// the 8 and 9.8 Hz closures pull 5.6 Hz to zeta 0.090, so sweep 2 redesigns it for 0.116, which
-// needs ||K|| = 10.8 (sweep 1: 8.14, 6.72, 6.99); a gain bound of 9.5 lets sweep 1 through and
-// stops sweep 2 (fit and modal filter).
-TEST(Synthesis, FailedResweepKeepsTheLastCompleteSweepAndSaysWhy) {
+// A re-sweep held back by the gain bound gives the target the most damping within the bound and
+// says so. 21 sensors, seed 5: the 8 and 9.8 Hz closures pull 5.6 Hz to zeta 0.090, so sweep 2
+// redesigns it for 0.116, which needs ||K|| = 10.8 (sweep 1: 8.14, 6.72, 6.99); a gain bound of
+// 9.5 lets sweep 1 through and holds sweep 2's 5.6 Hz design below it.
+TEST(Synthesis, AResweepHeldByTheGainBoundGivesTheBestWithinIt) {
   test::SyntheticSpec spec;
   spec.sensors = 21;
   spec.seed = 5;
   const lti::StateSpace sys = test::make_aeroelastic_model(spec);
   SynthesisOptions o;
+  o.state_basis = StateBasis::modal_inputs;  // the basis these figures were measured in
   o.targets.band_max_hz = 12.0;
   o.targets.damping_threshold = 0.05;
   o.max_mode_gain = 9.5;
@@ -125,24 +128,26 @@ TEST(Synthesis, FailedResweepKeepsTheLastCompleteSweepAndSaysWhy) {
   one.max_nesting_sweeps = 1;
   auto first = synthesize(sys, one);
   ASSERT_TRUE(first.ok()) << first.error().message;
-  EXPECT_TRUE(first->notes.empty());
   auto gains = synthesize(sys, o);
   ASSERT_TRUE(gains.ok()) << gains.error().message;
-  EXPECT_EQ(gains->G, first->G);
+  EXPECT_TRUE(gains->notes.empty());
   ASSERT_EQ(gains->modes.size(), 3u);
-  ASSERT_EQ(gains->notes.size(), 1u);
-  const std::string& note = gains->notes[0];
-  EXPECT_NE(note.find("re-sweep 2 failed, G is sweep 1's: mode 5.6 Hz"), std::string::npos) << note;
-  EXPECT_NE(note.find("max_mode_gain 9.5"), std::string::npos) << note;
-  // Not valid: the structured verdict names the target left short and by how much.
+  const ModeGain& held = gains->modes[0];
+  EXPECT_NEAR(held.target.frequency_hz, 5.6, 0.2);
+  EXPECT_EQ(held.status, GoalStatus::best_safe);
+  EXPECT_NE(held.binding.find("max_mode_gain 9.5"), std::string::npos) << held.binding;
+  EXPECT_LE(held.design.K.norm(), o.max_mode_gain);
+  EXPECT_GT(held.design.K.norm(), first->modes[0].design.K.norm());
+  // A goal missed, not a safety check failed: the verdict's goals name the target left short and
+  // by how much.
   const Verdict v = validate(sys, gains.value(), o);
-  EXPECT_FALSE(v.valid);
+  EXPECT_FALSE(v.goals_met());
   const nlohmann::json j = gain_set_to_json(gains.value(), v);
-  EXPECT_FALSE(j.at("valid").get<bool>());
-  EXPECT_EQ(j.at("notes"), nlohmann::json(gains->notes));
+  EXPECT_FALSE(j.at("goals_met").get<bool>());
+  EXPECT_EQ(j.at("modes")[0].at("status"), "best safe");
   int short_targets = 0;
-  for (const Check& c : v.checks) {
-    if (c.name.rfind("target damping", 0) == 0 && !c.passed) {
+  for (const Check& c : v.goals) {
+    if (!c.passed) {
       ++short_targets;
       EXPECT_NE(c.name.find("5.6 Hz"), std::string::npos) << c.name;
       EXPECT_LT(c.value, o.target_damping);
@@ -150,7 +155,7 @@ TEST(Synthesis, FailedResweepKeepsTheLastCompleteSweepAndSaysWhy) {
       EXPECT_EQ(c.limit, o.target_damping);
     }
   }
-  EXPECT_EQ(short_targets, 1) << v.failures();
+  EXPECT_EQ(short_targets, 1);
 }
 
 TEST(Synthesis, DeterministicAndExactDcOption) {
@@ -198,11 +203,11 @@ TEST(Synthesis, ModalFilterBlendIsValid) {
     EXPECT_EQ(m.design.blend, BlendRule::fit);
 }
 
-TEST(Synthesis, ExplicitFrequenciesPickNearestLightlyDampedMode) {
+TEST(Synthesis, ExplicitFrequenciesPickNearestStructuralMode) {
   const lti::StateSpace sys = test::make_aeroelastic_model({});
   auto targets = select_targets(sys, [] {
     SynthesisOptions o;
-    o.targets.frequencies_hz = {10.3, 5.0};
+    o.targets.frequencies_hz = {10.3, 5.3};
     return o;
   }());
   ASSERT_TRUE(targets.ok()) << targets.error().message;
@@ -235,8 +240,9 @@ TEST(Synthesis, SignCycleIsDetectedAndConverges) {
   // Handled: the reported pair is the fixed point of the product, and the validation tells the
   // truth about the (unreached) damping goal instead of claiming success.
   const Verdict v = validate(sys, gains.value(), o);
-  EXPECT_FALSE(v.valid);
-  EXPECT_NE(v.failures().find("target damping"), std::string::npos) << v.failures();
+  EXPECT_FALSE(v.goals_met());
+  ASSERT_EQ(v.goals.size(), 1u);
+  EXPECT_FALSE(v.goals[0].passed) << v.goals[0].detail;
   // A well isolated mode of the same model (own sensor) does not cycle.
   lti::StateSpace good = sys;
   good.C = Eigen::MatrixXd::Zero(2, 4);

@@ -19,18 +19,16 @@
 #include "adapt/lti/discretize.hpp"
 #include "adapt/ssid/identify.hpp"
 #include "adapt/synthesis/synthesize.hpp"
+#include "platform/core/blas_threads.hpp"
 #include "tests/synthesis/synthetic_models.hpp"
-
-// OpenBLAS's own worker threads would otherwise run the job's BLAS calls on core 1 too.
-extern "C" void openblas_set_num_threads(int) __attribute__((weak));
 
 namespace midaas::test {
 
 class AdaptationJob {
  public:
   explicit AdaptationJob(int cpu) {
-    if (openblas_set_num_threads != nullptr)
-      openblas_set_num_threads(1);
+    // OpenBLAS's own worker threads would otherwise run the job's BLAS calls on core 1 too.
+    platform::set_blas_threads(1);
     thread_ = std::thread([this, cpu] { body(cpu); });
   }
   ~AdaptationJob() {

@@ -9,6 +9,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <complex>
@@ -166,6 +167,9 @@ void run(const FlyOptions& o) {
   const auto steps = static_cast<std::int64_t>(std::llround(o.seconds / period));
   midaas::platform::DurationHistogram compute;
   std::int64_t first_flag_step[fcs::kSurfaces] = {-1, -1, -1};
+  // Steps whose sent command sits on a position limit or moved by the full rate limit.
+  std::array<std::int64_t, fcs::kSurfaces> saturated_steps{};
+  std::array<double, fcs::kSurfaces> previous_command{};
   for (std::int64_t k = 0; k < steps; ++k) {
     const std::int64_t t_ns = timer.deadline(timer.next_step()).count();
     station->publish(sensors.sink(), &pilot.sink(), actuators.plant_side(), t_ns);
@@ -184,6 +188,13 @@ void run(const FlyOptions& o) {
     for (std::size_t i = 0; i < fcs::kSurfaces; ++i) {
       if (first_flag_step[i] < 0 && r.surface_flags[i] != 0)
         first_flag_step[i] = k;
+      const fcs::InputLimit& l = cfg->limits[i];
+      const double c = r.command[i];
+      const bool at_rate =
+          k > 0 && std::fabs(c - previous_command[i]) >= l.rate * period * (1.0 - 1e-9);
+      if (c >= l.max || c <= l.min || at_rate)
+        ++saturated_steps[i];
+      previous_command[i] = c;
     }
     writer.drain(*ring);
   }
@@ -273,6 +284,11 @@ void run(const FlyOptions& o) {
       "eta_dot %.3g, thrust %.3g N\n",
       truth.max_body_rate, truth.max_attitude, truth.max_flex_accel, truth.max_modal_velocity,
       truth.max_thrust_n);
+  std::printf(
+      "steps at a position or rate limit            stabilator %lld, aileron %lld, "
+      "rudder %lld\n",
+      static_cast<long long>(saturated_steps[0]), static_cast<long long>(saturated_steps[1]),
+      static_cast<long long>(saturated_steps[2]));
   std::printf("closed loop stable                         %s%s\n", stable ? "yes" : "NO",
               truth.stable ? "" : (" -- " + truth.verdict).c_str());
   std::printf("loop compute p50 / p99 / max               %.1f / %.1f / %.1f us (host clock)\n",
@@ -325,6 +341,7 @@ void run(const FlyOptions& o) {
       flags.push_back(first_flag_step[i] >= 0 ? first_flag_step[i] * period : -1.0);
     }
     j["surface_flag_time_s"] = flags;
+    j["saturated_steps"] = saturated_steps;
     std::ofstream(o.summary) << j.dump(2) << "\n";
   }
   if (!stable) {

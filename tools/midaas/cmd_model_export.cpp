@@ -1,7 +1,8 @@
 // `midaas model export`: writes the assembled aircraft model (A B C D, names, gust inputs Bw Dw,
-// rigid-body output directions, mode list) to .mat or .json; `midaas model table`: prints the
-// model's pole tables in the markdown form of plant_sim/docs/fa18c_model.md (how that document's
-// tables are regenerated).
+// rigid-body output directions, the activity model: moderate-turbulence Dryden filter, sensor
+// noise, actuator states and authority; mode list) to .mat or .json; `midaas model table`: prints
+// the model's pole tables in the markdown form of plant_sim/docs/fa18c_model.md (how that
+// document's tables are regenerated).
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -81,6 +82,7 @@ void write_mat(const AircraftModel& m, const std::filesystem::path& out) {
   fail_on(w->matrix("D", ss.D));
   fail_on(midaas::lti::write_disturbances(*w, m.gust_disturbances()));
   fail_on(w->matrix("rigid_outputs", m.rigid_body_outputs()));
+  fail_on(midaas::lti::write_activity_model(*w, m.activity_model()));
   fail_on(w->scalar("Ts", 0.0));
   fail_on(w->strings("input_names", ss.input_names));
   fail_on(w->strings("output_names", ss.output_names));
@@ -122,8 +124,8 @@ void write_mat(const AircraftModel& m, const std::filesystem::path& out) {
 }
 
 void write_json(const AircraftModel& m, const std::filesystem::path& out) {
-  fail_on(
-      midaas::lti::write_model(m.continuous, out, m.gust_disturbances(), m.rigid_body_outputs()));
+  fail_on(midaas::lti::write_model(m.continuous, out, m.gust_disturbances(), m.rigid_body_outputs(),
+                                   m.activity_model()));
   std::ifstream in(out);
   nlohmann::json doc = nlohmann::json::parse(in, nullptr, false);
   if (doc.is_discarded() || !doc.is_object()) {

@@ -1,7 +1,8 @@
 // `midaas synth --model M.mat [--modes auto | 5.6,8.0,9.8] [--rho R] [--config cfg.json]
-//  [--disturbances NOMINAL.mat] [--rigid-outputs NOMINAL.mat] [--check-on NOMINAL.mat]
-//  [--out G.mat] [--plots DIR]`: MIDAAS gain synthesis (midaas::synthesis), validation, and the
-// notch baseline side by side (midaas::baseline). Writes G only when the set validates.
+//  [--disturbances NOMINAL.mat] [--rigid-outputs NOMINAL.mat] [--check-on NOMINAL.mat ...]
+//  [--out G.mat] [--plots DIR]`: MIDAAS gain synthesis (midaas::synthesis) for the best damping
+// inside the safety envelope (midaas::envelope), its verdict, and the notch baseline side by side
+// (midaas::baseline). Writes G only for a set inside the envelope.
 #include <unistd.h>
 
 #include <algorithm>
@@ -21,6 +22,8 @@
 #include <vector>
 
 #include "adapt/baseline/comparison.hpp"
+#include "adapt/envelope/candidate_envelope.hpp"
+#include "adapt/envelope/validation.hpp"
 #include "adapt/lti/discretize.hpp"
 #include "adapt/lti/model_file.hpp"
 #include "adapt/synthesis/closed_loop.hpp"
@@ -28,25 +31,29 @@
 #include "adapt/synthesis/gain_set_file.hpp"
 #include "adapt/synthesis/synthesis_options.hpp"
 #include "adapt/synthesis/synthesize.hpp"
-#include "adapt/synthesis/validation.hpp"
 #include "tools/midaas/command.hpp"
 
 namespace {
 
 namespace syn = midaas::synthesis;
+namespace env = midaas::envelope;
 namespace base = midaas::baseline;
 namespace lti = midaas::lti;
 using cd = std::complex<double>;
 using Clock = std::chrono::steady_clock;
 
-// Exit codes: 2 bad input (file, shapes, options), 3 synthesis failed, 4 validation failed.
+// Exit codes: 0 a safe set meeting every damping goal; 5 a safe set written that misses some goal
+// (each mode says why); 4 no safe set (nothing written); 3 synthesis failed; 2 bad input.
+constexpr int kPartialSet = 5;
+constexpr int kNoSafeSet = 4;
 [[noreturn]] void fail(const std::string& message, int code) {
   std::cerr << "midaas synth: " << message << "\n";
   throw midaas::cli::CommandFailed(code);
 }
 
 struct SynthCli {
-  std::string model, modes = "auto", config, disturbances, rigid_outputs, check_on, out, plots;
+  std::string model, modes, config, disturbances, rigid_outputs, out, plots, tradeoff;
+  std::vector<std::string> check_on;
   double rho = 0.0;
 };
 
@@ -77,18 +84,65 @@ std::vector<double> parse_modes(const std::string& text) {
   return out;
 }
 
-std::filesystem::path plot_script() {
-  if (const char* env = std::getenv("MIDAAS_PLOT_SCRIPT"))
+// tools/NAME beside the build tree (MIDAAS_PLOT_SCRIPT overrides the synthesis plots' script).
+std::filesystem::path plot_script(const std::string& name = "plot_synthesis.py") {
+  if (const char* env = std::getenv("MIDAAS_PLOT_SCRIPT"); env && name == "plot_synthesis.py")
     return env;
   std::error_code ec;
   const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
   if (!ec) {
-    const auto candidate =
-        exe.parent_path().parent_path().parent_path() / "tools" / "plot_synthesis.py";
+    const auto candidate = exe.parent_path().parent_path().parent_path() / "tools" / name;
     if (std::filesystem::exists(candidate))
       return candidate;
   }
-  return "tools/plot_synthesis.py";
+  return "tools/" + name;
+}
+
+// --tradeoff DIR: each target's front (tradeoff_fronts) as a table, DIR/tradeoff.json and a PNG.
+void write_tradeoff(const std::string& dir, const lti::StateSpace& sys,
+                    const syn::SynthesisOptions& options, const lti::Disturbances& disturbances,
+                    const Eigen::MatrixXd& rigid_outputs, const syn::CandidateJudge& judge) {
+  auto fronts = syn::tradeoff_fronts(sys, options, disturbances, rigid_outputs, judge);
+  if (!fronts.ok())
+    fail("trade-off fronts: " + fronts.error().message, 3);
+  std::filesystem::create_directories(dir);
+  nlohmann::json all = nlohmann::json::array();
+  for (const auto& f : *fronts) {
+    std::printf("\ntrade-off front, %.3f Hz (zeta open %.4f):\n", f.target.frequency_hz,
+                f.target.damping);
+    std::printf("  %10s %8s %10s %12s %10s  %s\n", "rho", "zeta", "||K||", "spill margin",
+                "activity", "envelope");
+    nlohmann::json pts = nlohmann::json::array();
+    for (const auto& p : f.points) {
+      std::printf("  %10.3g %8.4f %10.4g %12.4f %9.1f%%  %s\n", p.rho, p.zeta, p.gain_norm,
+                  p.judgement.spill_margin, 100.0 * p.judgement.activity_share,
+                  p.judgement.safe ? "inside" : ("outside: " + p.judgement.binding).c_str());
+      pts.push_back({{"rho", p.rho},
+                     {"zeta", p.zeta},
+                     {"gain_norm", p.gain_norm},
+                     {"spill_margin", std::isfinite(p.judgement.spill_margin)
+                                          ? nlohmann::json(p.judgement.spill_margin)
+                                          : nlohmann::json(nullptr)},
+                     {"activity_share", p.judgement.activity_share},
+                     {"safe", p.judgement.safe},
+                     {"binding", p.judgement.binding}});
+    }
+    all.push_back({{"frequency_hz", f.target.frequency_hz},
+                   {"damping_open", f.target.damping},
+                   {"points", pts}});
+  }
+  const auto file = std::filesystem::path(dir) / "tradeoff.json";
+  std::ofstream(file) << nlohmann::json{{"fronts", all},
+                                        {"target_damping", options.target_damping},
+                                        {"activity_sigmas", options.validation.activity_sigmas},
+                                        {"activity_authority_share",
+                                         options.validation.activity_authority_share}}
+                             .dump(1)
+                      << "\n";
+  const std::string cmd = "/usr/bin/python3 '" + plot_script("plot_tradeoff.py").string() + "' '" +
+                          file.string() + "' '" + dir + "'";
+  if (std::system(cmd.c_str()) != 0)
+    std::cout << "(front plot skipped: " << cmd << " failed)\n";
 }
 
 nlohmann::json bode(const std::vector<double>& w, const std::vector<cd>& h) {
@@ -230,18 +284,55 @@ Eigen::MatrixXd borrowed_rigid_outputs(const std::string& file, const lti::State
   return std::move(r).value();
 }
 
-// --check-on FILE: a model over the same sensors whose closed loop with G must be stable too (the
-// nominal export for a set designed on an identified model); a discrete one is converted.
-lti::StateSpace stability_model(const std::string& file, const lti::StateSpace& design) {
-  lti::StateSpace m = sensor_donor("--check-on", file, design);
-  if (!m.is_discrete())
-    return m;
-  auto cont = lti::d2c(m);
+// --check-on FILE: a model over the same sensors on which the set must lie inside the envelope too
+// (the nominal export for a set designed on an identified model), with its disturbances and
+// activity declarations; a discrete one is converted (its disturbances with its inputs).
+env::NominalModel nominal_model(const std::string& file, const lti::StateSpace& design) {
+  env::NominalModel n;
+  n.label = file;
+  n.sys = sensor_donor("--check-on", file, design);
+  auto w = lti::read_disturbances(file, n.sys);
+  if (!w.ok())
+    fail(w.error().message, 2);
+  n.disturbances = std::move(w).value();
+  auto a = lti::read_activity_model(file, n.sys, n.disturbances.count());
+  if (!a.ok())
+    fail(a.error().message, 2);
+  n.activity = std::move(a).value();
+  if (!n.sys.is_discrete())
+    return n;
+  auto cont = lti::d2c(lti::with_disturbance_inputs(n.sys, n.disturbances));
   if (!cont.ok())
     fail("--check-on " + file +
              ": discrete model has no continuous equivalent: " + cont.error().message,
          2);
-  return std::move(cont).value();
+  const Eigen::Index m = n.sys.inputs();
+  n.sys = std::move(cont).value();
+  if (auto s = lti::split_disturbance_inputs(n.sys, m, n.disturbances); !s)
+    fail("--check-on " + file + ": " + s.error().message, 2);
+  return n;
+}
+
+// Per target: goal met, the best safe damping and what binds, or left out and why.
+void print_goal_report(const syn::GainSet& gains, const syn::Verdict& verdict) {
+  std::cout << "\ndamping goals:\n";
+  for (const auto& m : gains.modes) {
+    double z = std::nan("");
+    for (const auto& t : verdict.structural) {
+      if (std::abs(t.open - m.target.pole) <= 1e-6 * std::abs(t.open))
+        z = syn::damping_of(t.closed);
+    }
+    std::printf("  %7.3f Hz  %-9s zeta %.4f -> %.4f", m.target.frequency_hz,
+                syn::goal_status_name(m.status), m.target.damping, z);
+    if (m.status != syn::GoalStatus::met)
+      std::printf("  (bound: %s)", m.binding.c_str());
+    std::printf("\n");
+  }
+  for (const auto& l : gains.left_out) {
+    std::printf("  %7.3f Hz  %-9s zeta %.4f  (%s)\n", l.target.frequency_hz,
+                syn::goal_status_name(syn::GoalStatus::left_out), l.target.damping,
+                l.reason.c_str());
+  }
 }
 
 void run(const SynthCli& cli) {
@@ -287,9 +378,12 @@ void run(const SynthCli& cli) {
               << lti::rigid_output_basis(rigid_outputs).cols() << " from " << cli.rigid_outputs
               << "\n";
   }
-  std::optional<lti::StateSpace> check_model;
-  if (!cli.check_on.empty())
-    check_model = stability_model(cli.check_on, sys.value());
+  std::vector<env::NominalModel> nominal;
+  for (const std::string& file : cli.check_on)
+    nominal.push_back(nominal_model(file, sys.value()));
+  auto activity = lti::read_activity_model(cli.model, sys.value(), disturbances->count());
+  if (!activity.ok())
+    fail(activity.error().message, 2);
   syn::SynthesisOptions options;
   if (!cli.config.empty()) {
     auto o = syn::load_options(cli.config);
@@ -297,7 +391,8 @@ void run(const SynthCli& cli) {
       fail(o.error().message, 2);
     options = o.value();
   }
-  options.targets.frequencies_hz = parse_modes(cli.modes);
+  if (!cli.modes.empty())  // else the config's (automatic by default)
+    options.targets.frequencies_hz = parse_modes(cli.modes);
   if (cli.rho != 0.0) {
     if (!(cli.rho > 0.0))
       fail("--rho must be positive", 2);
@@ -305,18 +400,26 @@ void run(const SynthCli& cli) {
   }
   if (auto s = syn::check_model_shapes(sys.value(), cli.model); !s.ok())
     fail(s.error().message, 2);
+  auto envelope = env::CandidateEnvelope::create(sys.value(), disturbances.value(),
+                                                 activity.value(), nominal, options);
+  if (!envelope.ok())
+    fail(envelope.error().message, 2);
 
+  if (!cli.tradeoff.empty()) {
+    write_tradeoff(cli.tradeoff, sys.value(), options, disturbances.value(), rigid_outputs,
+                   envelope->judge());
+  }
   auto t0 = Clock::now();
-  auto gains = syn::synthesize(sys.value(), options, disturbances.value(), rigid_outputs);
+  auto gains =
+      syn::synthesize(sys.value(), options, disturbances.value(), rigid_outputs, envelope->judge());
   if (!gains.ok())
     fail(gains.error().message + " (no gain file written)", 3);
   const double t_synth = std::chrono::duration<double>(Clock::now() - t0).count();
   t0 = Clock::now();
-  syn::Verdict verdict =
-      syn::validate(sys.value(), gains.value(), options, disturbances.value(), rigid_outputs);
-  if (check_model) {
-    syn::add_check(verdict, syn::stability_on(*check_model, gains.value(), options, cli.check_on));
-  }
+  syn::Verdict verdict = env::validate(sys.value(), gains.value(), options, disturbances.value(),
+                                       rigid_outputs, activity.value());
+  for (const env::NominalModel& n : nominal)
+    env::envelope_on(verdict, n, gains.value(), options);
   const double t_valid = std::chrono::duration<double>(Clock::now() - t0).count();
   t0 = Clock::now();
   const base::ComparisonOptions copt;
@@ -400,10 +503,18 @@ void run(const SynthCli& cli) {
   std::cout << " synthesis total " << 1e3 * t_synth << "; validation " << 1e3 * t_valid
             << "; notch comparison " << 1e3 * t_base << "\n";
 
-  if (!verdict.valid) {
-    fail("validation failed (no gain file written):\n" + verdict.failures(), 4);
+  for (const auto& a : verdict.activity) {
+    std::cout << "surface activity added by G, " << a.surface << ": RMS " << a.position_rms
+              << " rad (authority " << a.position_authority << "), " << a.rate_rms
+              << " rad/s (authority " << a.rate_authority << ")\n";
   }
-  std::cout << "validation: all " << verdict.checks.size() << " checks passed\n";
+  print_goal_report(gains.value(), verdict);
+  if (gains->modes.empty())
+    fail("no target can gain damping inside the envelope (no gain file written)", kNoSafeSet);
+  if (!verdict.valid) {
+    fail("outside the safety envelope (no gain file written):\n" + verdict.failures(), kNoSafeSet);
+  }
+  std::cout << "safety envelope: all " << verdict.checks.size() << " checks passed\n";
   if (!cli.out.empty()) {
     if (auto w = syn::write_gain_set(cli.out, gains.value(), verdict); !w.ok()) {
       fail(w.error().message, 3);
@@ -417,27 +528,38 @@ void run(const SynthCli& cli) {
     write_plots(cli.plots, s, gains.value(), cmp.ok() ? &cmp.value() : nullptr, copt);
   std::cout << "total " << 1e3 * std::chrono::duration<double>(Clock::now() - t_all).count()
             << " ms\n";
+  if (!verdict.goals_met() || !gains->left_out.empty()) {
+    std::cout << "safe set" << (cli.out.empty() ? "" : " written")
+              << "; some damping goals not met\n";
+    throw midaas::cli::CommandFailed(kPartialSet);
+  }
 }
 
 void setup(CLI::App& root) {
   auto cli = std::make_shared<SynthCli>();
   CLI::App* cmd = root.add_subcommand("synth", "MIDAAS gain synthesis, validation, notch baseline");
   cmd->add_option("--model", cli->model, "model file (.mat or .json)")->required();
-  cmd->add_option("--modes", cli->modes, "auto, or target frequencies in Hz: 5.6,8.0,9.8");
+  cmd->add_option("--modes", cli->modes,
+                  "auto, or target frequencies in Hz: 5.6,8.0,9.8 (default: the config's "
+                  "targets, automatic unless it lists frequencies)");
   cmd->add_option("--rho", cli->rho, "fixed LQR weight (default: chosen per mode)");
   cmd->add_option("--config", cli->config, "synthesis config JSON (defaults in README)");
   cmd->add_option(
       "--disturbances", cli->disturbances,
       "model file whose disturbance feed-through Dw (same sensors) the blends keep out, "
       "e.g. the nominal aircraft's gusts for an identified model");
-  cmd->add_option("--check-on", cli->check_on,
-                  "model file (same sensors) whose closed loop with G must also be stable, e.g. "
-                  "the nominal export for a set designed on an identified model");
+  cmd->add_option(
+      "--check-on", cli->check_on,
+      "model file (same sensors) on which the set must lie inside the envelope too, "
+      "e.g. the nominal exports for a set designed on an identified model (repeatable)");
   cmd->add_option("--rigid-outputs", cli->rigid_outputs,
                   "model file whose rigid-body output directions rigid_outputs (same sensors) the "
                   "blends keep out, e.g. the nominal export for an identified model");
   cmd->add_option("--out", cli->out, "gain file (.mat; a .json is written beside it)");
   cmd->add_option("--plots", cli->plots, "directory for PNG pole maps and Bode plots");
+  cmd->add_option("--tradeoff", cli->tradeoff,
+                  "directory for each target's trade-off front (damping against spill-over "
+                  "margin, surface activity and ||K||): table, tradeoff.json, tradeoff.png");
   cmd->callback([cli] { run(*cli); });
 }
 

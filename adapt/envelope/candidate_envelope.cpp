@@ -1,0 +1,171 @@
+#include "adapt/envelope/candidate_envelope.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "adapt/envelope/spill_over.hpp"
+#include "adapt/synthesis/closed_loop.hpp"
+#include "adapt/synthesis/eigenbasis.hpp"
+
+namespace midaas::envelope {
+namespace {
+
+using cd = std::complex<double>;
+using synthesis::CandidateJudgement;
+using synthesis::TrackedMode;
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(4);
+  s << v;
+  return s.str();
+}
+
+std::vector<cd> structural_poles(const Eigen::VectorXcd& poles, const SynthesisOptions& options) {
+  std::vector<cd> out;
+  for (cd p : poles) {
+    if (p.imag() > 0.0 && std::abs(p) >= options.rigid_max_rad_s &&
+        std::abs(p) / (2.0 * std::numbers::pi) <= options.structural_max_hz)
+      out.push_back(p);
+  }
+  return out;
+}
+
+// Each open-loop structural pole's nearest unused closed-loop pole of positive frequency.
+std::vector<TrackedMode> match_by_proximity(const std::vector<cd>& open,
+                                            const Eigen::VectorXcd& closed) {
+  std::vector<bool> used(static_cast<size_t>(closed.size()), false);
+  std::vector<TrackedMode> out;
+  for (cd p : open) {
+    Eigen::Index best = -1;
+    for (Eigen::Index j = 0; j < closed.size(); ++j) {
+      if (used[size_t(j)] || closed(j).imag() <= 0.0)
+        continue;
+      if (best < 0 || std::abs(closed(j) - p) < std::abs(closed(best) - p))
+        best = j;
+    }
+    if (best < 0)
+      continue;
+    used[size_t(best)] = true;
+    out.push_back({p, closed(best), false});
+  }
+  return out;
+}
+
+}  // namespace
+
+Result<CandidateEnvelope> CandidateEnvelope::create(const lti::StateSpace& sys,
+                                                    const lti::Disturbances& disturbances,
+                                                    const lti::ActivityModel& activity,
+                                                    const std::vector<NominalModel>& nominal,
+                                                    const SynthesisOptions& options) {
+  CandidateEnvelope out;
+  out.options_ = options;
+  auto add = [&](const lti::StateSpace& s, const lti::Disturbances& w, const lti::ActivityModel& a,
+                 const std::string& label) -> Status {
+    Model m;
+    m.sys = s;
+    m.label = label;
+    if (a.has_actuators()) {
+      auto act = SurfaceActivity::create(s, w, a, options.rigid_max_rad_s);
+      if (!act)
+        return make_error(label, act.error().message);
+      m.activity = std::move(act).value();
+    }
+    auto poles = synthesis::eigenvalues_of(s.A);
+    if (!poles)
+      return make_error(label, poles.error().message);
+    m.open_poles = std::move(poles).value();
+    m.structural = structural_poles(m.open_poles, options);
+    out.models_.push_back(std::move(m));
+    return {};
+  };
+  if (Status s = add(sys, disturbances, activity, ""); !s)
+    return s.error();
+  for (const NominalModel& n : nominal) {
+    if (n.sys.is_discrete())
+      return make_error(n.label, "discrete; convert it with d2c first");
+    if (Status s = add(n.sys, n.disturbances, n.activity, " on " + n.label); !s)
+      return s.error();
+    // The nominal model's inputs for the design model's rows, by name (as envelope_on maps G).
+    const Eigen::Index m = sys.inputs();
+    auto map = over_inputs_of(n.sys, sys.input_names, Eigen::MatrixXd::Identity(m, m), n.label);
+    if (!map)
+      return map.error();
+    for (Eigen::Index k = 0; k < m; ++k) {
+      Eigen::Index row = 0;
+      map->col(k).maxCoeff(&row);
+      out.models_.back().rows.push_back(row);
+    }
+  }
+  return out;
+}
+
+// Every bound is evaluated (the fronts want the margins); the first that fails is the binding one.
+void CandidateEnvelope::judge_model(CandidateJudgement& j, const Model& m, const Eigen::MatrixXd& G,
+                                    const std::vector<TrackedMode>* tracked,
+                                    double rigid_tolerance) const {
+  const synthesis::ValidationOptions& vo = options_.validation;
+  auto fail = [&j](std::string why) {
+    if (j.safe)
+      j.binding = std::move(why);
+    j.safe = false;
+  };
+  auto cl = synthesis::close_loop(m.sys, G);
+  if (!cl)
+    return fail("closed loop" + m.label + ": " + cl.error().message);
+  auto closed = synthesis::eigenvalues_of(cl->A);
+  if (!closed)
+    return fail("closed loop" + m.label + ": " + closed.error().message);
+  const PoleComparison poles = compare_poles(m.open_poles, *closed, options_);
+  if (poles.nonrigid_abscissa > -vo.stability_margin)
+    fail("stability" + m.label + " (abscissa " + fmt(poles.nonrigid_abscissa) + ")");
+  if (poles.rigid_max_relative_change > rigid_tolerance)
+    fail("rigid-body poles" + m.label + " (" + fmt(poles.rigid_max_relative_change) + ")");
+  const std::vector<TrackedMode> matched =
+      tracked ? *tracked : match_by_proximity(m.structural, *closed);
+  const SpillOver spill =
+      spill_over(matched, {vo.spillover_retained, vo.damping_floor}, tracked == nullptr);
+  j.spill_margin = std::min(j.spill_margin, spill.worst_margin);
+  if (spill.worst_margin < 0.0)
+    fail("spill-over" + m.label + " " + spill.worst);
+  if (m.activity) {
+    auto figures = m.activity->evaluate(G);
+    if (!figures)
+      return fail("surface activity" + m.label + ": " + figures.error().message);
+    const ActivityMargin a = activity_share(*figures, vo.activity_sigmas);
+    j.activity_share = std::max(j.activity_share, a.worst_share);
+    if (a.worst_share > vo.activity_authority_share) {
+      fail("surface activity" + m.label + " (" + a.binding + " " + fmt(100.0 * a.worst_share) +
+           " % of authority)");
+    }
+  }
+}
+
+CandidateJudgement CandidateEnvelope::operator()(const Eigen::MatrixXd& G,
+                                                 const std::vector<TrackedMode>& structural) const {
+  CandidateJudgement j;
+  for (const Model& m : models_) {
+    const bool design = m.rows.empty();
+    Eigen::MatrixXd Gm = G;
+    if (!design) {
+      Gm = Eigen::MatrixXd::Zero(m.sys.inputs(), G.cols());
+      for (size_t k = 0; k < m.rows.size(); ++k)
+        Gm.row(m.rows[k]) = G.row(static_cast<Eigen::Index>(k));
+    }
+    const double rigid = design ? options_.validation.rigid_pole_tolerance
+                                : options_.validation.nominal_rigid_pole_tolerance;
+    judge_model(j, m, Gm, design ? &structural : nullptr, rigid);
+  }
+  return j;
+}
+
+synthesis::CandidateJudge CandidateEnvelope::judge() const {
+  return [this](const Eigen::MatrixXd& G, const std::vector<TrackedMode>& structural) {
+    return (*this)(G, structural);
+  };
+}
+
+}  // namespace midaas::envelope

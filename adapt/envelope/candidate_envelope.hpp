@@ -1,0 +1,52 @@
+#pragma once
+// The safety envelope as the synthesis search's judge (synthesis::CandidateJudge): each candidate
+// partial set is judged for stability, bounded spill-over and surface activity on the design
+// model, and on each nominal model given (the whole envelope of validation.hpp there, with the
+// structural poles matched open -> closed by proximity rather than followed through the gain
+// homotopy, which would cost twenty eigenvalue problems per candidate). The loop margins are
+// left to the final validation: they do not bind before these on the models measured.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "adapt/envelope/surface_activity.hpp"
+#include "adapt/envelope/validation.hpp"
+#include "adapt/synthesis/candidate_judge.hpp"
+
+namespace midaas::envelope {
+
+class CandidateEnvelope {
+ public:
+  // sys: the design model (continuous) with its disturbances and declared activity model;
+  // nominal: the other models a set is judged on (envelope_on).
+  static Result<CandidateEnvelope> create(const lti::StateSpace& sys,
+                                          const lti::Disturbances& disturbances,
+                                          const lti::ActivityModel& activity,
+                                          const std::vector<NominalModel>& nominal,
+                                          const SynthesisOptions& options);
+
+  synthesis::CandidateJudgement operator()(
+      const Eigen::MatrixXd& G, const std::vector<synthesis::TrackedMode>& structural) const;
+
+  // A judge that refers to this object (which must outlive the synthesis).
+  synthesis::CandidateJudge judge() const;
+
+ private:
+  struct Model {
+    lti::StateSpace sys;
+    std::string label;
+    std::optional<SurfaceActivity> activity;
+    std::vector<std::complex<double>> structural;  // open loop, Im > 0
+    Eigen::VectorXcd open_poles;
+    std::vector<Eigen::Index> rows;  // G's row k goes to input rows[k] (nominal models)
+  };
+  void judge_model(synthesis::CandidateJudgement& judgement, const Model& m,
+                   const Eigen::MatrixXd& G, const std::vector<synthesis::TrackedMode>* tracked,
+                   double rigid_tolerance) const;
+
+  SynthesisOptions options_;
+  std::vector<Model> models_;  // the design model first
+};
+
+}  // namespace midaas::envelope

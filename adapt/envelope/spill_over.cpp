@@ -1,0 +1,38 @@
+#include "adapt/envelope/spill_over.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <sstream>
+
+namespace midaas::envelope {
+
+double required_damping(double zeta_open, const SpillOverRule& rule) {
+  const double kept = rule.retained * zeta_open;
+  return zeta_open >= rule.floor ? std::max(kept, rule.floor) : kept;
+}
+
+SpillOver spill_over(const std::vector<synthesis::TrackedMode>& modes, const SpillOverRule& rule,
+                     bool judge_targets) {
+  SpillOver out{std::numeric_limits<double>::infinity(), "no other structural mode", 0};
+  for (const synthesis::TrackedMode& t : modes) {
+    if (t.target && !judge_targets)
+      continue;
+    const double z0 = -t.open.real() / std::abs(t.open);
+    const double z = -t.closed.real() / std::abs(t.closed);
+    const double need = required_damping(z0, rule);
+    ++out.judged;
+    if (z - need < out.worst_margin) {
+      out.worst_margin = z - need;
+      std::ostringstream s;
+      s.precision(4);
+      s << std::abs(t.open) / (2.0 * std::numbers::pi) << " Hz: zeta " << z0 << " -> " << z
+        << " (needs " << need << ")";
+      out.worst = s.str();
+    }
+  }
+  return out;
+}
+
+}  // namespace midaas::envelope

@@ -1,0 +1,59 @@
+#pragma once
+// Surface activity a static output feedback adds in turbulence and sensor noise (ALGORITHM.md
+// section 10). The design model (airframe + actuators, no SAS) is closed with u = -G (y + n),
+// augmented with the disturbance shaping filter, and one Lyapunov equation
+// A_a P + P A_a' + B_a W B_a' = 0 gives the stationary covariance. In that loop only G drives the
+// actuators, so the RMS of each actuator's deflection and rate state is exactly what G adds.
+// White sensor noise through a static gain has a finite RMS only behind the actuator dynamics:
+// the actuator states, never the command.
+//
+// The rigid body is left out: its invariant subspace carries no actuator state (an actuator is
+// driven by its command alone), and G keeps it out of the blends (L C V = 0), so the stationary
+// covariance is taken on the non-rigid quotient (W' A W, W' B, C W), as the LQR does. A model
+// whose integrators or unstable rigid modes would make the full covariance infinite is judged
+// the same way.
+
+#include <Eigen/Dense>
+
+#include <string>
+#include <vector>
+
+#include "adapt/lti/activity_model.hpp"
+#include "adapt/lti/state_space.hpp"
+#include "adapt/synthesis/rigid_body.hpp"
+#include "adapt/synthesis/verdict.hpp"
+#include "platform/core/result.hpp"
+
+namespace midaas::envelope {
+
+// Everything of one model that does not change with G: built once, evaluated per candidate.
+class SurfaceActivity {
+ public:
+  // sys: continuous model; disturbances: its Bw/Dw (may be empty); activity: what it declares
+  // (needs actuator states; the filter and the noise are each optional).
+  static Result<SurfaceActivity> create(const lti::StateSpace& sys,
+                                        const lti::Disturbances& disturbances,
+                                        const lti::ActivityModel& activity, double rigid_max_rad_s);
+
+  // Per surface (inputs with actuator states, in input order): RMS deflection and rate with G.
+  // Fails when the non-rigid closed loop is not stable (the RMS is unbounded).
+  Result<std::vector<synthesis::SurfaceActivityFigure>> evaluate(const Eigen::MatrixXd& G) const;
+
+ private:
+  lti::StateSpace sys_;
+  lti::Disturbances w_;
+  lti::ActivityModel activity_;
+  Eigen::MatrixXd W_;  // non-rigid basis
+  Eigen::VectorXd noise_;
+};
+
+// Worst share of authority used at the given multiple of sigma (3 sigma by default) over every
+// surface, position and rate, and the name of that bound ("stabilator_cmd rate").
+struct ActivityMargin {
+  double worst_share = 0.0;
+  std::string binding;
+};
+ActivityMargin activity_share(const std::vector<synthesis::SurfaceActivityFigure>& figures,
+                              double sigmas);
+
+}  // namespace midaas::envelope

@@ -1,0 +1,53 @@
+#pragma once
+// The structured verdict on a gain set: each check of the safety envelope (adapt/envelope) with
+// its value, limit and whether it passed, and the damping goals beside them. A set is safe
+// (valid) only when every check passes; a goal it misses does not make it unsafe (ALGORITHM.md
+// section 8: target damping is a goal, not a safety check).
+
+#include <complex>
+#include <string>
+#include <vector>
+
+#include "adapt/synthesis/frequency_response.hpp"
+
+namespace midaas::synthesis {
+
+struct Check {
+  std::string name;  // e.g. "spill-over"
+  bool passed = false;
+  double value = 0.0;
+  double limit = 0.0;
+  std::string detail;  // "value >= limit" etc., in words
+};
+
+struct TrackedMode {
+  std::complex<double> open;
+  std::complex<double> closed;  // followed through the gain homotopy
+  bool target = false;
+};
+
+struct SurfaceActivityFigure {
+  std::string surface;
+  double position_rms = 0.0, rate_rms = 0.0;              // rad, rad/s, added by G
+  double position_authority = 0.0, rate_authority = 0.0;  // rad, rad/s
+};
+
+struct Verdict {
+  bool valid = false;
+  std::vector<Check> checks;
+  std::vector<Check> goals;             // "target damping <f> Hz": met or not, never unsafe
+  std::vector<TrackedMode> structural;  // every structural pair, open -> closed
+  double rigid_max_relative_change = 0.0;
+  double gain_norm = 0.0;
+  double closed_loop_abscissa = 0.0;            // over the non-rigid poles
+  std::vector<LoopMargins> input_margins;       // per synthesis input (GainSet::synthesis_inputs)
+  std::vector<SurfaceActivityFigure> activity;  // when the model declares its actuators
+  // Failed checks, one per line ("" when valid).
+  std::string failures() const;
+  bool goals_met() const;
+};
+
+// Adds a check to a verdict (valid only while every check passes).
+void add_check(Verdict& verdict, Check check);
+
+}  // namespace midaas::synthesis

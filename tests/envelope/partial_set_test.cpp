@@ -1,0 +1,111 @@
+// The search for the best damping inside the envelope (synthesize with a judge): a target whose
+// goal design the judge refuses gets less gain, one that cannot gain damping safely is left out
+// while the others are still designed, and the real envelope's judge on a model declaring its
+// actuators keeps the set's activity within the bound.
+#include <gtest/gtest.h>
+
+#include <numbers>
+
+#include "adapt/envelope/candidate_envelope.hpp"
+#include "adapt/synthesis/synthesize.hpp"
+#include "tests/synthesis/synthetic_models.hpp"
+
+namespace midaas::envelope {
+namespace {
+
+using synthesis::CandidateJudgement;
+using synthesis::GoalStatus;
+using synthesis::TrackedMode;
+
+SynthesisOptions four_targets() {
+  SynthesisOptions o;
+  o.targets.band_max_hz = 20.0;
+  o.targets.damping_threshold = 0.05;
+  return o;
+}
+
+double hz(std::complex<double> p) {
+  return std::abs(p) / (2.0 * std::numbers::pi);
+}
+
+TEST(PartialSet, AGainBoundTheJudgeSetsGivesTheBestDampingBelowIt) {
+  const lti::StateSpace sys = test::make_aeroelastic_model({});
+  auto unbounded = synthesis::synthesize(sys, four_targets());
+  ASSERT_TRUE(unbounded.ok()) << unbounded.error().message;
+  const double bound = 0.5 * unbounded->G.norm();
+  auto judge = [&](const Eigen::MatrixXd& G, const std::vector<TrackedMode>&) {
+    return G.norm() <= bound ? CandidateJudgement{true, ""}
+                             : CandidateJudgement{false, "||G|| above the test's bound"};
+  };
+  auto g = synthesis::synthesize(sys, four_targets(), {}, {}, judge);
+  ASSERT_TRUE(g.ok()) << g.error().message;
+  EXPECT_LE(g->G.norm(), bound);
+  int best_safe = 0;
+  for (const auto& m : g->modes) {
+    if (m.status == GoalStatus::best_safe) {
+      ++best_safe;
+      EXPECT_EQ(m.binding, "||G|| above the test's bound");
+      EXPECT_GT(synthesis::damping_of(m.design.pole_closed), m.target.damping);
+    }
+  }
+  EXPECT_GE(best_safe, 1);
+}
+
+TEST(PartialSet, AModeThatCannotGainDampingSafelyIsLeftOutAndTheOthersAreDesigned) {
+  const lti::StateSpace sys = test::make_aeroelastic_model({});
+  // Refuses any candidate that moves the 9.8 Hz mode at all.
+  auto judge = [](const Eigen::MatrixXd&, const std::vector<TrackedMode>& modes) {
+    for (const TrackedMode& t : modes) {
+      if (std::abs(hz(t.open) - 9.8) < 0.2 && std::abs(t.closed - t.open) > 1e-9)
+        return CandidateJudgement{false, "the 9.8 Hz mode may not move"};
+    }
+    return CandidateJudgement{true, ""};
+  };
+  SynthesisOptions o = four_targets();
+  o.targets.frequencies_hz = {5.6, 9.8};
+  auto g = synthesis::synthesize(sys, o, {}, {}, judge);
+  ASSERT_TRUE(g.ok()) << g.error().message;
+  ASSERT_EQ(g->left_out.size(), 1u);
+  EXPECT_NEAR(g->left_out[0].target.frequency_hz, 9.8, 0.2);
+  EXPECT_NE(g->left_out[0].reason.find("the 9.8 Hz mode may not move"), std::string::npos)
+      << g->left_out[0].reason;
+  ASSERT_EQ(g->modes.size(), 1u);
+  EXPECT_NEAR(g->modes[0].target.frequency_hz, 5.6, 0.2);
+  EXPECT_GT(g->G.norm(), 0.0);
+}
+
+TEST(PartialSet, WithoutAJudgeTheGoalAloneIsDesigned) {
+  const lti::StateSpace sys = test::make_aeroelastic_model({});
+  auto plain = synthesis::synthesize(sys, four_targets());
+  auto passing = synthesis::synthesize(
+      sys, four_targets(), {}, {},
+      [](const Eigen::MatrixXd&, const std::vector<TrackedMode>&) { return CandidateJudgement{}; });
+  ASSERT_TRUE(plain.ok() && passing.ok());
+  EXPECT_EQ(plain->G, passing->G) << "a judge that passes everything changes nothing";
+  for (const auto& m : plain->modes)
+    EXPECT_EQ(m.status, GoalStatus::met);
+}
+
+// Explicit frequencies pick the nearest structural mode whatever its damping, and only within the
+// match tolerance.
+TEST(PartialSet, AnExplicitFrequencyPicksTheNearestModeHoweverDamped) {
+  test::SyntheticSpec spec;
+  spec.modes[1].zeta = 0.032;  // above the automatic threshold
+  const lti::StateSpace sys = test::make_aeroelastic_model(spec);
+  SynthesisOptions o = four_targets();
+  o.targets.damping_threshold = 0.025;
+  o.targets.frequencies_hz = {5.6, 8.0, 9.8};
+  auto targets = synthesis::select_targets(sys, o);
+  ASSERT_TRUE(targets.ok()) << targets.error().message;
+  ASSERT_EQ(targets->size(), 3u);
+  EXPECT_NEAR((*targets)[1].frequency_hz, 8.0, 0.3);
+  EXPECT_NEAR((*targets)[1].damping, 0.032, 0.005);
+  o.targets.frequencies_hz = {7.0};  // 12 % from 8.0, 25 % from 5.6
+  auto far = synthesis::select_targets(sys, o);
+  ASSERT_FALSE(far.ok());
+  EXPECT_NE(far.error().message.find("no structural mode within 10 % of 7 Hz"), std::string::npos)
+      << far.error().message;
+}
+
+}  // namespace
+}  // namespace midaas::envelope
