@@ -3,7 +3,7 @@
 // frames injected by a raw socket drive the bus-state machine to bus-off and back, TX overflow
 // (a tbf qdisc that drops) is counted and never blocks, interface down is detected, kernel RX
 // drops are counted, and a candump capture decodes with hal/can/midaas.dbc. Skips where the
-// kernel has no AF_CAN or no vcan0.
+// kernel has no AF_CAN or no vcan0, except in the tools/uml-run guest, where that fails.
 #include <gtest/gtest.h>
 
 #include <signal.h>
@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -45,11 +46,27 @@ std::unique_ptr<SocketCanTransport> open_or_skip(const SocketCanOptions& o = {})
   return std::move(*t);
 }
 
-#define REQUIRE_VCAN(var, ...)                                                             \
-  auto var = open_or_skip(__VA_ARGS__);                                                    \
-  if (!var) {                                                                              \
-    GTEST_SKIP() << SocketCanTransport::open(kIf, {}).error().message                      \
-                 << " (run through tools/uml-run, or create vcan0 on a host with AF_CAN)"; \
+// tools/uml-run's guest sets MIDAAS_UML_GUEST=1. There vcan0 and its tools must work, so what
+// skips natively fails: else hal_vcan_uml would pass with every case skipped.
+bool in_uml_guest() {
+  const char* v = std::getenv("MIDAAS_UML_GUEST");
+  return v != nullptr && std::string_view(v) == "1";
+}
+
+#define SKIP_OR_FAIL_IN_GUEST(message)                                              \
+  do {                                                                              \
+    if (in_uml_guest()) {                                                           \
+      FAIL() << message << " (inside the tools/uml-run guest, where it must work)"; \
+    }                                                                               \
+    GTEST_SKIP() << message;                                                        \
+  } while (false)
+
+#define REQUIRE_VCAN(var, ...)                                                         \
+  auto var = open_or_skip(__VA_ARGS__);                                                \
+  if (!var) {                                                                          \
+    SKIP_OR_FAIL_IN_GUEST(SocketCanTransport::open(kIf, {}).error().message            \
+                          << " (run through tools/uml-run, or create vcan0 on a host " \
+                             "with AF_CAN)");                                          \
   }
 
 // Polls `t` until a frame arrives or 1 s passes.
@@ -205,7 +222,7 @@ TEST(Vcan, TxOverflowIsCountedAndNeverBlocks) {
   // vcan never stops its queue; a token bucket that drops makes the kernel answer ENOBUFS.
   if (sh(std::string("tc qdisc replace dev ") + kIf + " root tbf rate 8kbit burst 128 limit 64") !=
       0) {
-    GTEST_SKIP() << "tc tbf qdisc not available";
+    SKIP_OR_FAIL_IN_GUEST("tc tbf qdisc not available");
   }
   CanActuatorBus fcs(*ta, CanBusConfig{});
   constexpr int kSends = 400;
@@ -268,7 +285,7 @@ TEST(Vcan, InterfaceDownIsDetected) {
   CanActuatorBus fcs(*ta, CanBusConfig{});
   ASSERT_EQ(fcs.send(ActuatorCommand{}), SendResult::kSent);
   if (sh(std::string("ip link set ") + kIf + " down") != 0)
-    GTEST_SKIP() << "cannot set link";
+    SKIP_OR_FAIL_IN_GUEST("cannot set link");
   const SendResult down = fcs.send(ActuatorCommand{});
   fcs.poll(mono_ns());
   sh(std::string("ip link set ") + kIf + " up");
