@@ -5,7 +5,8 @@
 //   - roll-rate loop crossover 2.5 rad/s and pitch-rate loop crossover 4.5 rad/s (within 10 %),
 //     each broken at its actuator input with the loops closed before it,
 //   - a stable closed loop with positive phase margin in both PI loops.
-// The `Design` test repeats the search that produced those gains and prints it.
+// `SuccessiveLoopClosure` repeats the search that produced those gains, prints them and asserts
+// that it gives the shipped ones.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -249,6 +250,14 @@ TEST(SasDesign, SuccessiveLoopClosure) {
   std::printf("yaw_damper_gain %.4f (zeta %.3f)\nroll kp %.5f ki %.5f\npitch kp %.5f ki %.5f\n",
               best_k, best_z, d.roll.kp, d.roll.ki, d.pitch.kp, d.pitch.ki);
   EXPECT_GT(best_z, 0.35);
+  // The search reproduces the shipped gains (fcs/config/fcs.json): the yaw gain is a point of
+  // the 0.02 scan grid, the PI gains are shipped to 4 decimals (half a unit of the last place).
+  EXPECT_NEAR(best_k, s.yaw_damper_gain, 1e-9);
+  constexpr double kShippedDigits = 5e-5;
+  EXPECT_NEAR(d.roll.kp, s.roll.kp, kShippedDigits);
+  EXPECT_NEAR(d.roll.ki, s.roll.ki, kShippedDigits);
+  EXPECT_NEAR(d.pitch.kp, s.pitch.kp, kShippedDigits);
+  EXPECT_NEAR(d.pitch.ki, s.pitch.ki, kShippedDigits);
 }
 
 }  // namespace
