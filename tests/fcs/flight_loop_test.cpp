@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <vector>
@@ -85,7 +86,20 @@ TEST(FlightLoop, NoAllocationOverTenThousandStepsWithHal) {
   }
   EXPECT_TRUE(check.clean()) << check.allocations() << " allocations, " << check.bytes()
                              << " bytes";
-  EXPECT_TRUE(platform::AllocationCounter::counts_malloc() || true);
+  // The clean region above only means something if the guard sees allocations in this binary:
+  // one operator new, and where malloc is interposed (not under ASan/TSan) one malloc.
+  {
+    const platform::ScopedAllocationCheck probe;
+    int* volatile object = new int(0);  // volatile: neither call can be elided
+    delete object;
+    EXPECT_EQ(probe.allocations(), 1u) << "the allocation guard does not see operator new";
+  }
+  if (platform::AllocationCounter::counts_malloc()) {
+    const platform::ScopedAllocationCheck probe;
+    void* volatile block = std::malloc(64);
+    std::free(block);
+    EXPECT_EQ(probe.allocations(), 1u) << "the allocation guard does not see malloc";
+  }
   EXPECT_GT(drained, 9000u);
   EXPECT_EQ(h.loop().counters().steps.load(), 10'100u);
   EXPECT_EQ(h.loop().gains().version(), 2u);
