@@ -3,9 +3,8 @@
 //     stick centred, nothing saturated), so the eigenvalues judge the law the loop really runs;
 //   - on the full aeroelastic reference aircraft at 250 Hz the shipped SAS gives a stable loop
 //     with exactly two neutral poles (bank and pitch attitude: each PI integrator is minus an
-//     attitude) and spectral radius 0.999387 (the auto-throttle/phugoid pole at s = -0.153; the
-//     same figure as an independent numpy/scipy closure of the exported model, see
-//     fcs/docs/sas_design.md);
+//     attitude) and spectral radius 0.999387 (the auto-throttle/phugoid pole at s = -0.153),
+//     recomputed here by a separate ZOH and closure of the model;
 //   - a pitch loop of the wrong sign is judged unstable, and a wrongly sized G is refused;
 //   - the pole tracker returns the open-loop structural poles exactly when nothing is closed,
 //     and the SAS alone moves them little (it is designed on the rigid body).
@@ -13,7 +12,9 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <complex>
 #include <random>
+#include <unsupported/Eigen/MatrixFunctions>
 #include <vector>
 
 #include "fcs/app/closed_loop.hpp"
@@ -65,6 +66,31 @@ TEST(SasLinearModel, ReproducesTheLoopsSasStepForStep) {
   EXPECT_LT(worst, 1e-12);
 }
 
+// The SAS-only loop's spectral radius computed apart from closed_loop_verdict: ZOH as the
+// exponential of [[A B], [0 0]] dt, the SAS as matrices (equal to the loop's law, test above),
+// closed directly (u = Cs z + Ds C x: the SAS reads no channel with feed-through, checked), the
+// largest |z| of the poles that are not at z = 1.
+double spectral_radius_of_sas_loop(const lti::StateSpace& plant, const FcsConfig& cfg) {
+  const double dt = cfg.loop.period_s;
+  const Eigen::Index n = plant.states(), m = plant.inputs();
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n + m, n + m);
+  M.topLeftCorner(n, n) = plant.A * dt;
+  M.topRightCorner(n, m) = plant.B * dt;
+  const Eigen::MatrixXd E = M.exp();
+  const Eigen::MatrixXd Ad = E.topLeftCorner(n, n), Bd = E.topRightCorner(n, m);
+  const SasLinearModel k = sas_linear_model(cfg.sas, dt, static_cast<std::size_t>(plant.outputs()));
+  EXPECT_TRUE((k.D * plant.D).isZero(0.0)) << "the SAS reads a channel with feed-through";
+  const Eigen::Index nz = k.A.rows();
+  Eigen::MatrixXd Acl(n + nz, n + nz);
+  Acl << Ad + Bd * k.D * plant.C, Bd * k.C, k.B * plant.C, k.A;
+  double radius = 0.0;
+  for (const std::complex<double> z : Acl.eigenvalues()) {
+    if (std::abs(z - 1.0) >= 1e-7)
+      radius = std::max(radius, std::abs(z));
+  }
+  return radius;
+}
+
 TEST(ClosedLoopVerdict, ShippedSasOnTheReferenceAircraftIsStable) {
   const FcsConfig cfg = shipped();
   const plant::AircraftModel& a = plant::reference_aircraft();
@@ -73,7 +99,11 @@ TEST(ClosedLoopVerdict, ShippedSasOnTheReferenceAircraftIsStable) {
   ASSERT_TRUE(v.ok()) << v.error().message;
   EXPECT_TRUE(v->stable) << v->reason;
   EXPECT_EQ(v->neutral, 2);
-  EXPECT_NEAR(v->spectral_radius, 0.999387, 2e-6);
+  const double radius = spectral_radius_of_sas_loop(a.continuous, cfg);
+  EXPECT_NEAR(v->spectral_radius, radius, 1e-9);
+  // The figure fcs/app/README.md quotes: the auto-throttle/phugoid pole at s = -0.153.
+  EXPECT_NEAR(radius, 0.999387, 2e-6);
+  EXPECT_NEAR(std::log(radius) / cfg.loop.period_s, -0.153, 5e-4);
   EXPECT_EQ(v->poles.size(), static_cast<std::size_t>(a.continuous.states() + 5));
 }
 
