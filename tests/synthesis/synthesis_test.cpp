@@ -164,9 +164,34 @@ TEST(Synthesis, DeterministicAndExactDcOption) {
   o.alpha_rule = AlphaRule::exact_dc;
   auto dc = synthesize(sys, o);
   ASSERT_TRUE(dc.ok()) << dc.error().message;
-  // Exact DC: the blended loop of the designed mode has zero DC gain on the non-rigid part.
   const Verdict v = validate(sys, dc.value(), o);
   EXPECT_TRUE(v.valid) << v.failures();
+}
+
+// exact_dc zeroes the DC gain of the designed mode's blended response L C (sI - A)^-1 B K. The
+// blend carries no rigid-body output (L C V = 0), so that is its non-rigid part's DC gain; it is
+// taken relative to ||L C|| ||A^-1 B K||. On 20 sensors the blend cannot isolate the mode, so
+// the default rule leaves a DC gain (2e-4 relative) for exact_dc to remove; on the 24 of the
+// default model both rules give ~1e-16 and could not tell the option from its absence.
+TEST(Synthesis, ExactDcZeroesTheBlendedDcGain) {
+  test::SyntheticSpec spec;
+  spec.sensors = 20;
+  const lti::StateSpace sys = test::make_aeroelastic_model(spec);
+  SynthesisOptions o;
+  o.targets.frequencies_hz = {8.0};
+  const auto relative_dc = [&](AlphaRule rule) {
+    o.alpha_rule = rule;
+    const auto gains = synthesize(sys, o);
+    if (!gains.ok() || gains->modes.size() != 1) {
+      ADD_FAILURE() << (gains.ok() ? "not one mode designed" : gains.error().message);
+      return std::numeric_limits<double>::quiet_NaN();
+    }
+    const ModeGain& g = gains->modes[0];
+    const Eigen::VectorXd x = sys.A.fullPivLu().solve(sys.B * g.K);
+    return std::abs((g.L * sys.C * x).value()) / ((g.L * sys.C).norm() * x.norm());
+  };
+  EXPECT_LT(relative_dc(AlphaRule::exact_dc), 1e-12);
+  EXPECT_GT(relative_dc(AlphaRule::zero_at_origin), 1e-5);
 }
 
 TEST(Synthesis, ModalFilterBlendIsValid) {
