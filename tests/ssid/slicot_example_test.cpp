@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <complex>
 #include <fstream>
 #include <vector>
@@ -109,7 +110,9 @@ TEST(SlicotIb01, PolesAndMarkovParametersMatchIb01bdAndIb01cd) {
   EXPECT_NEAR(got[3].real(), 0.9611, 1e-3);
 
   // Markov parameters D, C B, C A B, ... (basis-free).
-  EXPECT_NEAR(id->model.D(0, 0), dd, 2e-3);
+  // IB01CD prints D to 4 decimals: the reference is -0.0018 +- 0.00005, 2.8 % of it (a D of 0,
+  // or of the wrong sign, is 100 % or more off). Identified here: -0.0018247 (1.4 %).
+  EXPECT_LT(std::abs(id->model.D(0, 0) - dd) / std::abs(dd), 0.028) << id->model.D(0, 0);
   Eigen::MatrixXd ak = Eigen::MatrixXd::Identity(4, 4), akr = Eigen::MatrixXd::Identity(4, 4);
   for (int k = 0; k < 20; ++k) {
     const double hr = c * akr * b;
