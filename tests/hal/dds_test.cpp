@@ -1,7 +1,8 @@
 // Sensor and pilot samples over Cyclone DDS on the loopback-only configuration, each test on its
 // own domain id (derived from the process id) so parallel runs do not hear each other: values
 // and validity bits arrive bit-exact, the newest sample wins, stale sequences are rejected,
-// latest() does not allocate, and a second process echoes samples over lo (one-way latency).
+// latest() does not allocate, and a second process echoes samples over lo: every one comes back,
+// in order and intact, stamped between its publication and its return (one-way latency printed).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <time.h>
@@ -177,33 +178,51 @@ TEST(DdsLink, SecondProcessOverLoopbackOneWayLatency) {
     echoed = (*sub)->latest(got);
   }
   ASSERT_TRUE(echoed) << "no echo within 10 s";
+  // What the link controls, not the host's latency (a shared VM stalls): every sample comes back,
+  // never one older than the last seen nor one not yet sent, with its content intact, and the
+  // echo's receive stamp (the same CLOCK_MONOTONIC) lies between our publication and our read.
+  constexpr int kSamples = 200;
   std::vector<double> one_way_us;
   std::vector<double> rtt_us;
-  for (int i = 0; i < 200; ++i) {
+  std::uint64_t last_seen = got.sequence;
+  for (int i = 0; i < kSamples; ++i) {
     const SensorSample s = make_sample(++seq);
     (*pub)->publish(s);
-    const std::int64_t end = mono_ns() + 200'000'000;
-    while (mono_ns() < end && !((*sub)->latest(got) && got.sequence == s.sequence)) {
+    // 2 s: a stall of the host delays a sample on lo, it does not lose it.
+    const std::int64_t end = mono_ns() + 2'000'000'000;
+    bool back = false;
+    while (!back && mono_ns() < end) {
+      if ((*sub)->latest(got)) {
+        ASSERT_GE(got.sequence, last_seen) << "an older sample after a newer one";
+        ASSERT_LE(got.sequence, s.sequence) << "the echo of a sample not yet sent";
+        last_seen = got.sequence;
+        back = got.sequence == s.sequence;
+      }
     }
-    if (got.sequence != s.sequence)
-      continue;  // best effort: a lost sample is not an error
-    rtt_us.push_back(static_cast<double>(mono_ns() - s.publish_time_ns) / 1e3);
-    one_way_us.push_back((got.values[kMaxSensors - 1] - static_cast<double>(s.publish_time_ns)) /
-                         1e3);
-    EXPECT_EQ(got.values[5], s.values[5]);
+    const std::int64_t read_ns = mono_ns();
+    ASSERT_TRUE(back) << "sample " << s.sequence << " did not come back within 2 s";
+    ASSERT_EQ(got.count, s.count);
+    EXPECT_EQ(got.publish_time_ns, s.publish_time_ns);
+    EXPECT_EQ(got.valid, s.valid);
+    for (std::size_t j = 0; j < s.count; ++j) {
+      ASSERT_EQ(got.values[j], s.values[j]) << "sample " << s.sequence << " channel " << j;
+    }
+    const double echo_ns = got.values[kMaxSensors - 1];
+    EXPECT_GT(echo_ns, static_cast<double>(s.publish_time_ns)) << "sample " << s.sequence;
+    EXPECT_LT(echo_ns, static_cast<double>(read_ns)) << "sample " << s.sequence;
+    rtt_us.push_back(static_cast<double>(read_ns - s.publish_time_ns) / 1e3);
+    one_way_us.push_back((echo_ns - static_cast<double>(s.publish_time_ns)) / 1e3);
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
-  ASSERT_GE(one_way_us.size(), 180u) << "more than 10 % of samples lost on lo";
   std::sort(one_way_us.begin(), one_way_us.end());
   std::sort(rtt_us.begin(), rtt_us.end());
   const double p50 = one_way_us[one_way_us.size() / 2];
   const double p99 = one_way_us[one_way_us.size() * 99 / 100];
   std::printf(
-      "DDS one-way over lo (1 KB sensor sample, %zu samples): p50 %.0f us, p99 %.0f us; "
-      "round trip p50 %.0f us\n",
-      one_way_us.size(), p50, p99, rtt_us[rtt_us.size() / 2]);
+      "DDS one-way over lo (1 KB sensor sample, %zu samples): p50 %.0f us, p99 %.0f us, max %.0f "
+      "us; round trip p50 %.0f us\n",
+      one_way_us.size(), p50, p99, one_way_us.back(), rtt_us[rtt_us.size() / 2]);
   RecordProperty("one_way_p50_us", std::to_string(p50));
-  EXPECT_GT(p50, 0.0);
 }
 
 }  // namespace
