@@ -71,8 +71,17 @@ rc=0
   --check-on "$work/reversed.json" --out "$work/G_reversed.mat" >"$work/synth_reversed.log" 2>&1 ||
   rc=$?
 cat "$work/synth_reversed.log"
-[ "$rc" -eq 4 ] && grep -qF "closed-loop stability on $work/reversed.json: largest real part" \
-  "$work/synth_reversed.log" && [ ! -e "$work/G_reversed.mat" ]
+# Three commands, not an && chain: set -e does not stop on a failure before the last of a chain.
+if [ "$rc" -ne 4 ]; then
+  echo "FAIL: synth --check-on a reversed-actuator model exited $rc, expected 4"
+  exit 1
+fi
+grep -qF "closed-loop stability on $work/reversed.json: largest real part" \
+  "$work/synth_reversed.log"
+if [ -e "$work/G_reversed.mat" ]; then
+  echo "FAIL: synth wrote a gain file for a set that fails --check-on"
+  exit 1
+fi
 # Refused: a donor whose sensors differ (one output renamed), and one without what is asked.
 /usr/bin/python3 - "$work" <<'PY'
 import json, sys
