@@ -4,10 +4,12 @@
 Prints one line per check and 'N passed, N failed'; exit 1 on any failure."""
 import csv
 import json
+import os
 import re
 import sys
 
 work, dbc_path = sys.argv[1], sys.argv[2]
+here = os.path.dirname(os.path.abspath(__file__))
 results = []
 
 
@@ -44,6 +46,10 @@ if "midaas" not in flights:
     print("SKIP MIDAAS comparison (>= 50 % flexible response, <= 5 % tracking): no valid gain file")
 
 for n in flights:
+    status = load(f"{n}.exit.json")
+    if status:
+        check(f"{n}: both processes exit 0", status["fcs"] == 0 and status["plant"] == 0,
+              f"midaas-fcs {status['fcs']}, midaas-plant {status['plant']}")
     if plant[n] and fcs[n]:
         steps = fcs[n]["steps"]
         check(f"{n}: closed loop stable", plant[n]["stable"],
@@ -144,6 +150,12 @@ def first_flag(rows, column, bit):
     return None
 
 
+def fcs_health(key):
+    """A health setting of the config midaas-fcs flies with (fcs.json, // comments allowed)."""
+    with open(f"{here}/../../fcs/config/fcs.json") as f:
+        return json.loads(re.sub(r"//[^\n]*", "", f.read()))["health"][key]
+
+
 def freeze_time(plant_summary, at):
     return plant_summary["t0_monotonic_ns"] * 1e-9 + at
 
@@ -152,8 +164,9 @@ if plant["frozen"] and fcs["frozen"]:
     rows = telemetry("frozen")
     t_flag = first_flag(rows, "flags_ail", 1)
     t_freeze = freeze_time(plant["frozen"], 5.0)
-    ok = t_flag is not None and t_flag - t_freeze <= 0.1
-    check("frozen aileron detected within 100 ms", ok,
+    # Not before the freeze: a flag raised earlier is a false alarm, not a detection.
+    ok = t_flag is not None and t_freeze < t_flag <= t_freeze + 0.1
+    check("frozen aileron detected after the freeze, within 100 ms", ok,
           "not detected" if t_flag is None else f"{1000 * (t_flag - t_freeze):.1f} ms after the freeze")
     others = first_flag(rows, "flags_stab", 0xFF) is None and first_flag(rows, "flags_rud", 0xFF) is None
     check("only the frozen surface is flagged", others, "")
@@ -162,8 +175,12 @@ if plant["unplug"] and fcs["unplug"]:
     rows = telemetry("unplug")
     t_flag = first_flag(rows, "flags_rud", 2)
     t_out = freeze_time(plant["unplug"], 5.0)
-    check("unplugged rudder ECU detected (feedback timeout) and reported",
-          t_flag is not None and fcs["unplug"]["surfaces"][2]["flagged"],
+    # Not before the feedback timeout has run out after the outage (earlier is a false alarm);
+    # at most 50 ms plus one 4 ms loop period after that.
+    timeout_s = fcs_health("feedback_timeout_s")
+    check("unplugged rudder ECU detected (feedback timeout) 0-54 ms after the timeout, reported",
+          t_flag is not None and t_out + timeout_s <= t_flag <= t_out + timeout_s + 0.054
+          and fcs["unplug"]["surfaces"][2]["flagged"],
           "not detected" if t_flag is None else f"{1000 * (t_flag - t_out):.1f} ms after the outage")
 
 if fcs["busoff"]:

@@ -61,10 +61,11 @@ fly() {
     --dds-domain $dom --can vcan0 --summary "$out/$name.fcs.json" --telemetry "$out/$name.csv" \
     $fcs_flags >"$out/$name.fcs.log" 2>&1 &
   local fcs_pid=$!
-  wait $fcs_pid
-  echo "fcs exit $?" >>"$out/$name.fcs.log"
-  wait $plant_pid
-  echo "plant exit $?" >>"$out/$name.plant.log"
+  local fcs_rc=0 plant_rc=0
+  wait $fcs_pid || fcs_rc=$?
+  wait $plant_pid || plant_rc=$?
+  # check_hil.py asserts both are 0.
+  printf '{"fcs": %d, "plant": %d}\n' "$fcs_rc" "$plant_rc" >"$out/$name.exit.json"
   [ -n "$dump_pid" ] && kill "$dump_pid" 2>/dev/null
   wait 2>/dev/null
   return 0
