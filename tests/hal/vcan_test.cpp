@@ -300,9 +300,10 @@ TEST(Vcan, CandumpCaptureDecodesWithTheDbc) {
   REQUIRE_VCAN(tb);
   auto dbc = test::read_dbc(MIDAAS_SOURCE_DIR "/hal/can/midaas.dbc");
   ASSERT_TRUE(dbc) << dbc.error().message;
-  char dir_template[] = "/tmp/midaas-candump-XXXXXX";
-  ASSERT_NE(mkdtemp(dir_template), nullptr);
-  const std::string log = std::string(dir_template) + "/capture.log";
+  // $TMPDIR: the guest's scratch tmpfs inside tools/uml-run.
+  std::string dir = (std::filesystem::temp_directory_path() / "midaas-candump-XXXXXX").string();
+  ASSERT_NE(mkdtemp(dir.data()), nullptr);
+  const std::string log = dir + "/capture.log";
   const pid_t pid = fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {
@@ -400,7 +401,7 @@ TEST(Vcan, CandumpCaptureDecodesWithTheDbc) {
   }
   std::remove(log.c_str());
   std::remove((log + ".err").c_str());
-  rmdir(dir_template);
+  rmdir(dir.c_str());
   EXPECT_EQ(commands, kSteps);
   EXPECT_EQ(feedbacks, 3 * kSteps);
   EXPECT_EQ(heartbeats, 1);
