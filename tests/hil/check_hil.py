@@ -150,10 +150,10 @@ def first_flag(rows, column, bit):
     return None
 
 
-def fcs_health(key):
-    """A health setting of the config midaas-fcs flies with (fcs.json, // comments allowed)."""
+def fcs_setting(section, key):
+    """A setting of the config midaas-fcs flies with (fcs.json, // comments allowed)."""
     with open(f"{here}/../../fcs/config/fcs.json") as f:
-        return json.loads(re.sub(r"//[^\n]*", "", f.read()))["health"][key]
+        return json.loads(re.sub(r"//[^\n]*", "", f.read()))[section][key]
 
 
 def freeze_time(plant_summary, at):
@@ -175,11 +175,15 @@ if plant["unplug"] and fcs["unplug"]:
     rows = telemetry("unplug")
     t_flag = first_flag(rows, "flags_rud", 2)
     t_out = freeze_time(plant["unplug"], 5.0)
-    # Not before the feedback timeout has run out after the outage (earlier is a false alarm);
-    # at most 50 ms plus one 4 ms loop period after that.
-    timeout_s = fcs_health("feedback_timeout_s")
-    check("unplugged rudder ECU detected (feedback timeout) 0-54 ms after the timeout, reported",
-          t_flag is not None and t_out + timeout_s <= t_flag <= t_out + timeout_s + 0.054
+    # Not before the feedback timeout has run out since the ECU's last answer (earlier is a false
+    # alarm), which is for a frame up to one loop period before the outage (measured: 48 and 52 ms
+    # after it in two runs); at most 50 ms plus one period after the timeout.
+    timeout_s = fcs_setting("health", "feedback_timeout_s")
+    period_s = fcs_setting("loop", "period_s")
+    earliest, latest = t_out + timeout_s - period_s, t_out + timeout_s + 0.05 + period_s
+    check("unplugged rudder ECU detected (feedback timeout) no sooner than the timeout allows and "
+          "<= 54 ms after it, reported",
+          t_flag is not None and earliest <= t_flag <= latest
           and fcs["unplug"]["surfaces"][2]["flagged"],
           "not detected" if t_flag is None else f"{1000 * (t_flag - t_out):.1f} ms after the outage")
 
