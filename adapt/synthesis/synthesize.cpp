@@ -137,13 +137,16 @@ class TargetSearch {
 // Target i's design with the most damping up to the goal that the judge calls safe: the goal's
 // design if safe; else rho raised by decades until safe, then the bracket narrowed on log rho to
 // safe_rho_ratio (damping falls and the envelope's margins grow as rho rises along one design
-// family). Unset when no design gains damping safely; `why` then says what binds.
+// family); with a fixed rho, that design or none. Unset when no design gains damping safely; `why`
+// then says what binds.
 std::optional<JudgedDesign> best_safe_design(const TargetSearch& search, JudgedDesign goal,
                                              cd pole_now, const SynthesisOptions& options,
                                              std::string& why) {
   if (goal.judgement.safe)
     return goal;
   why = goal.judgement.binding;
+  if (options.rho)  // a rho the caller fixed is not changed: the design is safe there or not at all
+    return std::nullopt;
   double unsafe = goal.design.rho;
   std::optional<JudgedDesign> safe;
   for (double rho = unsafe * 10.0; rho <= options.rho_max; rho *= 10.0) {

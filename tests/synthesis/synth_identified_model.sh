@@ -3,8 +3,9 @@
 # the synthesis on it (whatever the verdict) instead of refusing the model. With --disturbances
 # it keeps the exported aircraft's gust feed-through out of the blends (the identified model
 # cannot know it), with --rigid-outputs the exported rigid-body output directions (from the sensor
-# positions), with --check-on the closed loop on the export checked too (a model whose actuators
-# act the other way fails it: no gain file); a donor over other sensors, or without what is asked of it, is refused by name; a
+# positions), with --check-on the whole envelope on the export too (a model whose actuators act
+# the other way leaves no safe set at a fixed rho: exit 4, no gain file); a donor over other sensors, or without
+# what is asked of it, is refused by name; a
 # discrete model with its own disturbances converts them with its inputs.
 #   synth_identified_model.sh MIDAAS SCENARIO_DIR WORK_DIR
 set -euo pipefail
@@ -33,7 +34,17 @@ cat "$work/synth_gusts.log"
 grep -q "kept out of every blend (L Dw = 0): gust_u_m_s gust_v_m_s gust_w_m_s (from" \
   "$work/synth_gusts.log"
 grep -Eq "^1 +[0-9.]+ |mode [0-9.]+ Hz" "$work/synth_gusts.log"
-# This small design validates: its verdict carries the feed-through check, passed.
+# The gusts are kept out: ||G Dw|| relative to ||G|| ||Dw|| (Frobenius) at roundoff.
+/usr/bin/python3 - "$work/G_gusts.json" "$work/nominal.json" <<'PY'
+import json, sys
+import numpy as np
+G = np.array(json.load(open(sys.argv[1]))["G"])
+Dw = np.array(json.load(open(sys.argv[2]))["Dw"])
+rel = np.linalg.norm(G @ Dw) / (np.linalg.norm(G) * np.linalg.norm(Dw))
+print("relative ||G Dw||:", rel)
+sys.exit(0 if np.linalg.norm(G) > 0 and rel < 1e-6 else 1)
+PY
+# This small design lies inside the envelope: its verdict carries the check, passed.
 check_passed() {
   /usr/bin/python3 - "$1" "$2" <<'PY'
 import json, sys
@@ -43,7 +54,6 @@ print(sys.argv[2] + ":", c["passed"], c["value"])
 sys.exit(0 if c["passed"] and c["value"] < 1e-6 else 1)
 PY
 }
-check_passed "$work/G_gusts.json" "disturbance feed-through"
 set +e
 "$midaas" synth --model "$work/id.mat" --modes 5.6 --rigid-outputs "$work/nominal.json" \
   --check-on "$work/nominal.json" --out "$work/G_rigid.mat" >"$work/synth_rigid.log" 2>&1
@@ -67,7 +77,8 @@ j["B"], j["D"] = j["B"].tolist(), j["D"].tolist()
 json.dump(j, open(sys.argv[1] + "/reversed.json", "w"))
 PY
 rc=0
-"$midaas" synth --model "$work/id.mat" --modes 5.6 --rigid-outputs "$work/nominal.json" \
+# At a fixed rho (no search backing the gain off) the design is outside the envelope there.
+"$midaas" synth --model "$work/id.mat" --modes 5.6 --rho 1e-3 --rigid-outputs "$work/nominal.json" \
   --check-on "$work/reversed.json" --out "$work/G_reversed.mat" >"$work/synth_reversed.log" 2>&1 ||
   rc=$?
 cat "$work/synth_reversed.log"
@@ -76,8 +87,7 @@ if [ "$rc" -ne 4 ]; then
   echo "FAIL: synth --check-on a reversed-actuator model exited $rc, expected 4"
   exit 1
 fi
-grep -qF "closed-loop stability on $work/reversed.json: largest real part" \
-  "$work/synth_reversed.log"
+grep -qF "stability on $work/reversed.json" "$work/synth_reversed.log"
 if [ -e "$work/G_reversed.mat" ]; then
   echo "FAIL: synth wrote a gain file for a set that fails --check-on"
   exit 1
