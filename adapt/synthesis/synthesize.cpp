@@ -606,16 +606,20 @@ Result<std::vector<TargetFront>> tradeoff_fronts(const lti::StateSpace& sys,
   for (size_t i = 0; i < pre.targets.size(); ++i) {
     TargetFront front{pre.targets[i], {}};
     const TargetSearch search(problem, model, none, open, problem.others, i, options);
-    // From a decade more gain than the goal needs (or the gain bound) to four decades less.
+    // In half decades from a decade more gain than the goal needs (or the gain bound) until the
+    // target gains less than min_damping_gain.
     auto goal = search.at(std::nullopt);
     const double rho0 = goal.ok() ? goal->design.rho : options.rho_initial;
     for (int k = 0; k < points; ++k) {
-      const double rho = rho0 * std::pow(10.0, -1.0 + 5.0 * k / std::max(1, points - 1));
-      auto d = search.at(std::clamp(rho, options.rho_min, options.rho_max));
+      const double rho =
+          std::clamp(rho0 * std::pow(10.0, -1.0 + 0.5 * k), options.rho_min, options.rho_max);
+      auto d = search.at(rho);
       if (!d.ok())
         continue;
-      front.points.push_back(
-          {d->design.rho, damping_of(d->design.pole_closed), d->design.K.norm(), d->judgement});
+      const double zeta = damping_of(d->design.pole_closed);
+      front.points.push_back({d->design.rho, zeta, d->design.K.norm(), d->judgement});
+      if (zeta < pre.targets[i].damping + options.min_damping_gain || rho >= options.rho_max)
+        break;
     }
     out.push_back(std::move(front));
   }

@@ -88,8 +88,9 @@ Result<GainSet> synthesize(const lti::StateSpace& sys, const SynthesisOptions& o
                            const CandidateJudge& judge = {});
 
 // The trade-off front of each target (`midaas synth --tradeoff`): designed alone on the open
-// loop along its design family, rho from a decade below the goal's to four decades above, each
-// point with its damping, ||K|| and the judge's margins (spill-over, surface activity).
+// loop along its design family, rho in half decades from a decade below the goal's until the
+// target gains less than min_damping_gain (at most `points`), each point with its damping, ||K||
+// and the judge's margins (spill-over, surface activity).
 struct FrontPoint {
   double rho = 0.0;
   double zeta = 0.0;
@@ -104,6 +105,6 @@ Result<std::vector<TargetFront>> tradeoff_fronts(const lti::StateSpace& sys,
                                                  const SynthesisOptions& options,
                                                  const lti::Disturbances& disturbances,
                                                  const Eigen::MatrixXd& rigid_outputs,
-                                                 const CandidateJudge& judge, int points = 16);
+                                                 const CandidateJudge& judge, int points = 24);
 
 }  // namespace midaas::synthesis

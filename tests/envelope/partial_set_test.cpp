@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "adapt/envelope/candidate_envelope.hpp"
+#include "adapt/envelope/validation.hpp"
 #include "adapt/synthesis/synthesize.hpp"
 #include "tests/synthesis/synthetic_models.hpp"
 
@@ -84,6 +85,26 @@ TEST(PartialSet, WithoutAJudgeTheGoalAloneIsDesigned) {
   EXPECT_EQ(plain->G, passing->G) << "a judge that passes everything changes nothing";
   for (const auto& m : plain->modes)
     EXPECT_EQ(m.status, GoalStatus::met);
+}
+
+// An unstable (flutter) mode is designed first and stabilised inside the envelope: the default
+// synthesis with the envelope's judge gives a safe set whose closed loop is stable.
+TEST(PartialSet, AFlutterModeIsStabilisedInsideTheEnvelope) {
+  test::SyntheticSpec spec;
+  spec.modes[1].zeta = -0.03;  // 8 Hz flutter
+  const lti::StateSpace sys = test::make_aeroelastic_model(spec);
+  ASSERT_GT(sys.A.eigenvalues().real().maxCoeff(), 0.0);
+  const SynthesisOptions o;
+  auto judge = CandidateEnvelope::create(sys, {}, {}, {}, o);
+  ASSERT_TRUE(judge.ok()) << judge.error().message;
+  auto g = synthesis::synthesize(sys, o, {}, {}, judge->judge());
+  ASSERT_TRUE(g.ok()) << g.error().message;
+  ASSERT_FALSE(g->modes.empty());
+  EXPECT_NEAR(g->modes[0].target.frequency_hz, 8.0, 0.3);
+  EXPECT_GT(g->modes[0].target.pole.real(), 0.0);
+  const Verdict v = validate(sys, *g, o);
+  EXPECT_TRUE(v.valid) << v.failures();
+  EXPECT_LT(v.closed_loop_abscissa, 0.0);
 }
 
 // Explicit frequencies pick the nearest structural mode whatever its damping, and only within the
