@@ -64,6 +64,13 @@ json gain_set_to_json(const GainSet& gains, const Verdict& verdict) {
     e["kl_iterations"] = m.design.kl_iterations;
     e["sign_cycle"] = m.design.sign_cycle;
     e["status"] = goal_status_name(m.status);
+    // The damping the verdict found with the whole set (null when it did not track the mode).
+    json closed = nullptr;
+    for (const TrackedMode& t : verdict.structural) {
+      if (std::abs(t.open - m.target.pole) <= 1e-6 * std::abs(t.open))
+        closed = damping_of(t.closed);
+    }
+    e["damping_closed"] = closed;
     e["binding"] = m.binding;
     e["K"] = row(m.K.transpose());
     e["L"] = row(m.L);

@@ -73,7 +73,7 @@ struct SynthesisOptions {
   double rho_initial = 1.0;
   double rho_ratio_tolerance = 1.02;  // the rho search stops at hi/lo below this
   double safe_rho_ratio = 1.2;        // the search for the best safe damping stops at hi/lo below
-  double min_damping_gain = 1e-3;     // a target gaining less damping safely is left out
+  double min_damping_gain = 0.005;    // a target gaining less damping safely is left out
   double max_mode_gain = 1e3;         // ||K_i|| bound in the rho search
   AlphaRule alpha_rule = AlphaRule::zero_at_origin;
   BlendRule blend_rule = BlendRule::automatic;  // the fit; the modal filter where it falls short

@@ -263,6 +263,10 @@ int main(int argc, char** argv) {
     j["max_modal_velocity"] = truth.max_modal_velocity;
     j["max_thrust_n"] = truth.max_thrust_n;
     j["mode_velocity_rms"] = truth.mode_velocity_rms;
+    std::vector<double> mode_hz;  // the modes of the model flown at the end, in config order
+    for (const auto& m : station->model().modes)
+      mode_hz.push_back(m.hz);
+    j["mode_hz"] = mode_hz;
     j["mode_accel_rms"] = truth.mode_accel_rms;
     j["lockstep_timeouts"] = lockstep_timeouts;
     j["t0_monotonic_ns"] = t0_ns;

@@ -60,10 +60,23 @@ for n in flights:
               f"{plant[n]['commands']} commands")
 
 if plant["sas"] and plant["midaas"]:
-    fs, fm = plant["sas"]["flex_accel_rms"], plant["midaas"]["flex_accel_rms"]
     ts, tm = plant["sas"]["tracking_rms"], plant["midaas"]["tracking_rms"]
-    check("MIDAAS cuts the flexible response >= 50 %", fm <= 0.5 * fs,
-          f"flex accel RMS {fs:.4g} -> {fm:.4g} m/s^2 ({100 * (1 - fm / fs):.1f} % less)")
+    # The resonant response (issue 11): each mode the gain set reaches zeta >= 0.10 for (its own
+    # verdict, on the export the plant flies) has its modal-velocity RMS >= 40 % lower.
+    gain_set = json.load(open(os.path.join(work, "G.json")))
+    hz = plant["sas"]["mode_hz"]
+    damped = 0
+    for m in gain_set["modes"]:
+        if (m["damping_closed"] or 0.0) < 0.10:
+            print(f"INFO {m['frequency_hz']:.2f} Hz designed to zeta {m['damping_closed']} "
+                  "< 0.10: not judged")
+            continue
+        damped += 1
+        k = min(range(len(hz)), key=lambda i: abs(hz[i] - m["frequency_hz"]))
+        v0, v1 = plant["sas"]["mode_velocity_rms"][k], plant["midaas"]["mode_velocity_rms"][k]
+        check(f"MIDAAS cuts the {hz[k]:.2f} Hz resonant response >= 40 %", v1 <= 0.6 * v0,
+              f"modal velocity RMS {v0:.4g} -> {v1:.4g} ({100 * (1 - v1 / v0):.1f} % less)")
+    check("the gain set takes at least one mode to zeta >= 0.10", damped >= 1, f"{damped} modes")
     check("rigid-body tracking error changes <= 5 %", abs(tm - ts) <= 0.05 * ts,
           f"tracking RMS {ts:.4g} -> {tm:.4g} rad/s ({100 * (tm - ts) / ts:+.2f} %)")
     check("gain set adopted", fcs["midaas"]["gain_version"] == 1 and fcs["sas"]["gain_version"] == 0,

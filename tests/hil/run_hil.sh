@@ -22,11 +22,12 @@ if [ "$mode" = native ]; then
   fi
 fi
 "$bin/midaas" model export --aircraft fa18c --config full-stores --out "$work/model.mat" >/dev/null
-# No valid gain set (synthesis refuses to write one): the SAS-only flights still run and the
-# MIDAAS comparison is reported as not checked.
+# The default set (exit 0: goals met, 5: a safe set short of a goal). No safe set: the SAS-only
+# flights still run and the MIDAAS comparison is reported as not checked.
 gains=$work/G.mat
-if ! "$bin/midaas" synth --model "$work/model.mat" --out "$gains" >"$work/synth.log" 2>&1 ||
-  [ ! -f "$gains" ]; then
+rc=0
+"$bin/midaas" synth --model "$work/model.mat" --out "$gains" >"$work/synth.log" 2>&1 || rc=$?
+if { [ "$rc" -ne 0 ] && [ "$rc" -ne 5 ]; } || [ ! -f "$gains" ]; then
   tail -n 3 "$work/synth.log"
   echo "midaas synth wrote no valid gain file: SAS-only flights, MIDAAS comparison not checked"
   gains=none
