@@ -1,8 +1,10 @@
-# The composition root: gain-file reading and the telemetry writer (midaas::fcs_app, shared with
-# `midaas fly`), and the midaas-fcs executable that wires the loop to SocketCAN and Cyclone DDS.
+# The composition root: gain-file reading, the telemetry writer, the loop's RT thread and the
+# systemd heartbeat (midaas::fcs_app, shared with `midaas fly`), and the midaas-fcs executable
+# that wires the loop to SocketCAN and Cyclone DDS.
 midaas_library(NAME midaas_fcs_app ALIAS midaas::fcs_app
-               SOURCES gain_file.cpp telemetry_writer.cpp closed_loop.cpp
-               DEPS midaas::fcs midaas::lti nlohmann_json::nlohmann_json Threads::Threads)
+               SOURCES gain_file.cpp telemetry_writer.cpp closed_loop.cpp loop_thread.cpp
+                       service_heartbeat.cpp
+               DEPS midaas::fcs midaas::lti midaas::platform nlohmann_json::nlohmann_json Threads::Threads)
 
 if(TARGET midaas::hal_dds)
   add_executable(midaas-fcs main.cpp)

@@ -1,7 +1,8 @@
 // midaas-fcs: the flight computer process. The composition root: the only place that names
 // concrete transports (SocketCAN actuators, Cyclone DDS sensors and pilot) and reads the gain
 // file (.mat via adapt/lti). The loop runs on its own SCHED_FIFO thread pinned to its core with
-// memory locked; telemetry is written by a normal thread draining the SPSC ring.
+// memory locked, taken first: without them it refuses to fly (unless --allow-non-rt or
+// loop.allow_non_rt); telemetry is written by a normal thread draining the SPSC ring.
 //
 //   midaas-fcs [--config fcs.json] [--gains G.mat] [--can vcan0] [--dds-domain 0]
 //              [--dds-loopback] [--duration S] [--telemetry run.csv] [--summary out.json]
@@ -20,13 +21,15 @@
 #include <thread>
 
 #include "fcs/app/gain_file.hpp"
+#include "fcs/app/loop_thread.hpp"
+#include "fcs/app/service_heartbeat.hpp"
 #include "fcs/app/telemetry_writer.hpp"
 #include "fcs/config/fcs_config.hpp"
 #include "fcs/loop/flight_loop.hpp"
 #include "hal/can/can_actuator_bus.hpp"
 #include "hal/can/socketcan_transport.hpp"
 #include "hal/dds/dds_link.hpp"
-#include "platform/rt/rt_thread.hpp"
+#include "platform/service/service_notifier.hpp"
 #include "platform/timing/monotonic_clock.hpp"
 #include "platform/timing/periodic_timer.hpp"
 #include "platform/timing/stepped_clock.hpp"
@@ -68,7 +71,8 @@ int main(int argc, char** argv) {
   app.add_option("--duration", duration, "seconds to fly, 0 = until SIGINT/SIGTERM");
   app.add_option("--telemetry", telemetry_path, "telemetry CSV written at exit");
   app.add_option("--summary", summary_path, "summary JSON written at exit");
-  app.add_flag("--allow-non-rt", allow_non_rt, "run without SCHED_FIFO/affinity/mlock (dev)");
+  app.add_flag("--allow-non-rt", allow_non_rt,
+               "fly when SCHED_FIFO/affinity/mlock is refused (dev; also loop.allow_non_rt)");
   int cpu_override = -2;
   app.add_option("--cpu", cpu_override, "core of the loop thread (overrides loop.cpu; -1: no pin)");
   app.add_flag("--lockstep", lockstep,
@@ -91,6 +95,32 @@ int main(int argc, char** argv) {
   if (!telemetry_path.empty())
     c.transport.telemetry_file = telemetry_path;
   const std::size_t p = c.loop.sensor_count;
+
+  platform::RtConfig rt;
+  rt.fifo_priority = c.loop.priority;
+  if (c.loop.cpu >= 0)
+    rt.cpu = c.loop.cpu;
+  rt.allow_non_rt = allow_non_rt || c.loop.allow_non_rt;
+  auto loop_thread = fcs::LoopThread::start(rt);
+  if (!loop_thread.ok()) {
+    const std::string pin =
+        c.loop.cpu >= 0 ? "CPU " + std::to_string(c.loop.cpu) + " from loop.cpu" : "no CPU pin";
+    return fail("refusing to fly without its real-time settings (SCHED_FIFO " +
+                std::to_string(c.loop.priority) + " from loop.priority, " + pin +
+                ", mlockall): " + loop_thread.error().message +
+                "; to fly without them (development only) pass --allow-non-rt or set "
+                "loop.allow_non_rt in " +
+                config_path);
+  }
+  for (const auto& w : loop_thread->report().warnings) {
+    std::fprintf(stderr, "midaas-fcs: warning: %s\n", w.c_str());
+  }
+  auto notifier = platform::ServiceNotifier::from_environment();
+  if (!notifier.ok())
+    return fail(notifier.error().message);
+  auto watchdog = platform::watchdog_interval_from_environment();
+  if (!watchdog.ok())
+    return fail(watchdog.error().message);
 
   // Everything is opened and sized here, before the loop starts.
   auto slot = std::make_unique<fcs::GainSlot>();
@@ -146,11 +176,6 @@ int main(int argc, char** argv) {
   const std::uint64_t max_steps =
       duration > 0 ? static_cast<std::uint64_t>(duration / c.loop.period_s + 0.5) : 0;
 
-  platform::RtConfig rt;
-  rt.fifo_priority = c.loop.priority;
-  if (c.loop.cpu >= 0)
-    rt.cpu = c.loop.cpu;
-  rt.allow_non_rt = allow_non_rt;
   auto body = [&] {
     if (!lockstep) {
       timer.start();
@@ -192,15 +217,12 @@ int main(int argc, char** argv) {
       ++done;
     }
   };
-  auto rt_thread = platform::start_rt_thread(rt, body);
-  if (!rt_thread.ok()) {
-    writer.stop();
-    return fail(rt_thread.error().message);
+  {
+    // Off the loop thread: systemd hears READY=1 after the first step and WATCHDOG=1 while the
+    // loop keeps stepping.
+    fcs::ServiceHeartbeat heartbeat(notifier.value(), loop->counters().steps, *watchdog);
+    loop_thread->fly(body);
   }
-  for (const auto& w : rt_thread->report.warnings) {
-    std::fprintf(stderr, "midaas-fcs: warning: %s\n", w.c_str());
-  }
-  rt_thread->thread.join();
   writer.stop();
 
   const fcs::LoopCounters& n = loop->counters();

@@ -117,6 +117,7 @@ void read_config(const Reader& root, FcsConfig& c) {
   loop.integer("cpu", c.loop.cpu, -1, 1023);
   loop.integer("priority", c.loop.priority, 1, 99);
   loop.integer("sensor_count", c.loop.sensor_count, 1, static_cast<long long>(kMaxSensors));
+  loop.boolean("allow_non_rt", c.loop.allow_non_rt);
 
   const Reader sas = root.child("sas");
   SasConfig& s = c.sas;

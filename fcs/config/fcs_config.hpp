@@ -69,6 +69,9 @@ struct LoopConfig {
   int cpu = 1;
   int priority = 80;
   std::size_t sensor_count = 81;
+  // Fly even when SCHED_FIFO, the CPU pin or mlockall is refused (development hosts only):
+  // each refusal is then printed as a warning instead of stopping midaas-fcs.
+  bool allow_non_rt = false;
 };
 
 struct TransportConfig {
