@@ -36,8 +36,8 @@ if(CMAKE_SYSTEM_PROCESSOR STREQUAL "aarch64")
 elseif(CMAKE_SYSTEM_PROCESSOR STREQUAL "x86_64")
   set(CPACK_DEBIAN_PACKAGE_ARCHITECTURE amd64)
 endif()
-# Depends: the executables' shared libraries (dpkg-shlibdeps; for arm64 run cpack with
-# DEB_HOST_ARCH=arm64 so that it reads the arm64 packages' shlibs), and ip for midaas-can-up.
+# Depends: the executables' shared libraries (dpkg-shlibdeps, which finds the arm64 ones through
+# the multiarch packages too), and ip for midaas-can-up.
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "iproute2")
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "can-utils, rt-tests")

@@ -1,10 +1,14 @@
 # Deployment: the flight computer's refusal to fly without its real-time settings, and its
 # override (fcs/app/README.md).
+# The scripts that run a program of this build prefix it with $MIDAAS_EMULATOR (qemu-aarch64 in the
+# cross build), which also tells tools/test --target aarch64 that they can run there.
+list(JOIN CMAKE_CROSSCOMPILING_EMULATOR " " emulator)
 if(TARGET midaas-fcs)
   add_test(NAME fcs_refuses_without_rt
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fcs_rt_refusal.sh $<TARGET_FILE:midaas-fcs>
                    ${CMAKE_CURRENT_BINARY_DIR}/rt_refusal)
-  set_tests_properties(fcs_refuses_without_rt PROPERTIES LABELS integration TIMEOUT 60)
+  set_tests_properties(fcs_refuses_without_rt PROPERTIES LABELS integration TIMEOUT 60
+                       ENVIRONMENT "MIDAAS_EMULATOR=${emulator}")
   # The override's flight needs a CAN interface: the User Mode Linux guest's vcan0.
   add_test(NAME fcs_flies_with_allow_non_rt_uml
            COMMAND ${PROJECT_SOURCE_DIR}/tools/uml-run --timeout 120 --
@@ -22,5 +26,6 @@ if(TARGET midaas-fcs AND TARGET midaas-plant AND TARGET midaas)
   add_test(NAME deploy_deb_package
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deb_package.sh ${CMAKE_BINARY_DIR}
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/deb_package)
-  set_tests_properties(deploy_deb_package PROPERTIES LABELS integration TIMEOUT 300)
+  set_tests_properties(deploy_deb_package PROPERTIES LABELS integration TIMEOUT 300
+                       ENVIRONMENT "MIDAAS_EMULATOR=${emulator}")
 endif()

@@ -3,9 +3,12 @@
 # executables, the default config under /etc (conffiles), the systemd units with their real-time
 # settings and watchdog, the control fields; the units pass `systemd-analyze verify` in the
 # unpacked tree; the packaged midaas-fcs reads the packaged config.
-#   deb_package.sh BUILD_DIR SOURCE_DIR OUT_DIR
+#   [MIDAAS_EMULATOR=qemu-aarch64] deb_package.sh BUILD_DIR SOURCE_DIR OUT_DIR
 set -euo pipefail
 build=$1 src=$2 out=$3
+read -ra emulator <<<"${MIDAAS_EMULATOR:-}"
+# The architecture this build packages for (amd64, or arm64 cross-built).
+arch=$(sed -n 's/^set(CPACK_DEBIAN_PACKAGE_ARCHITECTURE "\(.*\)")$/\1/p' "$build/CPackConfig.cmake")
 rm -rf "$out"
 mkdir -p "$out"
 failures=0
@@ -27,8 +30,8 @@ echo "package: $(basename "$deb")"
 # Control fields.
 field() { dpkg-deb -f "$deb" "$1"; }
 [ "$(field Package)" = midaas ] || fail "Package is '$(field Package)'"
-[ "$(field Architecture)" = "$(dpkg --print-architecture)" ] ||
-  fail "Architecture is '$(field Architecture)', the build host is $(dpkg --print-architecture)"
+[ -n "$arch" ] && [ "$(field Architecture)" = "$arch" ] ||
+  fail "Architecture is '$(field Architecture)', the build is for '$arch'"
 version=$(sed -n 's/^project(midaas VERSION \([0-9.]*\).*/\1/p' "$src/CMakeLists.txt")
 [ "$(field Version)" = "$version" ] ||
   fail "Version is '$(field Version)', CMakeLists.txt says $version"
@@ -91,8 +94,8 @@ fi
 # The packaged flight computer reads the packaged config: it gets as far as its real-time
 # set-up (core 1023 does not exist), which comes after the config.
 status=0
-"$root/usr/bin/midaas-fcs" --config "$root/etc/midaas/fcs.json" --cpu 1023 >"$out/fcs.log" 2>&1 ||
-  status=$?
+"${emulator[@]}" "$root/usr/bin/midaas-fcs" --config "$root/etc/midaas/fcs.json" --cpu 1023 \
+  >"$out/fcs.log" 2>&1 || status=$?
 if [ "$status" -ne 2 ] || ! grep -q "sched_setaffinity(cpu 1023)" "$out/fcs.log"; then
   sed 's/^/  | /' "$out/fcs.log"
   fail "the packaged midaas-fcs with the packaged config (exit $status)"

@@ -4,12 +4,14 @@
 # (RLIMIT_MEMLOCK 0). With --allow-non-rt or loop.allow_non_rt it prints each refusal and goes on
 # to open the bus (a nonexistent CAN interface here, so every host stops at the same place; the
 # flight itself is fcs_flies_with_allow_non_rt_uml).
-#   fcs_rt_refusal.sh MIDAAS_FCS OUT_DIR
+#   [MIDAAS_EMULATOR=qemu-aarch64] fcs_rt_refusal.sh MIDAAS_FCS OUT_DIR
 set -euo pipefail
 fcs=$1 out=$2
 mkdir -p "$out"
 can=midaas_nocan0
-fly=("$fcs" --can "$can" --dds-loopback --duration 0.1 --telemetry "$out/telemetry.csv")
+read -ra emulator <<<"${MIDAAS_EMULATOR:-}"
+fly=("${emulator[@]}" "$fcs" --can "$can" --dds-loopback --duration 0.1
+  --telemetry "$out/telemetry.csv")
 
 # Root ignores RLIMIT_RTPRIO and RLIMIT_MEMLOCK through CAP_SYS_NICE and CAP_IPC_LOCK: drop them
 # (from the bounding and inheritable sets, so that the exec'd program does not get them back).
