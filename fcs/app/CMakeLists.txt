@@ -4,7 +4,8 @@
 midaas_library(NAME midaas_fcs_app ALIAS midaas::fcs_app
                SOURCES gain_file.cpp telemetry_writer.cpp closed_loop.cpp loop_thread.cpp
                        service_heartbeat.cpp
-               DEPS midaas::fcs midaas::lti midaas::platform nlohmann_json::nlohmann_json Threads::Threads)
+               DEPS midaas::fcs midaas::lti midaas::platform nlohmann_json::nlohmann_json
+                    Threads::Threads)
 
 if(TARGET midaas::hal_dds)
   add_executable(midaas-fcs main.cpp)

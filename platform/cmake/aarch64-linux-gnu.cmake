@@ -16,8 +16,10 @@ set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)
 set(CMAKE_FIND_ROOT_PATH_MODE_LIBRARY BOTH)
 set(CMAKE_FIND_ROOT_PATH_MODE_INCLUDE BOTH)
 set(CMAKE_FIND_ROOT_PATH_MODE_PACKAGE BOTH)
-set(ENV{PKG_CONFIG_LIBDIR}
-    "${CMAKE_CURRENT_LIST_DIR}/aarch64-pkgconfig:/usr/lib/aarch64-linux-gnu/pkgconfig:/usr/share/pkgconfig")
+# pkg-config reads the arm64 .pc files (and matio's, aarch64-pkgconfig/matio.pc), not the host's.
+string(JOIN ":" midaas_pkg_config_dirs "${CMAKE_CURRENT_LIST_DIR}/aarch64-pkgconfig"
+       /usr/lib/aarch64-linux-gnu/pkgconfig /usr/share/pkgconfig)
+set(ENV{PKG_CONFIG_LIBDIR} "${midaas_pkg_config_dirs}")
 
 # qemu-user runs the test binaries (and gtest discovery) on the build host; the arm64 loader and
 # libraries are the multiarch ones (libc6:arm64, pulled in by the -dev:arm64 packages).

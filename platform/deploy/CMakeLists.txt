@@ -8,7 +8,8 @@ foreach(program midaas-fcs midaas-plant midaas)
     install(TARGETS ${program} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   endif()
 endforeach()
-install(FILES ${PROJECT_SOURCE_DIR}/fcs/config/fcs.json ${CMAKE_CURRENT_SOURCE_DIR}/etc/cyclonedds.xml
+install(FILES ${PROJECT_SOURCE_DIR}/fcs/config/fcs.json
+              ${CMAKE_CURRENT_SOURCE_DIR}/etc/cyclonedds.xml
         DESTINATION /etc/midaas)
 install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/etc/midaas.default DESTINATION /etc/default
         RENAME midaas)
