@@ -2,7 +2,7 @@
 
 namespace midaas::fcs {
 namespace {
-// How often readiness is looked for when systemd asks for no watchdog.
+// How often the loop's first step is looked for (before READY=1).
 constexpr std::chrono::microseconds kReadyPoll{10'000};
 }  // namespace
 
