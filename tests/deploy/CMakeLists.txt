@@ -29,3 +29,7 @@ if(TARGET midaas-fcs AND TARGET midaas-plant AND TARGET midaas)
   set_tests_properties(deploy_deb_package PROPERTIES LABELS integration TIMEOUT 300
                        ENVIRONMENT "MIDAAS_EMULATOR=${emulator}")
 endif()
+if(TARGET midaas::hal_dds)
+  midaas_gtest(NAME test_deploy_dds_config LABEL unit SOURCES dds_config_test.cpp
+               DEPS midaas::hal_dds)
+endif()
