@@ -10,7 +10,7 @@ moves every pole to first order by d(lambda_j) = -(y_j B K)(c x_j). A linear pro
   - the largest damping rate of the target over all admissible c ("free"), and
   - the same with no other structural mode's damping falling ("no spill"),
 and the modes whose constraints bind. This is stricter than validation, which allows a loss
-up to `spillover_tolerance` (1e-6): it is the cone of directions that lose nothing to first
+up to 1e-6 (the strict rule the safety envelope replaced): it is the cone of directions that lose nothing to first
 order. A small ratio says a static rank-one gain can add little damping to that mode without
 some other mode losing damping, whatever the K/L iteration finds.
 A repeated pole (the actuator triple) is constrained through the sum of its copies' moves.

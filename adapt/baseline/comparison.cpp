@@ -4,9 +4,9 @@
 #include <cmath>
 #include <numbers>
 
-#include "adapt/synthesis/closed_loop.hpp"
-#include "adapt/synthesis/frequency_response.hpp"
-#include "adapt/synthesis/mode_design.hpp"
+#include "adapt/synthesis/design/mode_design.hpp"
+#include "adapt/synthesis/model/closed_loop.hpp"
+#include "adapt/synthesis/model/frequency_response.hpp"
 
 namespace midaas::baseline {
 namespace {

@@ -13,8 +13,8 @@
 
 #include "adapt/baseline/notch_filter.hpp"
 #include "adapt/lti/state_space.hpp"
-#include "adapt/synthesis/synthesize.hpp"
-#include "adapt/synthesis/verdict.hpp"
+#include "adapt/synthesis/design/synthesize.hpp"
+#include "adapt/synthesis/verdict/verdict.hpp"
 #include "platform/core/result.hpp"
 
 namespace midaas::baseline {

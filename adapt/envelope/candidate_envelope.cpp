@@ -6,8 +6,8 @@
 #include <sstream>
 
 #include "adapt/envelope/spill_over.hpp"
-#include "adapt/synthesis/closed_loop.hpp"
-#include "adapt/synthesis/eigenbasis.hpp"
+#include "adapt/synthesis/model/closed_loop.hpp"
+#include "adapt/synthesis/model/eigenbasis.hpp"
 
 namespace midaas::envelope {
 namespace {

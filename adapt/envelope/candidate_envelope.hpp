@@ -12,7 +12,7 @@
 
 #include "adapt/envelope/surface_activity.hpp"
 #include "adapt/envelope/validation.hpp"
-#include "adapt/synthesis/candidate_judge.hpp"
+#include "adapt/synthesis/design/candidate_judge.hpp"
 
 namespace midaas::envelope {
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "adapt/synthesis/verdict.hpp"
+#include "adapt/synthesis/verdict/verdict.hpp"
 
 namespace midaas::envelope {
 

@@ -4,8 +4,8 @@
 #include <cmath>
 
 #include "adapt/lti/lyapunov.hpp"
-#include "adapt/synthesis/closed_loop.hpp"
-#include "adapt/synthesis/eigenbasis.hpp"
+#include "adapt/synthesis/model/closed_loop.hpp"
+#include "adapt/synthesis/model/eigenbasis.hpp"
 
 namespace midaas::envelope {
 

@@ -20,8 +20,8 @@
 
 #include "adapt/lti/activity_model.hpp"
 #include "adapt/lti/state_space.hpp"
-#include "adapt/synthesis/rigid_body.hpp"
-#include "adapt/synthesis/verdict.hpp"
+#include "adapt/synthesis/model/rigid_body.hpp"
+#include "adapt/synthesis/verdict/verdict.hpp"
 #include "platform/core/result.hpp"
 
 namespace midaas::envelope {

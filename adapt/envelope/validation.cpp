@@ -8,10 +8,10 @@
 
 #include "adapt/envelope/spill_over.hpp"
 #include "adapt/envelope/surface_activity.hpp"
-#include "adapt/synthesis/closed_loop.hpp"
-#include "adapt/synthesis/eigenbasis.hpp"
-#include "adapt/synthesis/mode_design.hpp"
-#include "adapt/synthesis/pole_tracking.hpp"
+#include "adapt/synthesis/design/mode_design.hpp"
+#include "adapt/synthesis/model/closed_loop.hpp"
+#include "adapt/synthesis/model/eigenbasis.hpp"
+#include "adapt/synthesis/model/pole_tracking.hpp"
 
 namespace midaas::envelope {
 namespace {

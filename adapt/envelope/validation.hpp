@@ -17,8 +17,8 @@
 
 #include "adapt/lti/activity_model.hpp"
 #include "adapt/lti/state_space.hpp"
-#include "adapt/synthesis/synthesize.hpp"
-#include "adapt/synthesis/verdict.hpp"
+#include "adapt/synthesis/design/synthesize.hpp"
+#include "adapt/synthesis/verdict/verdict.hpp"
 
 namespace midaas::envelope {
 

@@ -12,8 +12,9 @@
 
 #include <Eigen/Core>
 
+#include "adapt/envelope/candidate_envelope.hpp"
 #include "adapt/envelope/validation.hpp"
-#include "adapt/synthesis/synthesize.hpp"
+#include "adapt/synthesis/design/synthesize.hpp"
 #include "plant_sim/aircraft/reference_aircraft.hpp"
 
 namespace {
@@ -42,22 +43,48 @@ void report(benchmark::State& state, const syn::GainSet& g) {
   }
 }
 
-void synthesis(benchmark::State& state, std::vector<double> modes,
-               std::optional<double> rho = std::nullopt) {
-  Eigen::setNbThreads(1);
-  const syn::SynthesisOptions o = options(std::move(modes), rho);
-  const auto& sys = model();
+// Times `design` (one synthesis per iteration) and reports the last set's stage times.
+template <class Design>
+std::optional<syn::GainSet> timed(benchmark::State& state, const Design& design) {
   std::optional<syn::GainSet> last;
   for (auto _ : state) {
-    auto g = syn::synthesize(sys, o);
+    auto g = design();
     if (!g.ok()) {
       state.SkipWithError(g.error().message.c_str());
-      return;
+      return std::nullopt;
     }
     benchmark::DoNotOptimize(g->G.data());
     last = std::move(g.value());
   }
-  report(state, *last);
+  if (last)
+    report(state, *last);
+  return last;
+}
+
+void synthesis(benchmark::State& state, std::vector<double> modes,
+               std::optional<double> rho = std::nullopt) {
+  Eigen::setNbThreads(1);
+  const syn::SynthesisOptions o = options(std::move(modes), rho);
+  timed(state, [&] { return syn::synthesize(model(), o); });
+}
+
+// The synthesis as `midaas synth` runs it on the export: the gusts kept out and every candidate
+// judged by the safety envelope (moderate turbulence, sensor noise, actuator authority).
+void synthesis_in_envelope(benchmark::State& state, std::vector<double> modes) {
+  Eigen::setNbThreads(1);
+  const syn::SynthesisOptions o = options(std::move(modes), std::nullopt);
+  const midaas::plant::AircraftModel& aircraft = midaas::plant::reference_aircraft();
+  const midaas::lti::Disturbances gusts = aircraft.gust_disturbances();
+  auto judge = midaas::envelope::CandidateEnvelope::create(aircraft.continuous, gusts,
+                                                           aircraft.activity_model(), {}, o);
+  if (!judge.ok()) {
+    state.SkipWithError(judge.error().message.c_str());
+    return;
+  }
+  auto last = timed(
+      state, [&] { return syn::synthesize(aircraft.continuous, o, gusts, {}, judge->judge()); });
+  if (last)
+    state.counters["modes designed"] = static_cast<double>(last->modes.size());
 }
 
 void validation(benchmark::State& state, std::vector<double> modes,
@@ -95,6 +122,12 @@ void BM_SynthesisDefaultTargets(benchmark::State& state) {
 void BM_SynthesisDefaultTargetsFixedRho(benchmark::State& state) {
   synthesis(state, {}, 1.0);
 }
+void BM_EnvelopeSynthesisOneMode(benchmark::State& state) {
+  synthesis_in_envelope(state, {5.6});
+}
+void BM_EnvelopeSynthesisDefaultTargets(benchmark::State& state) {
+  synthesis_in_envelope(state, {});
+}
 void BM_ValidationOneMode(benchmark::State& state) {
   validation(state, {5.6});
 }
@@ -111,6 +144,8 @@ BENCHMARK(BM_SynthesisOneMode)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SynthesisFixedRhoOneMode)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SynthesisDefaultTargets)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SynthesisDefaultTargetsFixedRho)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_EnvelopeSynthesisOneMode)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_EnvelopeSynthesisDefaultTargets)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ValidationOneMode)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ValidationDefaultTargets)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ValidationDefaultTargetsFixedRho)->Unit(benchmark::kMillisecond);

@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "adapt/envelope/validation.hpp"
-#include "adapt/synthesis/synthesize.hpp"
+#include "adapt/synthesis/design/synthesize.hpp"
 #include "tests/synthesis/synthetic_models.hpp"
 
 namespace midaas::envelope {

@@ -8,7 +8,7 @@
 
 #include "adapt/envelope/candidate_envelope.hpp"
 #include "adapt/envelope/validation.hpp"
-#include "adapt/synthesis/synthesize.hpp"
+#include "adapt/synthesis/design/synthesize.hpp"
 #include "tests/synthesis/synthetic_models.hpp"
 
 namespace midaas::envelope {

@@ -7,7 +7,7 @@
 
 #include "adapt/envelope/surface_activity.hpp"
 #include "adapt/envelope/validation.hpp"
-#include "adapt/synthesis/synthesize.hpp"
+#include "adapt/synthesis/design/synthesize.hpp"
 
 namespace midaas::envelope {
 namespace {

@@ -29,9 +29,9 @@
 #include "plant_sim/sim/scenario.hpp"
 #ifdef MIDAAS_SSID_HAVE_SYNTHESIS
 #include "adapt/envelope/validation.hpp"
-#include "adapt/synthesis/closed_loop.hpp"
-#include "adapt/synthesis/pole_tracking.hpp"
-#include "adapt/synthesis/synthesize.hpp"
+#include "adapt/synthesis/design/synthesize.hpp"
+#include "adapt/synthesis/model/closed_loop.hpp"
+#include "adapt/synthesis/model/pole_tracking.hpp"
 #endif
 
 namespace midaas::ssid {

@@ -9,8 +9,8 @@
 
 #include "adapt/baseline/comparison.hpp"
 #include "adapt/envelope/validation.hpp"
-#include "adapt/synthesis/mode_design.hpp"
-#include "adapt/synthesis/synthesize.hpp"
+#include "adapt/synthesis/design/mode_design.hpp"
+#include "adapt/synthesis/design/synthesize.hpp"
 #include "plant_sim/aircraft/reference_aircraft.hpp"
 
 namespace midaas::synthesis {

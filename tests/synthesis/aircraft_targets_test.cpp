@@ -10,9 +10,9 @@
 #include <numbers>
 
 #include "adapt/envelope/validation.hpp"
-#include "adapt/synthesis/eigenbasis.hpp"
-#include "adapt/synthesis/mode_design.hpp"
-#include "adapt/synthesis/synthesize.hpp"
+#include "adapt/synthesis/design/mode_design.hpp"
+#include "adapt/synthesis/design/synthesize.hpp"
+#include "adapt/synthesis/model/eigenbasis.hpp"
 #include "plant_sim/aircraft/reference_aircraft.hpp"
 
 namespace midaas::synthesis {

@@ -4,9 +4,9 @@
 #include <filesystem>
 
 #include "adapt/envelope/validation.hpp"
-#include "adapt/synthesis/gain_set_file.hpp"
-#include "adapt/synthesis/synthesis_options.hpp"
-#include "adapt/synthesis/synthesize.hpp"
+#include "adapt/synthesis/design/synthesis_options.hpp"
+#include "adapt/synthesis/design/synthesize.hpp"
+#include "adapt/synthesis/verdict/gain_set_file.hpp"
 #include "synthetic_models.hpp"
 
 #include <nlohmann/json.hpp>

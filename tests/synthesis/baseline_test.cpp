@@ -5,7 +5,7 @@
 
 #include "adapt/baseline/comparison.hpp"
 #include "adapt/envelope/validation.hpp"
-#include "adapt/synthesis/synthesize.hpp"
+#include "adapt/synthesis/design/synthesize.hpp"
 #include "synthetic_models.hpp"
 
 namespace midaas::baseline {

@@ -3,8 +3,8 @@
 
 #include <random>
 
-#include "adapt/synthesis/closed_loop.hpp"
-#include "adapt/synthesis/synthesize.hpp"
+#include "adapt/synthesis/design/synthesize.hpp"
+#include "adapt/synthesis/model/closed_loop.hpp"
 #include "synthetic_models.hpp"
 
 namespace midaas::synthesis {

@@ -12,7 +12,7 @@
 #include <unsupported/Eigen/KroneckerProduct>
 #include <vector>
 
-#include "adapt/synthesis/output_feedback_problem.hpp"
+#include "adapt/synthesis/lqr/output_feedback_problem.hpp"
 #include "tests/support/shared_data.hpp"
 
 namespace midaas::synthesis {

@@ -1,12 +1,12 @@
 // ConjugatePairs: the real forms the LQR fast path factorises (conjugate_pairs.hpp).
-#include "adapt/synthesis/conjugate_pairs.hpp"
+#include "adapt/synthesis/lqr/conjugate_pairs.hpp"
 
 #include <gtest/gtest.h>
 
 #include <complex>
 #include <vector>
 
-#include "adapt/synthesis/eigenbasis.hpp"
+#include "adapt/synthesis/model/eigenbasis.hpp"
 
 namespace midaas::synthesis {
 namespace {

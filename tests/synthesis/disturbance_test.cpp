@@ -15,8 +15,8 @@
 #include <random>
 
 #include "adapt/envelope/validation.hpp"
-#include "adapt/synthesis/rigid_body.hpp"
-#include "adapt/synthesis/synthesize.hpp"
+#include "adapt/synthesis/design/synthesize.hpp"
+#include "adapt/synthesis/model/rigid_body.hpp"
 #include "synthetic_models.hpp"
 
 namespace midaas::synthesis {

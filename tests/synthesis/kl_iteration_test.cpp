@@ -11,11 +11,11 @@
 #include <utility>
 #include <vector>
 
-#include "adapt/synthesis/canonical_basis.hpp"
-#include "adapt/synthesis/mode_design.hpp"
-#include "adapt/synthesis/output_blend.hpp"
-#include "adapt/synthesis/output_feedback_lqr.hpp"
-#include "adapt/synthesis/synthesize.hpp"
+#include "adapt/synthesis/blend/output_blend.hpp"
+#include "adapt/synthesis/design/mode_design.hpp"
+#include "adapt/synthesis/design/synthesize.hpp"
+#include "adapt/synthesis/lqr/output_feedback_lqr.hpp"
+#include "adapt/synthesis/model/canonical_basis.hpp"
 #include "synthetic_models.hpp"
 
 namespace midaas::synthesis {

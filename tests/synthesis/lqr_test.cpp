@@ -6,10 +6,10 @@
 #include <random>
 #include <vector>
 
-#include "adapt/synthesis/descent.hpp"
-#include "adapt/synthesis/output_feedback_lqr.hpp"
-#include "adapt/synthesis/output_feedback_problem.hpp"
-#include "adapt/synthesis/rigid_body.hpp"
+#include "adapt/synthesis/lqr/descent.hpp"
+#include "adapt/synthesis/lqr/output_feedback_lqr.hpp"
+#include "adapt/synthesis/lqr/output_feedback_problem.hpp"
+#include "adapt/synthesis/model/rigid_body.hpp"
 #include "synthetic_models.hpp"
 
 namespace midaas::synthesis {

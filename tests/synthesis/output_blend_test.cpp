@@ -3,9 +3,9 @@
 
 #include <complex>
 
-#include "adapt/synthesis/eigenbasis.hpp"
-#include "adapt/synthesis/output_blend.hpp"
-#include "adapt/synthesis/rigid_body.hpp"
+#include "adapt/synthesis/blend/output_blend.hpp"
+#include "adapt/synthesis/model/eigenbasis.hpp"
+#include "adapt/synthesis/model/rigid_body.hpp"
 #include "synthetic_models.hpp"
 
 namespace midaas::synthesis {

@@ -12,13 +12,13 @@
 #include <utility>
 
 #include "adapt/envelope/validation.hpp"
-#include "adapt/synthesis/canonical_basis.hpp"
-#include "adapt/synthesis/closed_loop.hpp"
-#include "adapt/synthesis/crossing_search.hpp"
-#include "adapt/synthesis/eigenbasis.hpp"
-#include "adapt/synthesis/gain_set_file.hpp"
-#include "adapt/synthesis/mode_design.hpp"
-#include "adapt/synthesis/synthesize.hpp"
+#include "adapt/synthesis/design/crossing_search.hpp"
+#include "adapt/synthesis/design/mode_design.hpp"
+#include "adapt/synthesis/design/synthesize.hpp"
+#include "adapt/synthesis/model/canonical_basis.hpp"
+#include "adapt/synthesis/model/closed_loop.hpp"
+#include "adapt/synthesis/model/eigenbasis.hpp"
+#include "adapt/synthesis/verdict/gain_set_file.hpp"
 #include "synthetic_models.hpp"
 
 namespace midaas::synthesis {

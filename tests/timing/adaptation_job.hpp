@@ -18,7 +18,7 @@
 
 #include "adapt/lti/discretize.hpp"
 #include "adapt/ssid/identify.hpp"
-#include "adapt/synthesis/synthesize.hpp"
+#include "adapt/synthesis/design/synthesize.hpp"
 #include "platform/core/blas_threads.hpp"
 #include "tests/synthesis/synthetic_models.hpp"
 

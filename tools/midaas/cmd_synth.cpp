@@ -26,11 +26,11 @@
 #include "adapt/envelope/validation.hpp"
 #include "adapt/lti/discretize.hpp"
 #include "adapt/lti/model_file.hpp"
-#include "adapt/synthesis/closed_loop.hpp"
-#include "adapt/synthesis/frequency_response.hpp"
-#include "adapt/synthesis/gain_set_file.hpp"
-#include "adapt/synthesis/synthesis_options.hpp"
-#include "adapt/synthesis/synthesize.hpp"
+#include "adapt/synthesis/design/synthesis_options.hpp"
+#include "adapt/synthesis/design/synthesize.hpp"
+#include "adapt/synthesis/model/closed_loop.hpp"
+#include "adapt/synthesis/model/frequency_response.hpp"
+#include "adapt/synthesis/verdict/gain_set_file.hpp"
 #include "tools/midaas/command.hpp"
 
 namespace {

@@ -12,7 +12,7 @@
 #include <Eigen/Dense>
 #include <optional>
 
-#include "adapt/synthesis/descent.hpp"
+#include "adapt/synthesis/lqr/descent.hpp"
 #include "platform/core/result.hpp"
 
 namespace midaas::synthesis {

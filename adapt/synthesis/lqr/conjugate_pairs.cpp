@@ -1,4 +1,4 @@
-#include "adapt/synthesis/conjugate_pairs.hpp"
+#include "adapt/synthesis/lqr/conjugate_pairs.hpp"
 
 #include <numbers>
 

@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "adapt/lti/state_space.hpp"
-#include "adapt/synthesis/rigid_body.hpp"
+#include "adapt/synthesis/model/rigid_body.hpp"
 #include "platform/core/result.hpp"
 
 namespace midaas::synthesis {

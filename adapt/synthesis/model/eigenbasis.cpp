@@ -1,4 +1,4 @@
-#include "adapt/synthesis/eigenbasis.hpp"
+#include "adapt/synthesis/model/eigenbasis.hpp"
 
 #include <lapacke.h>
 

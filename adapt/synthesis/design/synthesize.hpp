@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "adapt/lti/state_space.hpp"
-#include "adapt/synthesis/candidate_judge.hpp"
-#include "adapt/synthesis/mode_design.hpp"
-#include "adapt/synthesis/synthesis_options.hpp"
+#include "adapt/synthesis/design/candidate_judge.hpp"
+#include "adapt/synthesis/design/mode_design.hpp"
+#include "adapt/synthesis/design/synthesis_options.hpp"
 #include "platform/core/result.hpp"
 
 namespace midaas::synthesis {

@@ -1,11 +1,11 @@
-#include "adapt/synthesis/frequency_response.hpp"
+#include "adapt/synthesis/model/frequency_response.hpp"
 
 #include <cmath>
 #include <limits>
 #include <numbers>
 
-#include "adapt/synthesis/closed_loop.hpp"
-#include "adapt/synthesis/eigenbasis.hpp"
+#include "adapt/synthesis/model/closed_loop.hpp"
+#include "adapt/synthesis/model/eigenbasis.hpp"
 
 namespace midaas::synthesis {
 namespace {

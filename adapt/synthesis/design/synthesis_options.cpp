@@ -1,4 +1,4 @@
-#include "adapt/synthesis/synthesis_options.hpp"
+#include "adapt/synthesis/design/synthesis_options.hpp"
 
 #include <fstream>
 #include <nlohmann/json.hpp>

@@ -1,4 +1,4 @@
-#include "adapt/synthesis/shift_continuation.hpp"
+#include "adapt/synthesis/lqr/shift_continuation.hpp"
 
 #include <cmath>
 #include <sstream>

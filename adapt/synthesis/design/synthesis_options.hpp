@@ -9,9 +9,9 @@
 
 #include <nlohmann/json_fwd.hpp>
 
-#include "adapt/synthesis/canonical_basis.hpp"
-#include "adapt/synthesis/output_blend.hpp"
-#include "adapt/synthesis/output_feedback_lqr.hpp"
+#include "adapt/synthesis/blend/output_blend.hpp"
+#include "adapt/synthesis/lqr/output_feedback_lqr.hpp"
+#include "adapt/synthesis/model/canonical_basis.hpp"
 #include "platform/core/result.hpp"
 
 namespace midaas::synthesis {

@@ -1,10 +1,10 @@
-#include "adapt/synthesis/pole_tracking.hpp"
+#include "adapt/synthesis/model/pole_tracking.hpp"
 
 #include <cmath>
 #include <limits>
 
-#include "adapt/synthesis/closed_loop.hpp"
-#include "adapt/synthesis/eigenbasis.hpp"
+#include "adapt/synthesis/model/closed_loop.hpp"
+#include "adapt/synthesis/model/eigenbasis.hpp"
 
 namespace midaas::synthesis {
 namespace {

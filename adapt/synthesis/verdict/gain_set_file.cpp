@@ -1,4 +1,4 @@
-#include "adapt/synthesis/gain_set_file.hpp"
+#include "adapt/synthesis/verdict/gain_set_file.hpp"
 
 #include <cmath>
 #include <fstream>

@@ -1,4 +1,4 @@
-#include "adapt/synthesis/crossing_search.hpp"
+#include "adapt/synthesis/design/crossing_search.hpp"
 
 #include <cmath>
 #include <limits>

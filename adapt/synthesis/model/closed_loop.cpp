@@ -1,4 +1,4 @@
-#include "adapt/synthesis/closed_loop.hpp"
+#include "adapt/synthesis/model/closed_loop.hpp"
 
 #include <string>
 

@@ -7,8 +7,8 @@
 
 #include <nlohmann/json_fwd.hpp>
 
-#include "adapt/synthesis/synthesize.hpp"
-#include "adapt/synthesis/verdict.hpp"
+#include "adapt/synthesis/design/synthesize.hpp"
+#include "adapt/synthesis/verdict/verdict.hpp"
 #include "platform/core/result.hpp"
 
 namespace midaas::synthesis {

@@ -1,4 +1,4 @@
-#include "adapt/synthesis/canonical_basis.hpp"
+#include "adapt/synthesis/model/canonical_basis.hpp"
 
 #include <lapacke.h>
 
@@ -7,7 +7,7 @@
 #include <complex>
 #include <numbers>
 
-#include "adapt/synthesis/eigenbasis.hpp"
+#include "adapt/synthesis/model/eigenbasis.hpp"
 
 namespace midaas::synthesis {
 namespace {

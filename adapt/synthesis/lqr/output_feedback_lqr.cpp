@@ -1,4 +1,4 @@
-#include "adapt/synthesis/output_feedback_lqr.hpp"
+#include "adapt/synthesis/lqr/output_feedback_lqr.hpp"
 
 #include <lapacke.h>
 
@@ -6,8 +6,8 @@
 #include <memory>
 #include <vector>
 
-#include "adapt/synthesis/output_feedback_problem.hpp"
-#include "adapt/synthesis/shift_continuation.hpp"
+#include "adapt/synthesis/lqr/output_feedback_problem.hpp"
+#include "adapt/synthesis/lqr/shift_continuation.hpp"
 
 namespace midaas::synthesis {
 namespace {

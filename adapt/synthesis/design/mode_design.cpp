@@ -1,4 +1,4 @@
-#include "adapt/synthesis/mode_design.hpp"
+#include "adapt/synthesis/design/mode_design.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,9 +7,9 @@
 #include <optional>
 #include <sstream>
 
-#include "adapt/synthesis/crossing_search.hpp"
-#include "adapt/synthesis/output_blend.hpp"
-#include "adapt/synthesis/pole_tracking.hpp"
+#include "adapt/synthesis/blend/output_blend.hpp"
+#include "adapt/synthesis/design/crossing_search.hpp"
+#include "adapt/synthesis/model/pole_tracking.hpp"
 
 namespace midaas::synthesis {
 namespace {

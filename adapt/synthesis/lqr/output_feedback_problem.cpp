@@ -1,4 +1,4 @@
-#include "adapt/synthesis/output_feedback_problem.hpp"
+#include "adapt/synthesis/lqr/output_feedback_problem.hpp"
 
 #include <lapacke.h>
 
@@ -8,7 +8,7 @@
 #include <sstream>
 
 #include "adapt/lti/lyapunov.hpp"
-#include "adapt/synthesis/shift_continuation.hpp"
+#include "adapt/synthesis/lqr/shift_continuation.hpp"
 
 namespace midaas::synthesis {
 namespace {

@@ -1,4 +1,4 @@
-#include "adapt/synthesis/synthesize.hpp"
+#include "adapt/synthesis/design/synthesize.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -8,10 +8,10 @@
 #include <sstream>
 #include <string>
 
-#include "adapt/synthesis/canonical_basis.hpp"
-#include "adapt/synthesis/closed_loop.hpp"
-#include "adapt/synthesis/eigenbasis.hpp"
-#include "adapt/synthesis/rigid_body.hpp"
+#include "adapt/synthesis/model/canonical_basis.hpp"
+#include "adapt/synthesis/model/closed_loop.hpp"
+#include "adapt/synthesis/model/eigenbasis.hpp"
+#include "adapt/synthesis/model/rigid_body.hpp"
 #include "platform/core/blas_threads.hpp"
 
 namespace midaas::synthesis {

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "adapt/synthesis/verdict.hpp"
+#include "adapt/synthesis/verdict/verdict.hpp"
 
 namespace midaas::synthesis {
 

@@ -8,10 +8,10 @@
 #include <vector>
 
 #include "adapt/lti/state_space.hpp"
-#include "adapt/synthesis/output_blend.hpp"
-#include "adapt/synthesis/output_feedback_lqr.hpp"
-#include "adapt/synthesis/rigid_body.hpp"
-#include "adapt/synthesis/synthesis_options.hpp"
+#include "adapt/synthesis/blend/output_blend.hpp"
+#include "adapt/synthesis/design/synthesis_options.hpp"
+#include "adapt/synthesis/lqr/output_feedback_lqr.hpp"
+#include "adapt/synthesis/model/rigid_body.hpp"
 #include "platform/core/result.hpp"
 
 namespace midaas::synthesis {

@@ -1,4 +1,4 @@
-#include "adapt/synthesis/verdict.hpp"
+#include "adapt/synthesis/verdict/verdict.hpp"
 
 #include <algorithm>
 #include <sstream>

@@ -1,4 +1,4 @@
-#include "adapt/synthesis/rigid_body.hpp"
+#include "adapt/synthesis/model/rigid_body.hpp"
 
 #include <lapacke.h>
 

@@ -1,4 +1,4 @@
-#include "adapt/synthesis/output_blend.hpp"
+#include "adapt/synthesis/blend/output_blend.hpp"
 
 #include <cmath>
 

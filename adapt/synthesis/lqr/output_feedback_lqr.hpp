@@ -17,9 +17,9 @@
 #include <Eigen/Dense>
 #include <optional>
 
-#include "adapt/synthesis/conjugate_pairs.hpp"
-#include "adapt/synthesis/descent.hpp"
-#include "adapt/synthesis/eigenbasis.hpp"
+#include "adapt/synthesis/lqr/conjugate_pairs.hpp"
+#include "adapt/synthesis/lqr/descent.hpp"
+#include "adapt/synthesis/model/eigenbasis.hpp"
 #include "platform/core/result.hpp"
 
 namespace midaas::synthesis {

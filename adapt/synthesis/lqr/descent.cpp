@@ -1,4 +1,4 @@
-#include "adapt/synthesis/descent.hpp"
+#include "adapt/synthesis/lqr/descent.hpp"
 
 #include <cmath>
 #include <limits>

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "adapt/synthesis/frequency_response.hpp"
+#include "adapt/synthesis/model/frequency_response.hpp"
 
 namespace midaas::synthesis {
 
