@@ -61,8 +61,8 @@ Result<CandidateEnvelope> CandidateEnvelope::create(const lti::StateSpace& sys,
                                                     const lti::ActivityModel& activity,
                                                     const std::vector<NominalModel>& nominal,
                                                     const SynthesisOptions& options) {
-  CandidateEnvelope out;
-  out.options_ = options;
+  auto state = std::make_shared<State>();
+  state->options = options;
   auto add = [&](const lti::StateSpace& s, const lti::Disturbances& w, const lti::ActivityModel& a,
                  const std::string& label) -> Status {
     Model m;
@@ -79,7 +79,7 @@ Result<CandidateEnvelope> CandidateEnvelope::create(const lti::StateSpace& sys,
       return make_error(label, poles.error().message);
     m.open_poles = std::move(poles).value();
     m.structural = structural_poles(m.open_poles, options);
-    out.models_.push_back(std::move(m));
+    state->models.push_back(std::move(m));
     return {};
   };
   if (Status s = add(sys, disturbances, activity, ""); !s)
@@ -97,17 +97,20 @@ Result<CandidateEnvelope> CandidateEnvelope::create(const lti::StateSpace& sys,
     for (Eigen::Index k = 0; k < m; ++k) {
       Eigen::Index row = 0;
       map->col(k).maxCoeff(&row);
-      out.models_.back().rows.push_back(row);
+      state->models.back().rows.push_back(row);
     }
   }
+  CandidateEnvelope out;
+  out.state_ = std::move(state);
   return out;
 }
 
 // Every bound is evaluated (the fronts want the margins); the first that fails is the binding one.
-void CandidateEnvelope::judge_model(CandidateJudgement& j, const Model& m, const Eigen::MatrixXd& G,
+void CandidateEnvelope::judge_model(CandidateJudgement& j, const State& state, const Model& m,
+                                    const Eigen::MatrixXd& G,
                                     const std::vector<TrackedMode>* tracked,
-                                    double rigid_tolerance) const {
-  const synthesis::ValidationOptions& vo = options_.validation;
+                                    double rigid_tolerance) {
+  const synthesis::ValidationOptions& vo = state.options.validation;
   auto fail = [&j](std::string why) {
     if (j.safe)
       j.binding = std::move(why);
@@ -119,8 +122,10 @@ void CandidateEnvelope::judge_model(CandidateJudgement& j, const Model& m, const
   auto closed = synthesis::eigenvalues_of(cl->A);
   if (!closed)
     return fail("closed loop" + m.label + ": " + closed.error().message);
-  const PoleComparison poles = compare_poles(m.open_poles, *closed, options_);
-  if (poles.nonrigid_abscissa > -vo.stability_margin)
+  const PoleComparison poles = compare_poles(m.open_poles, *closed, state.options);
+  if (poles.nonrigid == 0)
+    fail("stability" + m.label + ": no pole outside the rigid-body radius");
+  else if (!(poles.nonrigid_abscissa <= -vo.stability_margin))
     fail("stability" + m.label + " (abscissa " + fmt(poles.nonrigid_abscissa) + ")");
   if (poles.rigid_max_relative_change > rigid_tolerance)
     fail("rigid-body poles" + m.label + " (" + fmt(poles.rigid_max_relative_change) + ")");
@@ -144,10 +149,12 @@ void CandidateEnvelope::judge_model(CandidateJudgement& j, const Model& m, const
   }
 }
 
-CandidateJudgement CandidateEnvelope::operator()(const Eigen::MatrixXd& G,
-                                                 const std::vector<TrackedMode>& structural) const {
+CandidateJudgement CandidateEnvelope::judge_all(const State& state, const Eigen::MatrixXd& G,
+                                                const std::vector<TrackedMode>& structural) {
+  if (!G.allFinite())
+    return {false, "the candidate gain has NaN or Inf entries"};
   CandidateJudgement j;
-  for (const Model& m : models_) {
+  for (const Model& m : state.models) {
     const bool design = m.rows.empty();
     Eigen::MatrixXd Gm = G;
     if (!design) {
@@ -155,16 +162,21 @@ CandidateJudgement CandidateEnvelope::operator()(const Eigen::MatrixXd& G,
       for (size_t k = 0; k < m.rows.size(); ++k)
         Gm.row(m.rows[k]) = G.row(static_cast<Eigen::Index>(k));
     }
-    const double rigid = design ? options_.validation.rigid_pole_tolerance
-                                : options_.validation.nominal_rigid_pole_tolerance;
-    judge_model(j, m, Gm, design ? &structural : nullptr, rigid);
+    const double rigid = design ? state.options.validation.rigid_pole_tolerance
+                                : state.options.validation.nominal_rigid_pole_tolerance;
+    judge_model(j, state, m, Gm, design ? &structural : nullptr, rigid);
   }
   return j;
 }
 
+CandidateJudgement CandidateEnvelope::operator()(const Eigen::MatrixXd& G,
+                                                 const std::vector<TrackedMode>& structural) const {
+  return judge_all(*state_, G, structural);
+}
+
 synthesis::CandidateJudge CandidateEnvelope::judge() const {
-  return [this](const Eigen::MatrixXd& G, const std::vector<TrackedMode>& structural) {
-    return (*this)(G, structural);
+  return [state = state_](const Eigen::MatrixXd& G, const std::vector<TrackedMode>& structural) {
+    return judge_all(*state, G, structural);
   };
 }
 

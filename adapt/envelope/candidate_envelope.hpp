@@ -6,6 +6,7 @@
 // homotopy, which would cost twenty eigenvalue problems per candidate). The loop margins are
 // left to the final validation: they do not bind before these on the models measured.
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -29,7 +30,7 @@ class CandidateEnvelope {
   synthesis::CandidateJudgement operator()(
       const Eigen::MatrixXd& G, const std::vector<synthesis::TrackedMode>& structural) const;
 
-  // A judge that refers to this object (which must outlive the synthesis).
+  // A judge sharing this object's state (valid however this object is moved or destroyed).
   synthesis::CandidateJudge judge() const;
 
  private:
@@ -41,12 +42,20 @@ class CandidateEnvelope {
     Eigen::VectorXcd open_poles;
     std::vector<Eigen::Index> rows;  // G's row k goes to input rows[k] (nominal models)
   };
-  void judge_model(synthesis::CandidateJudgement& judgement, const Model& m,
-                   const Eigen::MatrixXd& G, const std::vector<synthesis::TrackedMode>* tracked,
-                   double rigid_tolerance) const;
+  struct State {
+    SynthesisOptions options;
+    std::vector<Model> models;  // the design model first
+  };
+  static void judge_model(synthesis::CandidateJudgement& judgement, const State& state,
+                          const Model& m, const Eigen::MatrixXd& G,
+                          const std::vector<synthesis::TrackedMode>* tracked,
+                          double rigid_tolerance);
+  static synthesis::CandidateJudgement judge_all(
+      const State& state, const Eigen::MatrixXd& G,
+      const std::vector<synthesis::TrackedMode>& structural);
 
-  SynthesisOptions options_;
-  std::vector<Model> models_;  // the design model first
+  // Shared with the judges handed out, so a judge stays valid when this object moves.
+  std::shared_ptr<const State> state_;
 };
 
 }  // namespace midaas::envelope

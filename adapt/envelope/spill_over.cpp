@@ -23,8 +23,9 @@ SpillOver spill_over(const std::vector<synthesis::TrackedMode>& modes, const Spi
     const double z = -t.closed.real() / std::abs(t.closed);
     const double need = required_damping(z0, rule);
     ++out.judged;
-    if (z - need < out.worst_margin) {
-      out.worst_margin = z - need;
+    const double margin = z - need;
+    if (!(margin >= out.worst_margin)) {  // a NaN pole is the worst there is
+      out.worst_margin = std::isnan(margin) ? -std::numeric_limits<double>::infinity() : margin;
       std::ostringstream s;
       s.precision(4);
       s << std::abs(t.open) / (2.0 * std::numbers::pi) << " Hz: zeta " << z0 << " -> " << z

@@ -90,6 +90,8 @@ Result<std::vector<synthesis::SurfaceActivityFigure>> SurfaceActivity::evaluate(
     const Eigen::RowVectorXd rate = Wa.row(activity_.actuator_states(k, 1));
     a.position_rms = std::sqrt(std::max(0.0, (pos * (*P) * pos.transpose()).value()));
     a.rate_rms = std::sqrt(std::max(0.0, (rate * (*P) * rate.transpose()).value()));
+    if (!std::isfinite(a.position_rms) || !std::isfinite(a.rate_rms))
+      return make_error("surface activity", "the covariance of " + a.surface + " is not finite");
     a.position_authority = activity_.actuator_limits(k, 0);
     a.rate_authority = activity_.actuator_limits(k, 1);
     out.push_back(std::move(a));

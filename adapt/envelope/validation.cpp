@@ -230,7 +230,10 @@ PoleComparison compare_poles(const Eigen::VectorXcd& open, const Eigen::VectorXc
   for (Eigen::Index j = 0; j < closed.size(); ++j) {
     if (used[size_t(j)])
       continue;
-    out.nonrigid_abscissa = std::max(out.nonrigid_abscissa, closed(j).real());
+    // A non-finite pole is no stable pole (std::max would drop a NaN).
+    const double re = std::isfinite(closed(j).real()) ? closed(j).real()
+                                                      : std::numeric_limits<double>::infinity();
+    out.nonrigid_abscissa = std::max(out.nonrigid_abscissa, re);
     ++out.nonrigid;
   }
   return out;

@@ -65,9 +65,13 @@ Status validate(const ActivityModel& a, const StateSpace& sys, Eigen::Index dist
     if (Status s = shaped("actuator_limits", a.actuator_limits, m, 2, where); !s)
       return s;
     for (Eigen::Index k = 0; k < m; ++k) {
-      const bool none = a.actuator_states(k, 0) < 0 && a.actuator_states(k, 1) < 0;
+      const bool none = a.actuator_states(k, 0) == -1 && a.actuator_states(k, 1) == -1;
       if (none)
         continue;
+      if (a.actuator_states(k, 0) == a.actuator_states(k, 1)) {
+        return make_error(where, "actuator_states row " + std::to_string(k + 1) +
+                                     " names one state for both deflection and rate");
+      }
       for (int j = 0; j < 2; ++j) {
         if (a.actuator_states(k, j) < 0 || a.actuator_states(k, j) >= sys.states()) {
           return make_error(where, "actuator_states row " + std::to_string(k + 1) +

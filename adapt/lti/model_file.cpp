@@ -523,8 +523,9 @@ Result<ActivityModel> read_activity_model(const std::filesystem::path& file, con
             return s.error();
           if (Status s = read("actuator_limits", out.actuator_limits); !s)
             return s.error();
-          if ((states.array() != states.array().round()).any())
-            return make_error(where, "actuator_states must hold whole state numbers");
+          if ((states.array() != states.array().round()).any() || (states.array() < 0.0).any() ||
+              (states.array() > 1e9).any())
+            return make_error(where, "actuator_states must hold state numbers >= 1 (0: none)");
           out.actuator_states = (states.array() - 1.0).cast<int>().matrix();
         }
         return out;

@@ -2,7 +2,7 @@
 # partial sets; `midaas synth`'s exit statuses on the exported aircraft (integration).
 midaas_gtest(NAME test_envelope LABEL unit
              SOURCES envelope_on_test.cpp spill_over_test.cpp surface_activity_test.cpp
-                     partial_set_test.cpp
+                     partial_set_test.cpp activity_model_file_test.cpp
              DEPS midaas::envelope midaas::synthesis)
 if(TARGET midaas::plant)
   midaas_gtest(NAME test_envelope_aircraft LABEL unit SOURCES aircraft_envelope_test.cpp

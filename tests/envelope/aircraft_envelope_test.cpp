@@ -14,9 +14,7 @@ namespace {
 TEST(AircraftEnvelope, TheDrydenFilterHasTheRmsItIsGiven) {
   const lti::ShapingFilter f =
       plant::dryden_shaping_filter(2.0, plant::kDrydenScaleLength_m, 220.0);
-  Eigen::MatrixXd A = f.A;
-  A(1, 1) = -1.0;  // the longitudinal component's unused state decays on its own
-  auto P = lti::solve_continuous_lyapunov(A, f.B * f.B.transpose());
+  auto P = lti::solve_continuous_lyapunov(f.A, f.B * f.B.transpose());
   ASSERT_TRUE(P.ok()) << P.error().message;
   const Eigen::MatrixXd out = f.C * (*P) * f.C.transpose();
   for (int k = 0; k < 3; ++k)

@@ -107,6 +107,38 @@ TEST(PartialSet, AFlutterModeIsStabilisedInsideTheEnvelope) {
   EXPECT_LT(v.closed_loop_abscissa, 0.0);
 }
 
+// The judge with a nominal model: a model whose actuators act the other way refuses a candidate
+// the design model accepts; the same airframe with its inputs in another order judges alike
+// (rows go by name).
+TEST(PartialSet, TheJudgeAlsoJudgesEachNominalModelByInputName) {
+  const lti::StateSpace sys = test::make_aeroelastic_model({});
+  auto g = synthesis::synthesize(sys, four_targets());
+  ASSERT_TRUE(g.ok()) << g.error().message;
+  const SynthesisOptions o = four_targets();
+  auto verdict_of = [&](const lti::StateSpace& nominal) {
+    auto judge = CandidateEnvelope::create(sys, {}, {}, {{nominal, {}, {}, "nominal"}}, o);
+    EXPECT_TRUE(judge.ok()) << judge.error().message;
+    return (*judge)(g->G, {});
+  };
+  lti::StateSpace reversed = sys;
+  reversed.B = -reversed.B;
+  reversed.D = -reversed.D;
+  const CandidateJudgement refused = verdict_of(reversed);
+  EXPECT_FALSE(refused.safe);
+  EXPECT_NE(refused.binding.find("on nominal"), std::string::npos) << refused.binding;
+  lti::StateSpace permuted = sys;
+  const std::vector<Eigen::Index> order{2, 0, 3, 1};
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    permuted.B.col(static_cast<Eigen::Index>(k)) = sys.B.col(order[k]);
+    permuted.D.col(static_cast<Eigen::Index>(k)) = sys.D.col(order[k]);
+    permuted.input_names[k] = sys.input_names[static_cast<std::size_t>(order[k])];
+  }
+  const CandidateJudgement same = verdict_of(permuted);
+  const CandidateJudgement alone = verdict_of(sys);
+  EXPECT_EQ(same.safe, alone.safe) << same.binding;
+  EXPECT_NEAR(same.spill_margin, alone.spill_margin, 1e-9);
+}
+
 // Explicit frequencies pick the nearest structural mode whatever its damping, and only within the
 // match tolerance.
 TEST(PartialSet, AnExplicitFrequencyPicksTheNearestModeHoweverDamped) {

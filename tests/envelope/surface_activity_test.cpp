@@ -61,21 +61,27 @@ TEST(SurfaceActivity, SensorNoiseThroughTheActuatorMatchesTheClosedForm) {
   EXPECT_EQ((*f)[0].rate_authority, 1.0);
 }
 
-TEST(SurfaceActivity, NoGainNoActivityAndTurbulenceThroughAFeedThroughIsSeen) {
-  Plant p = plant(0.5);
-  p.activity.disturbance_filter = {
-      Eigen::MatrixXd::Constant(1, 1, -2.0), Eigen::MatrixXd::Constant(1, 1, 2.0),
-      Eigen::MatrixXd::Constant(1, 1, 1.0), Eigen::MatrixXd::Zero(1, 1)};
-  auto a = SurfaceActivity::create(p.sys, p.gust, p.activity, 2.0 * M_PI);
-  ASSERT_TRUE(a.ok()) << a.error().message;
-  auto zero = a->evaluate(Eigen::MatrixXd::Zero(1, 1));
-  ASSERT_TRUE(zero.ok()) << zero.error().message;
-  EXPECT_EQ((*zero)[0].position_rms, 0.0);
-  auto some = a->evaluate(Eigen::MatrixXd::Constant(1, 1, 0.01));
-  auto more = a->evaluate(Eigen::MatrixXd::Constant(1, 1, 0.02));
-  ASSERT_TRUE(some.ok() && more.ok());
-  EXPECT_GT((*some)[0].position_rms, 0.0);
-  EXPECT_GT((*more)[0].rate_rms, (*some)[0].rate_rms);
+// The gust reaches the surfaces only through the sensor's feed-through here (no Bw, no noise):
+// no activity without Dw or without gain, more with more gain.
+TEST(SurfaceActivity, TurbulenceThroughAFeedThroughIsSeenAndNothingElseMoves) {
+  auto rms_with = [](double feedthrough, double g) {
+    Plant p = plant(feedthrough);
+    p.gust.Bw.setZero();
+    p.activity.sensor_noise.resize(0);
+    p.activity.disturbance_filter = {
+        Eigen::MatrixXd::Constant(1, 1, -2.0), Eigen::MatrixXd::Constant(1, 1, 2.0),
+        Eigen::MatrixXd::Constant(1, 1, 1.0), Eigen::MatrixXd::Zero(1, 1)};
+    auto a = SurfaceActivity::create(p.sys, p.gust, p.activity, 2.0 * M_PI);
+    EXPECT_TRUE(a.ok()) << a.error().message;
+    auto f = a->evaluate(Eigen::MatrixXd::Constant(1, 1, g));
+    EXPECT_TRUE(f.ok()) << f.error().message;
+    return std::pair{(*f)[0].position_rms, (*f)[0].rate_rms};
+  };
+  EXPECT_EQ(rms_with(0.0, 0.01).first, 0.0);
+  EXPECT_EQ(rms_with(0.5, 0.0).first, 0.0);
+  const auto some = rms_with(0.5, 0.01), more = rms_with(0.5, 0.02);
+  EXPECT_GT(some.first, 0.0);
+  EXPECT_GT(more.second, some.second);
 }
 
 // The check in the verdict: fails at a share the activity exceeds, passes at one it does not.

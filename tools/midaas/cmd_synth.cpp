@@ -42,8 +42,9 @@ namespace lti = midaas::lti;
 using cd = std::complex<double>;
 using Clock = std::chrono::steady_clock;
 
-// Exit codes: 0 a safe set meeting every damping goal; 5 a safe set written that misses some goal
-// (each mode says why); 4 no safe set (nothing written); 3 synthesis failed; 2 bad input.
+// Exit codes: 0 a safe set meeting every damping goal; 5 a safe set that misses some goal (each
+// mode says why; written when --out is given); 4 no safe set (nothing written); 3 synthesis
+// failed; 2 bad input.
 constexpr int kPartialSet = 5;
 constexpr int kNoSafeSet = 4;
 [[noreturn]] void fail(const std::string& message, int code) {
@@ -227,8 +228,11 @@ void write_plots(const std::string& dir, const lti::StateSpace& sys, const syn::
   std::ofstream(data_file) << data.dump() << "\n";
   const std::string cmd = "/usr/bin/python3 '" + plot_script().string() + "' '" +
                           data_file.string() + "' '" + dir + "'";
-  if (std::system(cmd.c_str()) != 0)
-    fail("plot script failed: " + cmd, 3);
+  // The gain file is already written: a missing plotting stack costs the plots, not the set.
+  if (std::system(cmd.c_str()) != 0) {
+    std::cout << "(plots skipped: " << cmd << " failed)\n";
+    return;
+  }
   std::cout << "plots written to " << dir << "\n";
 }
 

@@ -363,6 +363,13 @@ Result<ModeDesign> design_with(const ModeSetup& setup, BlendRule rule, const lti
       return it.error();
     best = it.value();
     out.rho = *options.rho;
+    out.goal_met = best.damping >= options.target_damping;
+    if (!out.goal_met) {
+      std::ostringstream msg;
+      msg.precision(4);
+      msg << "zeta " << best.damping << " at the fixed rho " << *options.rho;
+      out.shortfall = msg.str();
+    }
   } else {
     // Largest rho (least effort) whose damping reaches the goal: bracket by decades, then
     // narrow the crossing on log rho (crossing_search.hpp). Each K/L iteration starts from the
@@ -542,7 +549,9 @@ Result<ModeDesign> design_mode(const lti::StateSpace& sys, const std::vector<Eig
   if (options.blend_rule != BlendRule::automatic)
     return design_with(*setup, options.blend_rule, sys, split, track, options, where);
   auto fitted = design_with(*setup, BlendRule::fit, sys, split, track, options, where);
-  if (fitted.ok() && fitted->goal_met)
+  // At a fixed rho the fit is the design whenever it converges (the rule picks a family, the
+  // caller the effort); with rho automatic, the modal filter also where the fit misses the goal.
+  if (fitted.ok() && (fitted->goal_met || options.rho))
     return fitted;
   auto filtered = design_with(*setup, BlendRule::modal_filter, sys, split, track, options, where);
   // Short of the goal with both: the one that damps more.

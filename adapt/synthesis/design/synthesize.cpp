@@ -81,10 +81,18 @@ struct JudgedDesign {
 
 class TargetSearch {
  public:
+  // left_out: the targets already left out (judged like any other mode); empty: none.
   TargetSearch(const SweepProblem& problem, const lti::StateSpace& current,
                const Eigen::MatrixXd& G, const std::vector<cd>& tracked,
-               const std::vector<cd>& others_now, size_t i, const SynthesisOptions& options)
-      : p_(problem), current_(current), G_(G), tracked_(tracked), i_(i), options_(options) {
+               const std::vector<cd>& others_now, size_t i, const SynthesisOptions& options,
+               const std::vector<bool>& left_out)
+      : p_(problem),
+        current_(current),
+        G_(G),
+        tracked_(tracked),
+        i_(i),
+        options_(options),
+        left_out_(left_out) {
     for (size_t j = 0; j < tracked.size(); ++j) {
       if (j != i)
         track_.push_back(tracked[j]);
@@ -94,11 +102,15 @@ class TargetSearch {
 
   const std::vector<cd>& track() const { return track_; }
 
-  // At the automatic rho for the goal (rho unset) or at a given rho.
-  Result<JudgedDesign> at(std::optional<double> rho) const {
+  // At the automatic rho for the goal (rho unset) or at a given rho; with `blend`, that rule
+  // only (the search stays on the goal design's family).
+  Result<JudgedDesign> at(std::optional<double> rho,
+                          std::optional<BlendRule> blend = std::nullopt) const {
     SynthesisOptions o = options_;
     if (rho)
       o.rho = rho;
+    if (blend)
+      o.blend_rule = *blend;
     auto design = design_mode(current_, p_.inputs, p_.split, tracked_[i_], track_, o);
     if (!design.ok())
       return design.error();
@@ -118,7 +130,8 @@ class TargetSearch {
     size_t k = 0;
     for (size_t j = 0; j < p_.targets.size(); ++j) {
       const cd closed = j == i_ ? d.pole_closed : d.tracked_closed[k++];
-      structural.push_back({p_.targets[j].pole, closed, true});
+      const bool gone = j < left_out_.size() && left_out_[j];
+      structural.push_back({p_.targets[j].pole, closed, !gone});
     }
     for (size_t j = 0; j < p_.others.size(); ++j)
       structural.push_back({p_.others[j], d.tracked_closed[k++], false});
@@ -131,6 +144,7 @@ class TargetSearch {
   const std::vector<cd>& tracked_;
   size_t i_;
   const SynthesisOptions& options_;
+  const std::vector<bool>& left_out_;
   std::vector<cd> track_;
 };
 
@@ -150,7 +164,7 @@ std::optional<JudgedDesign> best_safe_design(const TargetSearch& search, JudgedD
   double unsafe = goal.design.rho;
   std::optional<JudgedDesign> safe;
   for (double rho = unsafe * 10.0; rho <= options.rho_max; rho *= 10.0) {
-    auto d = search.at(rho);
+    auto d = search.at(rho, goal.design.blend);
     if (d.ok() && d->judgement.safe) {
       safe = std::move(d.value());
       break;
@@ -163,7 +177,7 @@ std::optional<JudgedDesign> best_safe_design(const TargetSearch& search, JudgedD
     return std::nullopt;
   while (safe->design.rho / unsafe > options.safe_rho_ratio) {
     const double mid = std::sqrt(safe->design.rho * unsafe);
-    auto d = search.at(mid);
+    auto d = search.at(mid, goal.design.blend);
     if (d.ok() && d->judgement.safe) {
       safe = std::move(d.value());
     } else {
@@ -216,17 +230,20 @@ Result<Sweep> design_sweep(const SweepProblem& problem, const std::vector<double
   for (const TargetMode& t : targets)
     tracked.push_back(t.pole);
   std::vector<cd> others_now = problem.others;
+  std::vector<bool> left_out(targets.size(), false);
   out.G = Eigen::MatrixXd::Zero(model.B.cols(), model.C.rows());
   for (size_t i = 0; i < targets.size(); ++i) {
     const auto t0 = Clock::now();
     SynthesisOptions mode_options = options;
     mode_options.damping_margin = margins[i];
-    const TargetSearch search(problem, current, out.G, tracked, others_now, i, mode_options);
+    const TargetSearch search(problem, current, out.G, tracked, others_now, i, mode_options,
+                              left_out);
     auto goal = search.at(options.rho);
     if (!goal.ok()) {
       if (!problem.judge)
         return goal.error();
       out.left_out.push_back({targets[i], goal.error().message});
+      left_out[i] = true;
       continue;
     }
     ModeGain mg;
@@ -239,12 +256,14 @@ Result<Sweep> design_sweep(const SweepProblem& problem, const std::vector<double
       auto safe = best_safe_design(search, std::move(goal.value()), tracked[i], options, why);
       if (!safe) {
         out.left_out.push_back({targets[i], "no damping gain inside the envelope: " + why});
+        left_out[i] = true;
         continue;
       }
       mg.design = std::move(safe->design);
       if (!goal_safe) {
         mg.status = GoalStatus::best_safe;
         mg.binding = why;
+        mg.design.rho_automatic = true;  // the search chose it
       }
     } else {
       mg.design = std::move(goal->design);
@@ -468,6 +487,13 @@ Result<Prepared> prepare(const lti::StateSpace& sys, const SynthesisOptions& opt
   platform::ensure_blas_threads();
   if (auto s = check_model_shapes(sys, "synthesis model"); !s.ok())
     return s.error();
+  // The searches' loops end only for these (options_from_json checks them for files; a library
+  // caller builds the options itself).
+  if (!(options.rho_min > 0.0 && options.rho_max >= options.rho_min &&
+        options.rho_ratio_tolerance > 1.0 && options.safe_rho_ratio > 1.0)) {
+    return make_error("synthesis options",
+                      "need 0 < rho_min <= rho_max, rho_ratio_tolerance > 1, safe_rho_ratio > 1");
+  }
   if (sys.is_discrete()) {
     return make_error("synthesis model",
                       "model is discrete (Ts = " + fmt(sys.Ts) + " s); convert with d2c first");
@@ -602,10 +628,11 @@ Result<std::vector<TargetFront>> tradeoff_fronts(const lti::StateSpace& sys,
   for (const TargetMode& t : pre.targets)
     open.push_back(t.pole);
   const Eigen::MatrixXd none = Eigen::MatrixXd::Zero(model.B.cols(), model.C.rows());
+  const std::vector<bool> kept(pre.targets.size(), false);  // each front on the open loop
   std::vector<TargetFront> out;
   for (size_t i = 0; i < pre.targets.size(); ++i) {
     TargetFront front{pre.targets[i], {}};
-    const TargetSearch search(problem, model, none, open, problem.others, i, options);
+    const TargetSearch search(problem, model, none, open, problem.others, i, options, kept);
     // In half decades from a decade more gain than the goal needs (or the gain bound) until the
     // target gains less than min_damping_gain.
     auto goal = search.at(std::nullopt);
