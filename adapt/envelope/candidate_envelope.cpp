@@ -8,6 +8,7 @@
 #include "adapt/envelope/spill_over.hpp"
 #include "adapt/synthesis/model/closed_loop.hpp"
 #include "adapt/synthesis/model/eigenbasis.hpp"
+#include "adapt/synthesis/model/frequency_response.hpp"
 
 namespace midaas::envelope {
 namespace {
@@ -60,9 +61,16 @@ Result<CandidateEnvelope> CandidateEnvelope::create(const lti::StateSpace& sys,
                                                     const lti::Disturbances& disturbances,
                                                     const lti::ActivityModel& activity,
                                                     const std::vector<NominalModel>& nominal,
-                                                    const SynthesisOptions& options) {
+                                                    const SynthesisOptions& options,
+                                                    bool with_margins) {
   auto state = std::make_shared<State>();
   state->options = options;
+  const synthesis::ValidationOptions& vo = options.validation;
+  if (with_margins) {
+    // A tenth of the verdict's points: enough to place the crossings the verdict then confirms.
+    state->margin_grid = synthesis::log_grid(vo.margin_min_rad_s, vo.margin_max_rad_s,
+                                             std::max(100, vo.margin_points / 10));
+  }
   auto add = [&](const lti::StateSpace& s, const lti::Disturbances& w, const lti::ActivityModel& a,
                  const std::string& label) -> Status {
     Model m;
@@ -136,6 +144,22 @@ void CandidateEnvelope::judge_model(CandidateJudgement& j, const State& state, c
   j.spill_margin = std::min(j.spill_margin, spill.worst_margin);
   if (spill.worst_margin < 0.0)
     fail("spill-over" + m.label + " " + spill.worst);
+  if (tracked && !state.margin_grid.empty()) {
+    for (Eigen::Index k = 0; k < G.rows(); ++k) {
+      if (G.row(k).norm() == 0.0)
+        continue;
+      auto margins = synthesis::input_loop_margins(m.sys, G, k, state.margin_grid);
+      const std::string name = static_cast<Eigen::Index>(m.sys.input_names.size()) > k
+                                   ? m.sys.input_names[static_cast<size_t>(k)]
+                                   : "input " + std::to_string(k + 1);
+      if (!margins)
+        fail("margins " + name + ": " + margins.error().message);
+      else if (!(margins->gain_margin_db >= vo.gain_margin_db))
+        fail("gain margin " + name + " (" + fmt(margins->gain_margin_db) + " dB)");
+      else if (!(margins->phase_margin_deg >= vo.phase_margin_deg))
+        fail("phase margin " + name + " (" + fmt(margins->phase_margin_deg) + " deg)");
+    }
+  }
   if (m.activity) {
     auto figures = m.activity->evaluate(G);
     if (!figures)

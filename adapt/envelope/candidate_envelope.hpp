@@ -4,7 +4,8 @@
 // model, and on each nominal model given (the whole envelope of validation.hpp there, with the
 // structural poles matched open -> closed by proximity rather than followed through the gain
 // homotopy, which would cost twenty eigenvalue problems per candidate). The loop margins are
-// left to the final validation: they do not bind before these on the models measured.
+// left to the final validation unless asked for (with_margins: each synthesis input of the
+// design model on a coarser grid), for a set the final verdict refuses for a margin alone.
 
 #include <memory>
 #include <optional>
@@ -25,7 +26,8 @@ class CandidateEnvelope {
                                           const lti::Disturbances& disturbances,
                                           const lti::ActivityModel& activity,
                                           const std::vector<NominalModel>& nominal,
-                                          const SynthesisOptions& options);
+                                          const SynthesisOptions& options,
+                                          bool with_margins = false);
 
   synthesis::CandidateJudgement operator()(
       const Eigen::MatrixXd& G, const std::vector<synthesis::TrackedMode>& structural) const;
@@ -44,7 +46,8 @@ class CandidateEnvelope {
   };
   struct State {
     SynthesisOptions options;
-    std::vector<Model> models;  // the design model first
+    std::vector<double> margin_grid;  // empty: margins not judged
+    std::vector<Model> models;        // the design model first
   };
   static void judge_model(synthesis::CandidateJudgement& judgement, const State& state,
                           const Model& m, const Eigen::MatrixXd& G,

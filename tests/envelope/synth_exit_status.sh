@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # `midaas synth` on the exported reference aircraft (gusts, turbulence filter, sensor noise and
 # actuators declared): the documented exit statuses and the gain file written only for a safe set.
-#   0 every damping goal met, 5 a safe set written that misses a goal, 4 no safe set (no file).
+#   0 every damping goal met, 5 a safe set written that misses a goal, 4 no safe set (no file);
+#   a set refused for loop margins alone is searched again with the margins judged.
 # Usage: synth_exit_status.sh MIDAAS_BIN WORK_DIR
 set -euo pipefail
 midaas=$1
@@ -35,6 +36,16 @@ grep -q '"goals_met": false' "$work/G.json"
 echo '{"target_damping": 0.03, "targets": {"frequencies_hz": [5.58]}}' > "$work/low_goal.json"
 run 0 low_goal --config "$work/low_goal.json" --out "$work/G_low.mat"
 [ -f "$work/G_low.mat" ] || { echo "FAIL: no gain file for a set meeting its goals"; exit 1; }
+
+# A margin the default set misses (its aileron gain margin is 28.8 dB): the search runs again
+# with the margins judged and gives a safe set that keeps them, short of a goal.
+echo '{"validation": {"gain_margin_db": 35}}' > "$work/margin.json"
+run 5 margin --config "$work/margin.json" --out "$work/G_margin.mat"
+grep -q "outside the envelope for loop margins alone: searched again with them judged" \
+  "$work/margin.log"
+grep -q "safety envelope: all .* checks passed" "$work/margin.log"
+grep -q "gain margin" "$work/margin.log"
+[ -f "$work/G_margin.mat" ] || { echo "FAIL: no gain file for the margin-limited safe set"; exit 1; }
 
 # An envelope nothing fits (no surface activity allowed): no safe set, nothing written.
 echo '{"validation": {"activity_authority_share": 1e-12}}' > "$work/no_room.json"

@@ -404,28 +404,51 @@ void run(const SynthCli& cli) {
   }
   if (auto s = syn::check_model_shapes(sys.value(), cli.model); !s.ok())
     fail(s.error().message, 2);
-  auto envelope = env::CandidateEnvelope::create(sys.value(), disturbances.value(),
-                                                 activity.value(), nominal, options);
-  if (!envelope.ok())
-    fail(envelope.error().message, 2);
-
-  if (!cli.tradeoff.empty()) {
-    write_tradeoff(cli.tradeoff, sys.value(), options, disturbances.value(), rigid_outputs,
-                   envelope->judge());
+  auto judge_with = [&](bool margins) {
+    auto e = env::CandidateEnvelope::create(sys.value(), disturbances.value(), activity.value(),
+                                            nominal, options, margins);
+    if (!e.ok())
+      fail(e.error().message, 2);
+    return e->judge();
+  };
+  const syn::CandidateJudge judge = judge_with(false);
+  if (!cli.tradeoff.empty())
+    write_tradeoff(cli.tradeoff, sys.value(), options, disturbances.value(), rigid_outputs, judge);
+  double t_synth = 0.0, t_valid = 0.0;
+  auto design = [&](const syn::CandidateJudge& j) {
+    const auto t0 = Clock::now();
+    auto g = syn::synthesize(sys.value(), options, disturbances.value(), rigid_outputs, j);
+    if (!g.ok())
+      fail(g.error().message + " (no gain file written)", 3);
+    t_synth += std::chrono::duration<double>(Clock::now() - t0).count();
+    return g;
+  };
+  auto judged = [&](const syn::GainSet& g) {
+    const auto t0 = Clock::now();
+    syn::Verdict v = env::validate(sys.value(), g, options, disturbances.value(), rigid_outputs,
+                                   activity.value());
+    for (const env::NominalModel& n : nominal)
+      env::envelope_on(v, n, g, options);
+    t_valid += std::chrono::duration<double>(Clock::now() - t0).count();
+    return v;
+  };
+  auto gains = design(judge);
+  syn::Verdict verdict = judged(gains.value());
+  // The search leaves loop margins to the verdict (they cost a frequency sweep per candidate):
+  // a set refused for margins alone is searched again with the margins judged.
+  const bool margins_only =
+      !verdict.valid &&
+      std::all_of(verdict.checks.begin(), verdict.checks.end(), [](const auto& c) {
+        return c.passed || c.name.rfind("gain margin", 0) == 0 ||
+               c.name.rfind("phase margin", 0) == 0;
+      });
+  if (margins_only) {
+    std::cout << "outside the envelope for loop margins alone: searched again with them judged\n"
+              << verdict.failures();
+    gains = design(judge_with(true));
+    verdict = judged(gains.value());
   }
   auto t0 = Clock::now();
-  auto gains =
-      syn::synthesize(sys.value(), options, disturbances.value(), rigid_outputs, envelope->judge());
-  if (!gains.ok())
-    fail(gains.error().message + " (no gain file written)", 3);
-  const double t_synth = std::chrono::duration<double>(Clock::now() - t0).count();
-  t0 = Clock::now();
-  syn::Verdict verdict = env::validate(sys.value(), gains.value(), options, disturbances.value(),
-                                       rigid_outputs, activity.value());
-  for (const env::NominalModel& n : nominal)
-    env::envelope_on(verdict, n, gains.value(), options);
-  const double t_valid = std::chrono::duration<double>(Clock::now() - t0).count();
-  t0 = Clock::now();
   const base::ComparisonOptions copt;
   auto cmp = base::compare_with_notch(sys.value(), gains.value(), verdict, copt);
   const double t_base = std::chrono::duration<double>(Clock::now() - t0).count();
