@@ -191,8 +191,12 @@ std::optional<JudgedDesign> best_safe_design(const TargetSearch& search, JudgedD
   return safe;
 }
 
-// Each tracked pole moved to the nearest unused pole of `sys` in its half plane.
-Status snap_to_poles(const lti::StateSpace& sys, std::vector<cd>& targets,
+// Each tracked pole moved to the nearest unused non-rigid pole of `sys` in its half plane, when
+// that lies within kSnapWindow of it: the rank-one tracking drifts by roundoff over closures, it
+// does not jump (a pole with nothing that near keeps its tracked value, and the next design's own
+// check names it).
+constexpr double kSnapWindow = 0.05;  // relative to |p|
+Status snap_to_poles(const lti::StateSpace& sys, double rigid_max_rad_s, std::vector<cd>& targets,
                      std::vector<cd>& others) {
   auto poles = eigenvalues_of(sys.A);
   if (!poles.ok())
@@ -203,12 +207,13 @@ Status snap_to_poles(const lti::StateSpace& sys, std::vector<cd>& targets,
       Eigen::Index best = -1;
       for (Eigen::Index k = 0; k < poles->size(); ++k) {
         const cd q = (*poles)(k);
-        if (used[size_t(k)] || (q.imag() > 0.0) != (p.imag() > 0.0))
+        if (used[size_t(k)] || (q.imag() > 0.0) != (p.imag() > 0.0) ||
+            std::abs(q) < rigid_max_rad_s)
           continue;
         if (best < 0 || std::abs(q - p) < std::abs((*poles)(best)-p))
           best = k;
       }
-      if (best >= 0) {
+      if (best >= 0 && std::abs((*poles)(best)-p) <= kSnapWindow * std::abs(p)) {
         used[size_t(best)] = true;
         p = (*poles)(best);
       }
@@ -284,7 +289,7 @@ Result<Sweep> design_sweep(const SweepProblem& problem, const std::vector<double
     current = std::move(next.value());
     // The rank-one tracking is accurate to a fraction of the gap to the neighbours; anchoring on
     // the closed loop's poles keeps the next closure's tracking from drifting.
-    if (auto s = snap_to_poles(current, tracked, others_now); !s.ok())
+    if (auto s = snap_to_poles(current, options.rigid_max_rad_s, tracked, others_now); !s.ok())
       return s.error();
     out.G += mg.K * mg.L;
     out.modes.push_back(std::move(mg));
