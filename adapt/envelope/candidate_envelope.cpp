@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <sstream>
 
 #include "adapt/envelope/spill_over.hpp"
@@ -22,16 +21,6 @@ std::string fmt(double v) {
   s.precision(4);
   s << v;
   return s.str();
-}
-
-std::vector<cd> structural_poles(const Eigen::VectorXcd& poles, const SynthesisOptions& options) {
-  std::vector<cd> out;
-  for (cd p : poles) {
-    if (p.imag() > 0.0 && std::abs(p) >= options.rigid_max_rad_s &&
-        std::abs(p) / (2.0 * std::numbers::pi) <= options.structural_max_hz)
-      out.push_back(p);
-  }
-  return out;
 }
 
 // Each open-loop structural pole's nearest unused closed-loop pole of positive frequency.
@@ -86,7 +75,7 @@ Result<CandidateEnvelope> CandidateEnvelope::create(const lti::StateSpace& sys,
     if (!poles)
       return make_error(label, poles.error().message);
     m.open_poles = std::move(poles).value();
-    m.structural = structural_poles(m.open_poles, options);
+    m.structural = synthesis::structural_poles(m.open_poles, options);
     state->models.push_back(std::move(m));
     return {};
   };
@@ -149,9 +138,7 @@ void CandidateEnvelope::judge_model(CandidateJudgement& j, const State& state, c
       if (G.row(k).norm() == 0.0)
         continue;
       auto margins = synthesis::input_loop_margins(m.sys, G, k, state.margin_grid);
-      const std::string name = static_cast<Eigen::Index>(m.sys.input_names.size()) > k
-                                   ? m.sys.input_names[static_cast<size_t>(k)]
-                                   : "input " + std::to_string(k + 1);
+      const std::string name = input_label(m.sys, k);
       if (!margins)
         fail("margins " + name + ": " + margins.error().message);
       else if (!(margins->gain_margin_db >= vo.gain_margin_db))

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "adapt/envelope/validation.hpp"
 #include "adapt/lti/lyapunov.hpp"
 #include "adapt/synthesis/model/closed_loop.hpp"
 #include "adapt/synthesis/model/eigenbasis.hpp"
@@ -82,9 +83,7 @@ Result<std::vector<synthesis::SurfaceActivityFigure>> SurfaceActivity::evaluate(
     if (activity_.actuator_states(k, 0) < 0)
       continue;
     synthesis::SurfaceActivityFigure a;
-    a.surface = static_cast<Eigen::Index>(s.input_names.size()) == m
-                    ? s.input_names[static_cast<size_t>(k)]
-                    : "input " + std::to_string(k + 1);
+    a.surface = input_label(s, k);
     // The state's row in the non-rigid coordinates x = W b.
     const Eigen::RowVectorXd pos = Wa.row(activity_.actuator_states(k, 0));
     const Eigen::RowVectorXd rate = Wa.row(activity_.actuator_states(k, 1));

@@ -104,15 +104,7 @@ void judge_model(Verdict& v, const ModelJudgement& m, const std::vector<cd>& tar
           " (must be <= " + fmt(-vo.stability_margin) + ")");
 
   // Structural modes followed through the homotopy G -> kappa G.
-  std::vector<cd> start;
-  for (Eigen::Index i = 0; i < open.size(); ++i) {
-    const cd p = open(i);
-    if (p.imag() <= 0.0 || std::abs(p) < options.rigid_max_rad_s)
-      continue;
-    if (std::abs(p) / (2.0 * std::numbers::pi) > options.structural_max_hz)
-      continue;
-    start.push_back(p);
-  }
+  const std::vector<cd> start = structural_poles(open, options);
   auto moved = track_poles_dense(sys, m.G, start, vo.homotopy_steps);
   if (!moved.ok()) {
     add(v, "pole tracking" + on, false, 0, 0, moved.error().message);
@@ -175,9 +167,7 @@ void judge_model(Verdict& v, const ModelJudgement& m, const std::vector<cd>& tar
   const std::vector<double> w =
       log_grid(vo.margin_min_rad_s, vo.margin_max_rad_s, vo.margin_points);
   for (Eigen::Index k : m.inputs) {
-    const std::string name = static_cast<Eigen::Index>(sys.input_names.size()) > k
-                                 ? sys.input_names[size_t(k)]
-                                 : "input " + std::to_string(k);
+    const std::string name = input_label(sys, k);
     auto margins = input_loop_margins(sys, m.G, k, w);
     if (!margins.ok()) {
       add(v, "margins " + name + on, false, 0, 0, margins.error().message);
@@ -202,6 +192,11 @@ bool all_passed(const Verdict& v) {
 }
 
 }  // namespace
+
+std::string input_label(const lti::StateSpace& sys, Eigen::Index k) {
+  return static_cast<Eigen::Index>(sys.input_names.size()) > k ? sys.input_names[size_t(k)]
+                                                               : "input " + std::to_string(k);
+}
 
 PoleComparison compare_poles(const Eigen::VectorXcd& open, const Eigen::VectorXcd& closed,
                              const SynthesisOptions& options) {

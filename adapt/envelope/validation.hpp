@@ -51,7 +51,9 @@ struct NominalModel {
 void envelope_on(Verdict& verdict, const NominalModel& other, const GainSet& gains,
                  const SynthesisOptions& options);
 
-// Building blocks the candidate judge shares.
+// Building blocks the candidate judge and the activity share.
+// An input's name in check names: its name, else "input k" (0-based, as the margins have said).
+std::string input_label(const lti::StateSpace& sys, Eigen::Index k);
 // Closed-loop poles against the open loop's: each open-loop rigid pole takes its nearest unused
 // closed-loop pole (the largest relative move of those); the others are the non-rigid ones.
 struct PoleComparison {

@@ -59,10 +59,7 @@ std::vector<cd> other_structural_poles(const lti::StateSpace& sys,
   auto poles = eigenvalues_of(sys.A);
   if (!poles.ok())
     return out;
-  for (cd p : poles.value()) {
-    if (p.imag() <= 0.0 || std::abs(p) < options.rigid_max_rad_s ||
-        std::abs(p) / (2.0 * std::numbers::pi) > options.structural_max_hz)
-      continue;
+  for (cd p : structural_poles(poles.value(), options)) {
     const bool target = std::any_of(targets.begin(), targets.end(), [&](const TargetMode& t) {
       return std::abs(t.pole - p) <= 1e-6 * std::abs(p);
     });
@@ -362,6 +359,16 @@ Result<std::vector<Eigen::Index>> synthesis_inputs(const lti::StateSpace& sys,
                                        options.excluded_input_prefix + "'");
   }
   return used;
+}
+
+std::vector<cd> structural_poles(const Eigen::VectorXcd& poles, const SynthesisOptions& options) {
+  std::vector<cd> out;
+  for (cd p : poles) {
+    if (p.imag() > 0.0 && std::abs(p) >= options.rigid_max_rad_s &&
+        std::abs(p) / (2.0 * std::numbers::pi) <= options.structural_max_hz)
+      out.push_back(p);
+  }
+  return out;
 }
 
 Result<std::vector<TargetMode>> select_targets(const lti::StateSpace& sys,

@@ -69,6 +69,11 @@ Result<std::vector<Eigen::Index>> synthesis_inputs(const lti::StateSpace& sys,
 Result<std::vector<TargetMode>> select_targets(const lti::StateSpace& sys,
                                                const SynthesisOptions& options);
 
+// The structural poles among `poles` (one of each pair, Im > 0): beyond the rigid-body radius,
+// up to structural_max_hz. What the targets, the spill-over rule and the search all count.
+std::vector<std::complex<double>> structural_poles(const Eigen::VectorXcd& poles,
+                                                   const SynthesisOptions& options);
+
 // disturbances: the model's unmeasured inputs (lti::Disturbances); every blend satisfies
 // L Dw = 0 as well as L D = 0, so no disturbance feeds straight through G to the surfaces.
 // rigid_outputs: the output directions of rigid-body motion (p x k, from the sensor positions,
