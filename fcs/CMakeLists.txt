@@ -3,6 +3,7 @@
 set(fcs_sources
     ${CMAKE_CURRENT_SOURCE_DIR}/config/fcs_config.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/sas/stability_augmentation.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/excitation/excitation_source.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/gains/gain_blender.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/health/frozen_surface_monitor.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/loop/flight_loop.cpp)

@@ -2,9 +2,9 @@
 # systemd heartbeat (midaas::fcs_app, shared with `midaas fly`), and the midaas-fcs executable
 # that wires the loop to SocketCAN and Cyclone DDS.
 midaas_library(NAME midaas_fcs_app ALIAS midaas::fcs_app
-               SOURCES gain_file.cpp telemetry_writer.cpp closed_loop.cpp loop_thread.cpp
+               SOURCES gain_file.cpp telemetry_writer.cpp closed_loop.cpp loop_thread.cpp adaptation_link.cpp
                        service_heartbeat.cpp
-               DEPS midaas::fcs midaas::lti midaas::platform nlohmann_json::nlohmann_json
+               DEPS midaas::fcs midaas::adaptation midaas::lti midaas::platform nlohmann_json::nlohmann_json
                     Threads::Threads)
 
 if(TARGET midaas::hal_dds)

@@ -24,7 +24,7 @@ Status TelemetryWriter::open(const std::filesystem::path& file, std::size_t sens
                "sensors_flagged,gain_mode,gain_version,gain_fade,bus_state,send_result,"
                "stick_roll,stick_pitch,stick_yaw");
   const char* in[kInputs] = {"stab", "ail", "rud", "thr"};
-  for (const char* kind : {"pilot", "sas", "midaas", "cmd"}) {
+  for (const char* kind : {"pilot", "sas", "midaas", "exc", "cmd"}) {
     for (const char* n : in) {
       std::fprintf(file_, ",%s_%s", kind, n);
     }
@@ -49,7 +49,7 @@ void TelemetryWriter::write(const TelemetryRecord& r) {
                static_cast<long long>(r.sensor_age_ns), r.sensors_flagged, r.gain_mode,
                static_cast<unsigned long long>(r.gain_version), r.gain_fade, r.bus_state,
                r.send_result, r.stick[0], r.stick[1], r.stick[2]);
-  for (const auto* arr : {&r.shaped_pilot, &r.sas, &r.midaas, &r.command}) {
+  for (const auto* arr : {&r.shaped_pilot, &r.sas, &r.midaas, &r.excitation, &r.command}) {
     for (double v : *arr) {
       std::fprintf(f, ",%.9g", v);
     }
@@ -66,10 +66,12 @@ void TelemetryWriter::write(const TelemetryRecord& r) {
 }
 
 std::size_t TelemetryWriter::drain(TelemetryRing& ring) {
-  if (file_ == nullptr) {
-    return ring.drain([](const TelemetryRecord&) {});
-  }
-  return ring.drain([this](const TelemetryRecord& r) { write(r); });
+  return ring.drain([this](const TelemetryRecord& r) {
+    if (file_ != nullptr)
+      write(r);
+    if (forward_ != nullptr)
+      forward_->consume(r);
+  });
 }
 
 void TelemetryWriter::start(TelemetryRing& ring, int period_ms) {

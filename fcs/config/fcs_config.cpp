@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -167,6 +168,11 @@ void read_config(const Reader& root, FcsConfig& c) {
   const Reader g = root.child("gains");
   g.number("fade_time_s", c.gains.fade_time_s, 0.0, 1000.0);
   g.text("gain_file", c.gains.gain_file);
+
+  const Reader e = root.child("excitation");
+  e.number("bandwidth_hz", c.excitation.bandwidth_hz, 0.1, 1.0e4);
+  e.number("max_rms_rad", c.excitation.max_rms_rad, 0.0, 1.0);
+  e.integer("seed", c.excitation.seed, 0, std::numeric_limits<long long>::max());
 
   const Reader t = root.child("transport");
   t.text("can_interface", c.transport.can_interface);

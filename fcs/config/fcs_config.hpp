@@ -64,6 +64,14 @@ struct GainConfig {
   std::string gain_file;     // .mat with G (inputs x sensors); empty: SAS only
 };
 
+// Identification excitation at the surface commands (fcs/excitation): off until the adaptation
+// thread asks for a level, and never while a surface is flagged.
+struct ExcitationConfig {
+  double bandwidth_hz = 12.0;  // low-pass cut-off: covers the structural band to be identified
+  double max_rms_rad = 0.02;   // amplitude budget: no request gets more per surface
+  std::uint64_t seed = 1;
+};
+
 struct LoopConfig {
   double period_s = 0.004;
   int cpu = 1;
@@ -86,6 +94,7 @@ struct FcsConfig {
   std::array<InputLimit, kInputs> limits{};
   HealthConfig health;
   GainConfig gains;
+  ExcitationConfig excitation;
   TransportConfig transport;
 };
 

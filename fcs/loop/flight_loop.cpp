@@ -1,5 +1,6 @@
 #include "fcs/loop/flight_loop.hpp"
 
+#include <algorithm>
 #include <limits>
 
 #include "fcs/health/channel_flags.hpp"
@@ -126,8 +127,16 @@ void FlightLoop::step(const platform::PeriodicTimer::Tick& tick) {
   sas_.step(stick, validated_.y.data(), validated_.usable.data(), limiter_.saturation(), held_,
             sas_out_);
   blender_.apply(validated_.y.data(), held_, midaas_);
+  // Excitation only while every surface is healthy: a flagged surface is being held, and the
+  // data of a degraded aircraft are not what the next design should be identified from.
+  excitation_.fill(0.0);
+  if (ports_.excitation != nullptr) {
+    ports_.excitation->next(excitation_);
+    if (std::any_of(surface_flags_.begin(), surface_flags_.end(), [](auto f) { return f != 0; }))
+      excitation_.fill(0.0);
+  }
   for (std::size_t i = 0; i < kInputs; ++i) {
-    command_[i] = sas_out_.shaped_pilot[i] + sas_out_.feedback[i] + midaas_[i];
+    command_[i] = sas_out_.shaped_pilot[i] + sas_out_.feedback[i] + midaas_[i] + excitation_[i];
   }
   limiter_.apply(command_);
 
@@ -164,6 +173,7 @@ void FlightLoop::step(const platform::PeriodicTimer::Tick& tick) {
   r.shaped_pilot = sas_out_.shaped_pilot;
   r.sas = sas_out_.feedback;
   r.midaas = midaas_;
+  r.excitation = excitation_;
   r.command = command_;
   r.surface_flags = surface_flags_;
   for (std::size_t i = 0; i < p; ++i) {

@@ -11,6 +11,7 @@
 
 #include "fcs/config/dimensions.hpp"
 #include "fcs/config/fcs_config.hpp"
+#include "fcs/excitation/excitation_source.hpp"
 #include "fcs/gains/gain_blender.hpp"
 #include "fcs/gains/gain_set.hpp"
 #include "fcs/health/feedback_timeout_monitor.hpp"
@@ -37,10 +38,11 @@ using GainSlot = platform::TripleBuffer<GainSet>;
 struct LoopPorts {
   hal::ActuatorBus* actuators = nullptr;
   hal::SensorSource* sensors = nullptr;
-  hal::PilotSource* pilot = nullptr;   // may be null: sticks centred
-  GainSlot* gains = nullptr;           // may be null: SAS only
-  TelemetryRing* telemetry = nullptr;  // may be null: no telemetry
-  platform::Clock* clock = nullptr;    // for compute time (and run()'s timer)
+  hal::PilotSource* pilot = nullptr;       // may be null: sticks centred
+  GainSlot* gains = nullptr;               // may be null: SAS only
+  TelemetryRing* telemetry = nullptr;      // may be null: no telemetry
+  platform::Clock* clock = nullptr;        // for compute time (and run()'s timer)
+  ExcitationSource* excitation = nullptr;  // may be null: no identification excitation
 };
 
 // Counters readable from other threads while the loop runs (relaxed atomics).
@@ -99,6 +101,7 @@ class FlightLoop {
   std::array<bool, kMaxSensors> source_valid_{};
   SasOutput sas_out_{};
   std::array<double, kInputs> midaas_{};
+  std::array<double, kInputs> excitation_{};
   std::array<double, kInputs> command_{};
   std::array<bool, kInputs> held_{};
   std::array<std::uint8_t, kSurfaces> surface_flags_{};

@@ -31,7 +31,8 @@ struct TelemetryRecord {
   std::array<double, kInputs> shaped_pilot{};
   std::array<double, kInputs> sas{};
   std::array<double, kInputs> midaas{};
-  std::array<double, kInputs> command{};  // after limits: what was sent
+  std::array<double, kInputs> excitation{};  // identification excitation summed in (0: off)
+  std::array<double, kInputs> command{};     // after limits: what was sent
   std::array<double, kSurfaces> measured_position{};
   std::array<double, kSurfaces> measured_rate{};
   std::array<std::uint8_t, kSurfaces> surface_flags{};

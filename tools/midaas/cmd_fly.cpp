@@ -1,10 +1,12 @@
 // `midaas fly --aircraft fa18c --config full-stores --gains G.mat|none --seconds T
-//   [--scenario FILE] [--fcs-config fcs.json] [--out run.csv] [--summary run.json]`
+//   [--scenario FILE] [--fcs-config fcs.json] [--out run.csv] [--summary run.json]
+//   [--adapt adaptation.json [--adapt-log run.jsonl] [--cycle-latency S]]`
 // A lockstep flight through the real flight loop (midaas::fcs FlightLoop on a SteppedClock and
 // the platform PeriodicTimer) and the plant node's station over the loopback HAL (real CAN
 // codec, in-process frame bus): bit-for-bit repeatable. Prints per problem mode the truth
 // damping (open loop / with G on the truth model) and the RMS modal velocity, the flexible
-// acceleration RMS, the rigid-body tracking error and the loop's compute time.
+// acceleration RMS, the rigid-body tracking error and the loop's compute time. With --adapt the
+// flight computer's adaptation thread flies along (fly_adaptation.hpp).
 #include <CLI/CLI.hpp>
 
 #include <Eigen/Eigenvalues>
@@ -32,6 +34,7 @@
 #include "platform/timing/periodic_timer.hpp"
 #include "platform/timing/stepped_clock.hpp"
 #include "tools/midaas/command.hpp"
+#include "tools/midaas/fly_adaptation.hpp"
 
 namespace {
 
@@ -49,6 +52,9 @@ struct FlyOptions {
   std::string unplug;    // "surface:time"
   std::string modes_of;  // gain file whose design modes are the table's problem modes
   std::string pilot = "attitude";
+  std::string adapt;  // adaptation config: the adaptation thread flies along
+  std::string adapt_log;
+  double cycle_latency_s = 1.0;
 };
 
 [[noreturn]] void fail(const std::string& message, int code = 2) {
@@ -152,6 +158,15 @@ void run(const FlyOptions& o) {
   ports.gains = slot.get();
   ports.telemetry = ring.get();
   ports.clock = &clock;
+  std::unique_ptr<midaas::cli::FlightAdaptation> adaptation;
+  if (!o.adapt.empty()) {
+    auto a = midaas::cli::FlightAdaptation::create(o.adapt, cfg.value(), p, o.cycle_latency_s,
+                                                   o.adapt_log, *slot);
+    if (!a.ok())
+      fail(a.error().message);
+    adaptation = std::move(a).value();
+    ports.excitation = &adaptation->excitation();
+  }
   auto loop = std::make_unique<fcs::FlightLoop>(cfg.value(), ports);
   if (gains) {
     slot->publish(gains->set);
@@ -159,6 +174,11 @@ void run(const FlyOptions& o) {
   fcs::TelemetryWriter writer;
   if (!o.out.empty()) {
     if (auto s = writer.open(o.out, p); !s.ok())
+      fail(s.error().message);
+  }
+  if (adaptation) {
+    writer.forward_to(&adaptation->link());
+    if (auto s = adaptation->start(); !s.ok())
       fail(s.error().message);
   }
 
@@ -199,6 +219,8 @@ void run(const FlyOptions& o) {
     writer.drain(*ring);
   }
   writer.stop();
+  if (adaptation)
+    adaptation->stop();
   const plant::node::FlightTruth truth = station->truth();
 
   // Truth damping: the model's structural poles open loop, and in the loop as it runs (SAS and
@@ -210,6 +232,8 @@ void run(const FlyOptions& o) {
   if (gains) {
     G_loop = gains->G;
   }
+  if (adaptation)
+    G_loop = adaptation->flown_gains();
   auto tracked = fcs::track_closed_loop_poles(model.continuous, cfg->sas, G_loop, period, open);
   if (!tracked.ok())
     fail(tracked.error().message);
@@ -217,7 +241,10 @@ void run(const FlyOptions& o) {
   // Problem modes: those the gain set (or --modes-of) was designed for, else the three least
   // damped.
   std::vector<double> design_hz;
-  if (gains) {
+  if (adaptation) {
+    for (const auto& t : adaptation->link().flown().targets)
+      design_hz.push_back(t.frequency_hz);
+  } else if (gains) {
     design_hz = gains->mode_hz;
   } else if (!o.modes_of.empty()) {
     auto g = fcs::read_gain_file(o.modes_of, p, 1);
@@ -300,8 +327,13 @@ void run(const FlyOptions& o) {
                   first_flag_step[i] * period, loop->surface_flags(i));
     }
   }
+  nlohmann::json adapted;
+  if (adaptation)
+    adapted = adaptation->judge_on_truth(model, closed);
   if (!o.summary.empty()) {
     nlohmann::json j;
+    if (adaptation)
+      j["adaptation"] = adapted;
     j["gains"] = gains ? o.gains : "none";
     j["seconds"] = o.seconds;
     j["stable"] = stable;
@@ -369,6 +401,11 @@ void setup(CLI::App& root) {
   cmd->add_option("--pilot", opts->pilot,
                   "attitude (pilot tracks attitude targets) or open-loop (scripted stick)")
       ->check(CLI::IsMember({"attitude", "open-loop"}));
+  cmd->add_option("--adapt", opts->adapt,
+                  "adaptation config: the flight computer's adaptation thread flies along");
+  cmd->add_option("--adapt-log", opts->adapt_log, "adaptation run log (JSON lines)");
+  cmd->add_option("--cycle-latency", opts->cycle_latency_s,
+                  "flight seconds from a cycle's trigger to its outcome (repeatable runs)");
   cmd->callback([opts] { run(*opts); });
 }
 

@@ -23,6 +23,8 @@
 
 #include "adapt/baseline/comparison.hpp"
 #include "adapt/envelope/candidate_envelope.hpp"
+#include "adapt/envelope/nominal_model_file.hpp"
+#include "adapt/envelope/safe_design.hpp"
 #include "adapt/envelope/validation.hpp"
 #include "adapt/lti/discretize.hpp"
 #include "adapt/lti/model_file.hpp"
@@ -236,51 +238,13 @@ void write_plots(const std::string& dir, const lti::StateSpace& sys, const syn::
   std::cout << "plots written to " << dir << "\n";
 }
 
-// A model file over the same sensors as `design` (their count, and their names when both name
-// them), read for what it declares about them; `flag` names the option in every error.
-lti::StateSpace sensor_donor(const std::string& flag, const std::string& file,
-                             const lti::StateSpace& design) {
-  const std::string where = flag + " " + file + ": ";
-  auto donor = lti::read_model(file);
-  if (!donor.ok())
-    fail(where + donor.error().message, 2);
-  if (donor->outputs() != design.outputs()) {
-    fail(where + std::to_string(donor->outputs()) + " outputs, the model has " +
-             std::to_string(design.outputs()),
-         2);
-  }
-  const auto& a = donor->output_names;
-  const auto& b = design.output_names;
-  if (!a.empty() && !b.empty()) {
-    const auto [da, db] = std::mismatch(a.begin(), a.end(), b.begin());
-    if (da != a.end()) {
-      fail(where + "output " + std::to_string(da - a.begin() + 1) + " is '" + *da +
-               "' there and '" + *db + "' in the model",
-           2);
-    }
-  }
-  return std::move(donor).value();
-}
-
-// --disturbances FILE: another model's disturbance feed-through Dw over the same sensors (the
-// nominal aircraft's gusts for an identified model, which cannot know them). Only Dw enters the
-// synthesis, so Bw, in that model's state coordinates, is replaced by zeros.
-lti::Disturbances borrowed_disturbances(const std::string& file, const lti::StateSpace& design) {
-  const lti::StateSpace donor = sensor_donor("--disturbances", file, design);
-  auto w = lti::read_disturbances(file, donor);
-  if (!w.ok())
-    fail(w.error().message, 2);
-  if (w->empty())
-    fail("--disturbances " + file + ": declares no disturbance inputs (Bw, Dw)", 2);
-  w->Bw = Eigen::MatrixXd::Zero(design.states(), w->count());
-  return std::move(w).value();
-}
-
 // --rigid-outputs FILE: the rigid-body output directions a model over the same sensors declares
 // (the nominal export's, from the sensor positions; the model itself may be FILE).
 Eigen::MatrixXd borrowed_rigid_outputs(const std::string& file, const lti::StateSpace& design) {
-  const lti::StateSpace donor = sensor_donor("--rigid-outputs", file, design);
-  auto r = lti::read_rigid_outputs(file, donor);
+  auto donor = env::read_sensor_donor("--rigid-outputs", file, design);
+  if (!donor.ok())
+    fail(donor.error().message, 2);
+  auto r = lti::read_rigid_outputs(file, donor.value());
   if (!r.ok())
     fail(r.error().message, 2);
   if (r->cols() == 0)
@@ -288,33 +252,14 @@ Eigen::MatrixXd borrowed_rigid_outputs(const std::string& file, const lti::State
   return std::move(r).value();
 }
 
-// --check-on FILE: a model over the same sensors on which the set must lie inside the envelope too
-// (the nominal export for a set designed on an identified model), with its disturbances and
-// activity declarations; a discrete one is converted (its disturbances with its inputs).
-env::NominalModel nominal_model(const std::string& file, const lti::StateSpace& design) {
-  env::NominalModel n;
-  n.label = file;
-  n.sys = sensor_donor("--check-on", file, design);
-  auto w = lti::read_disturbances(file, n.sys);
-  if (!w.ok())
-    fail(w.error().message, 2);
-  n.disturbances = std::move(w).value();
-  auto a = lti::read_activity_model(file, n.sys, n.disturbances.count());
-  if (!a.ok())
-    fail(a.error().message, 2);
-  n.activity = std::move(a).value();
-  if (!n.sys.is_discrete())
-    return n;
-  auto cont = lti::d2c(lti::with_disturbance_inputs(n.sys, n.disturbances));
-  if (!cont.ok())
-    fail("--check-on " + file +
-             ": discrete model has no continuous equivalent: " + cont.error().message,
-         2);
-  const Eigen::Index m = n.sys.inputs();
-  n.sys = std::move(cont).value();
-  if (auto s = lti::split_disturbance_inputs(n.sys, m, n.disturbances); !s)
-    fail("--check-on " + file + ": " + s.error().message, 2);
-  return n;
+// --check-on FILE (and --disturbances FILE): a model over the same sensors on which the set must
+// lie inside the envelope too (the nominal export for a set designed on an identified model).
+env::NominalModel nominal_model(const std::string& flag, const std::string& file,
+                                const lti::StateSpace& design) {
+  auto n = env::read_nominal_model(flag, file, design);
+  if (!n.ok())
+    fail(n.error().message, 2);
+  return std::move(n).value();
 }
 
 // Per target: goal met, the best safe damping and what binds, or left out and why.
@@ -367,7 +312,13 @@ void run(const SynthCli& cli) {
     if (!disturbances->empty())
       fail(cli.model + " declares its own disturbance inputs; --disturbances would replace them",
            2);
-    disturbances = borrowed_disturbances(cli.disturbances, sys.value());
+    // The nominal aircraft's gusts for an identified model, which cannot know them.
+    auto w = env::borrowed_disturbances(
+        "--disturbances", nominal_model("--disturbances", cli.disturbances, sys.value()),
+        sys.value());
+    if (!w.ok())
+      fail(w.error().message, 2);
+    disturbances = std::move(w).value();
   }
   if (!disturbances->empty()) {
     std::cout << "disturbance inputs kept out of every blend (L Dw = 0):";
@@ -384,7 +335,7 @@ void run(const SynthCli& cli) {
   }
   std::vector<env::NominalModel> nominal;
   for (const std::string& file : cli.check_on)
-    nominal.push_back(nominal_model(file, sys.value()));
+    nominal.push_back(nominal_model("--check-on", file, sys.value()));
   auto activity = lti::read_activity_model(cli.model, sys.value(), disturbances->count());
   if (!activity.ok())
     fail(activity.error().message, 2);
@@ -404,53 +355,28 @@ void run(const SynthCli& cli) {
   }
   if (auto s = syn::check_model_shapes(sys.value(), cli.model); !s.ok())
     fail(s.error().message, 2);
-  auto judge_with = [&](bool margins) {
+  if (!cli.tradeoff.empty()) {
     auto e = env::CandidateEnvelope::create(sys.value(), disturbances.value(), activity.value(),
-                                            nominal, options, margins);
+                                            nominal, options);
     if (!e.ok())
       fail(e.error().message, 2);
-    return e->judge();
-  };
-  const syn::CandidateJudge judge = judge_with(false);
-  if (!cli.tradeoff.empty())
-    write_tradeoff(cli.tradeoff, sys.value(), options, disturbances.value(), rigid_outputs, judge);
-  double t_synth = 0.0, t_valid = 0.0;
-  auto design = [&](const syn::CandidateJudge& j) {
-    const auto t0 = Clock::now();
-    auto g = syn::synthesize(sys.value(), options, disturbances.value(), rigid_outputs, j);
-    if (!g.ok())
-      fail(g.error().message + " (no gain file written)", 3);
-    t_synth += std::chrono::duration<double>(Clock::now() - t0).count();
-    return g;
-  };
-  auto judged = [&](const syn::GainSet& g) {
-    const auto t0 = Clock::now();
-    syn::Verdict v = env::validate(sys.value(), g, options, disturbances.value(), rigid_outputs,
-                                   activity.value());
-    for (const env::NominalModel& n : nominal)
-      env::envelope_on(v, n, g, options);
-    t_valid += std::chrono::duration<double>(Clock::now() - t0).count();
-    return v;
-  };
-  auto gains = design(judge);
-  syn::Verdict verdict = judged(gains.value());
-  // The search leaves loop margins to the verdict (they cost a frequency sweep per candidate):
-  // a set refused for margins alone is searched again with the margins judged.
-  const bool margins_only =
-      !verdict.valid &&
-      std::all_of(verdict.checks.begin(), verdict.checks.end(), [](const auto& c) {
-        return c.passed || c.name.rfind("gain margin", 0) == 0 ||
-               c.name.rfind("phase margin", 0) == 0;
-      });
-  if (margins_only) {
-    std::cout << "outside the envelope for loop margins alone: searched again with them judged\n"
-              << verdict.failures();
-    gains = design(judge_with(true));
-    verdict = judged(gains.value());
+    write_tradeoff(cli.tradeoff, sys.value(), options, disturbances.value(), rigid_outputs,
+                   e->judge());
   }
+  auto designed = env::design_inside_envelope(sys.value(), disturbances.value(), rigid_outputs,
+                                              activity.value(), nominal, options);
+  if (!designed.ok())
+    fail(designed.error().message + " (no gain file written)", 3);
+  if (!designed->margin_retry_failures.empty()) {
+    std::cout << "outside the envelope for loop margins alone: searched again with them judged\n"
+              << designed->margin_retry_failures;
+  }
+  const double t_synth = designed->seconds_synthesis, t_valid = designed->seconds_validation;
+  const syn::GainSet* gains = &designed->gains;
+  const syn::Verdict& verdict = designed->verdict;
   auto t0 = Clock::now();
   const base::ComparisonOptions copt;
-  auto cmp = base::compare_with_notch(sys.value(), gains.value(), verdict, copt);
+  auto cmp = base::compare_with_notch(sys.value(), *gains, verdict, copt);
   const double t_base = std::chrono::duration<double>(Clock::now() - t0).count();
 
   const auto& s = sys.value();
@@ -535,7 +461,7 @@ void run(const SynthCli& cli) {
               << " rad (authority " << a.position_authority << "), " << a.rate_rms
               << " rad/s (authority " << a.rate_authority << ")\n";
   }
-  print_goal_report(gains.value(), verdict);
+  print_goal_report(*gains, verdict);
   if (gains->modes.empty())
     fail("no target can gain damping inside the envelope (no gain file written)", kNoSafeSet);
   if (!verdict.valid) {
@@ -543,7 +469,7 @@ void run(const SynthCli& cli) {
   }
   std::cout << "safety envelope: all " << verdict.checks.size() << " checks passed\n";
   if (!cli.out.empty()) {
-    if (auto w = syn::write_gain_set(cli.out, gains.value(), verdict); !w.ok()) {
+    if (auto w = syn::write_gain_set(cli.out, *gains, verdict); !w.ok()) {
       fail(w.error().message, 3);
     }
     std::filesystem::path j = cli.out;
@@ -552,7 +478,7 @@ void run(const SynthCli& cli) {
               << ") and " << j.string() << "\n";
   }
   if (!cli.plots.empty())
-    write_plots(cli.plots, s, gains.value(), cmp.ok() ? &cmp.value() : nullptr, copt);
+    write_plots(cli.plots, s, *gains, cmp.ok() ? &cmp.value() : nullptr, copt);
   std::cout << "total " << 1e3 * std::chrono::duration<double>(Clock::now() - t_all).count()
             << " ms\n";
   if (!verdict.goals_met() || !gains->left_out.empty()) {

@@ -5,9 +5,13 @@
 namespace midaas::synthesis {
 
 Result<OutputBlend> OutputBlend::create(const Eigen::MatrixXd& C, const Eigen::MatrixXd& D,
-                                        const Eigen::MatrixXd& V, double rank_tolerance) {
+                                        const Eigen::MatrixXd& V, double rank_tolerance,
+                                        const Eigen::VectorXd& noise_rms) {
   if (D.rows() != C.rows() || V.rows() != C.cols()) {
     return make_error("output blend", "C, D and V have inconsistent shapes");
+  }
+  if (noise_rms.size() != 0 && (noise_rms.size() != C.rows() || !(noise_rms.array() > 0.0).all())) {
+    return make_error("output blend", "sensor noise must give every sensor a positive RMS");
   }
   OutputBlend out;
   out.C_ = C;
@@ -15,7 +19,9 @@ Result<OutputBlend> OutputBlend::create(const Eigen::MatrixXd& C, const Eigen::M
   // Normalise each sensor row of [C, D]: the rank decisions below then do not depend on units.
   out.row_scale_.resize(p);
   for (Eigen::Index i = 0; i < p; ++i) {
-    const double r = std::sqrt(C.row(i).squaredNorm() + D.row(i).squaredNorm());
+    const double r = noise_rms.size() != 0
+                         ? noise_rms(i)
+                         : std::sqrt(C.row(i).squaredNorm() + D.row(i).squaredNorm());
     out.row_scale_(i) = r > 0.0 ? 1.0 / r : 0.0;
   }
   const Eigen::MatrixXd Cs = out.row_scale_.asDiagonal() * C;

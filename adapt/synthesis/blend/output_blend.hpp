@@ -30,8 +30,12 @@ class OutputBlend {
  public:
   // C p x n, D p x m, V n x r (orthonormal rigid-body basis). rank_tolerance is relative to the
   // largest singular value (of N, and of Z' C).
+  // noise_rms (p, optional): each sensor's noise; the minimum-norm fits are then taken in
+  // noise units, so a blend is the fit of least sensor noise (a weak channel is not amplified).
+  // Empty: each sensor row is scaled by its own norm.
   static Result<OutputBlend> create(const Eigen::MatrixXd& C, const Eigen::MatrixXd& D,
-                                    const Eigen::MatrixXd& V, double rank_tolerance);
+                                    const Eigen::MatrixXd& V, double rank_tolerance,
+                                    const Eigen::VectorXd& noise_rms = Eigen::VectorXd());
 
   // Minimum-norm constrained fit (not normalised): L with L C ~ w.
   Eigen::RowVectorXd fit(const Eigen::RowVectorXd& w) const;
@@ -46,7 +50,7 @@ class OutputBlend {
 
  private:
   Eigen::MatrixXd C_;
-  Eigen::VectorXd row_scale_;  // 1 / norm of each sensor row of [C, D]: rank decisions unit-free
+  Eigen::VectorXd row_scale_;  // 1 / (noise or norm of each sensor row of [C, D]): unit-free
   Eigen::MatrixXd Z_;          // p x k
   Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod_;  // of (Z' C)' (n x k)
   double rank_tolerance_ = 0.0;

@@ -2,6 +2,7 @@
 // Every tunable number of the synthesis, with its default (documented in README.md). Loaded from
 // an optional JSON file; keys missing from the file keep their defaults, unknown keys are errors.
 
+#include <Eigen/Dense>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -78,8 +79,12 @@ struct SynthesisOptions {
   AlphaRule alpha_rule = AlphaRule::zero_at_origin;
   BlendRule blend_rule = BlendRule::automatic;  // the fit; the modal filter where it falls short
   StateBasis state_basis = StateBasis::modal_balanced;  // canonical coordinates (README)
-  double blend_ridge = 1e-8;             // modal filter: ridge relative to the mean leakage weight
-  double rank_tolerance = 1e-10;         // pseudo-inverse / null space (relative)
+  double blend_ridge = 1e-8;      // modal filter: ridge relative to the mean leakage weight
+  double rank_tolerance = 1e-10;  // pseudo-inverse / null space (relative)
+  // Per sensor noise RMS: each output blend is then the fit of least sensor noise (empty: each
+  // sensor row scaled by its norm). Model data, not a JSON key: the caller sets it from a
+  // model's declared sensor noise (the adaptation cycle, for an identified model).
+  Eigen::VectorXd blend_noise_rms;
   double reachability_tolerance = 1e-8;  // |y B| / (||y|| ||B||) below: unreachable mode
   int kl_max_iterations = 60;
   double kl_tolerance = 1e-6;    // relative change of K, L (up to sign); >= kMinKlTolerance

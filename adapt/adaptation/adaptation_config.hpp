@@ -1,0 +1,42 @@
+#pragma once
+// Every number of the adaptation thread a user tunes, from one JSON file (documented defaults:
+// fcs/config/adaptation.json). Paths of the nominal library are relative to the file.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "adapt/ssid/identify_options.hpp"
+#include "adapt/synthesis/design/synthesis_options.hpp"
+#include "platform/core/result.hpp"
+
+namespace midaas::adaptation {
+
+struct GuardConfig {
+  double block_s = 1.0;   // flexible-response blocks the guard compares
+  double growth = 1.5;    // a block above growth x the level before the swap counts
+  int blocks = 2;         // consecutive such blocks: roll back
+  double settle_s = 2.0;  // after a swap, before the guard judges (the fade)
+};
+
+struct AdaptationConfig {
+  double window_s = 20.0;  // identification window at the loop rate
+  // Ground-validated nominal models of the configurations the aircraft may be in: every set is
+  // judged on each (the whole envelope); the first also lends the design its gusts (Dw), its
+  // rigid-body output directions and the sensor and input names. At least one.
+  std::vector<std::filesystem::path> nominal_models;
+  ssid::IdentifyOptions identify;
+  synthesis::SynthesisOptions synthesis;
+  // Excitation per surface while a window lacks it (its surface commands move less than the
+  // excitation would move them), within the loop's excitation budget.
+  double excitation_rms_rad = 0.01;
+  // The identified model must explain the window: mean VAF over the sensors, percent.
+  double min_mean_vaf_percent = 50.0;
+  // A sensor whose value repeats exactly for this long is stuck (real sensors carry noise).
+  double stuck_sensor_s = 0.25;
+  GuardConfig guard;
+};
+
+Result<AdaptationConfig> load_adaptation_config(const std::filesystem::path& file);
+
+}  // namespace midaas::adaptation

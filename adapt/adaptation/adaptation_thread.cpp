@@ -1,0 +1,258 @@
+#include "adapt/adaptation/adaptation_thread.hpp"
+
+#include <cmath>
+
+#include "platform/core/blas_threads.hpp"
+#include "platform/rt/rt_thread.hpp"
+
+namespace midaas::adaptation {
+
+namespace {
+
+Eigen::Index samples_of(double seconds, double period) {
+  return std::max<Eigen::Index>(1, static_cast<Eigen::Index>(std::llround(seconds / period)));
+}
+
+// RMS of the first difference of each column, averaged over the columns.
+double difference_rms(const Eigen::MatrixXd& x) {
+  if (x.rows() < 2 || x.cols() == 0)
+    return 0.0;
+  const Eigen::MatrixXd d = x.bottomRows(x.rows() - 1) - x.topRows(x.rows() - 1);
+  return std::sqrt(d.squaredNorm() / static_cast<double>(d.size()));
+}
+
+}  // namespace
+
+AdaptationThread::AdaptationThread(AdaptationConfig config, DesignLibrary library,
+                                   const ThreadOptions& options, const AdaptationPorts& ports)
+    : config_(std::move(config)),
+      library_(std::move(library)),
+      options_(options),
+      ports_(ports),
+      window_(samples_of(config_.window_s, options.loop_period_s), options.surfaces,
+              options.sensors),
+      snapshot_(window_.capacity(), options.surfaces, options.sensors),
+      monitor_(options.sensors, samples_of(config_.guard.block_s, options.loop_period_s)) {
+  current_.G = Eigen::MatrixXd::Zero(options.surfaces, options.sensors);
+  previous_ = current_;
+  // Cold start: no window yet to say whether the aircraft's own motion excites enough.
+  excitation_rms_ = config_.excitation_rms_rad;
+  if (ports_.excitation != nullptr)
+    ports_.excitation->set_excitation_rms(excitation_rms_);
+}
+
+AdaptationThread::~AdaptationThread() {
+  stop();
+}
+
+Status AdaptationThread::start() {
+  platform::RtConfig rt;
+  rt.fifo_priority = std::nullopt;  // SCHED_OTHER: below the loop and the HAL
+  if (options_.cpu >= 0)
+    rt.cpu = options_.cpu;
+  rt.lock_memory = false;
+  rt.prefault_stack_kib = 0;
+  auto t = platform::start_rt_thread(rt, [this] {
+    platform::set_blas_threads(1);
+    body();
+  });
+  if (!t.ok())
+    return make_error("adaptation thread", t.error().message);
+  thread_ = std::move(t->thread);
+  return {};
+}
+
+void AdaptationThread::stop() {
+  {
+    std::lock_guard lock(mutex_);
+    stop_ = true;
+  }
+  wake_.notify_all();
+  if (thread_.joinable())
+    thread_.join();
+}
+
+AdaptationCounts AdaptationThread::counts() const {
+  std::lock_guard lock(mutex_);
+  return counts_;
+}
+
+void AdaptationThread::body() {
+  std::unique_lock lock(mutex_);
+  for (;;) {
+    wake_.wait(lock, [this] { return stop_ || job_ != Job::none; });
+    if (stop_)
+      return;
+    const Job job = job_;
+    const std::uint32_t lost = job_lost_;
+    std::optional<IdentifiedModel> held = held_model_;
+    lock.unlock();
+    PublishedSet set;
+    std::optional<IdentifiedModel> model;
+    CycleReport report;
+    if (job == Job::cycle) {
+      report = run_cycle(snapshot_, options_.loop_period_s, lost, library_, config_, set, model);
+    } else {
+      report = redesign(*held, lost, library_, config_, set);
+    }
+    lock.lock();
+    result_ = std::move(report);
+    result_set_ = std::move(set);
+    result_model_ = std::move(model);
+    job_ = Job::none;
+    finished_ = true;
+    done_.notify_all();
+  }
+}
+
+void AdaptationThread::feed(const LoopSample& s) {
+  std::unique_lock lock(mutex_);
+  ++samples_;
+  window_.push(s);
+  const double t = static_cast<double>(s.time_ns) * 1e-9;
+  if (monitor_.add(s.y))
+    guard(t);
+  if ((s.surface_flags & ~lost_) != 0) {
+    lost_ |= s.surface_flags;
+    redesign_pending_ = true;
+  }
+  if (running_ && options_.publish_after_samples > 0 &&
+      samples_ >= job_sample_ + options_.publish_after_samples) {
+    done_.wait(lock, [this] { return finished_; });  // lockstep: the outcome is due now
+  }
+  if (running_ && finished_ && samples_ >= job_sample_ + options_.publish_after_samples)
+    hand_over();
+  if (!running_)
+    start_jobs();
+}
+
+void AdaptationThread::start_jobs() {
+  Job job = Job::none;
+  if (redesign_pending_ && held_model_) {
+    job = Job::redesign;
+    trigger_ = "surface flagged";
+    redesign_pending_ = false;
+  } else if (window_.size() == window_.capacity()) {
+    const bool asked = operator_request_.exchange(false, std::memory_order_relaxed);
+    if (window_.fresh() >= static_cast<std::uint64_t>(window_.capacity())) {
+      trigger_ = "new window";
+    } else if (growth_pending_) {
+      trigger_ = "flexible response grew";
+    } else if (asked) {
+      trigger_ = "operator request";
+    } else {
+      return;
+    }
+    job = Job::cycle;
+    growth_pending_ = false;
+    redesign_pending_ = false;  // the cycle leaves the flagged surfaces out
+    window_.copy_to(snapshot_);
+    decide_excitation();
+  }
+  if (job == Job::none)
+    return;
+  job_ = job;
+  job_lost_ = lost_;
+  job_sample_ = samples_;
+  running_ = true;
+  finished_ = false;
+  wake_.notify_all();
+}
+
+void AdaptationThread::hand_over() {
+  running_ = false;
+  CycleReport& r = result_;
+  r.cycle = ++counts_.cycles;
+  r.trigger = trigger_;
+  if (result_model_)
+    held_model_ = std::move(result_model_);
+  result_model_.reset();
+  switch (r.outcome) {
+    case CycleOutcome::adopt:
+      ++counts_.adopted;
+      publish(std::move(result_set_));
+      r.version = current_.version;
+      break;
+    case CycleOutcome::refused:
+      ++counts_.refused;
+      break;
+    case CycleOutcome::failed:
+      ++counts_.failed;
+      break;
+  }
+  if (ports_.status != nullptr)
+    ports_.status->cycle(r);
+}
+
+void AdaptationThread::publish(PublishedSet set) {
+  set.version = next_version_++;
+  previous_ = current_;
+  current_ = std::move(set);
+  ports_.gains->publish(current_);
+  guarding_ = true;
+  swap_block_ = monitor_.blocks();
+  level_before_ = monitor_.block_level();
+  over_ = 0;
+}
+
+void AdaptationThread::guard(double time_s) {
+  const double level = monitor_.block_level();
+  const double since_swap =
+      static_cast<double>(monitor_.blocks() - swap_block_) * config_.guard.block_s;
+  if (guarding_ && since_swap > config_.guard.settle_s) {
+    over_ = level > config_.guard.growth * level_before_ ? over_ + 1 : 0;
+    if (over_ >= config_.guard.blocks) {
+      GuardEvent e;
+      e.time_s = time_s;
+      e.from_version = current_.version;
+      e.to_version = previous_.version;
+      e.level_before = level_before_;
+      e.level_now = level;
+      PublishedSet back = previous_;
+      publish(std::move(back));
+      guarding_ = false;  // the set rolled back to is not guarded against itself
+      e.published_version = current_.version;
+      ++counts_.rollbacks;
+      if (ports_.status != nullptr)
+        ports_.status->rollback(e);
+      reference_level_ = level;
+      return;
+    }
+    if (since_swap > config_.guard.settle_s + config_.window_s) {
+      guarding_ = false;
+      reference_level_ = level;
+    }
+    return;
+  }
+  if (guarding_)
+    return;
+  // No swap to blame: a response that grew asks for a new design.
+  if (reference_level_ <= 0.0) {
+    reference_level_ = level;
+    return;
+  }
+  over_ = level > config_.guard.growth * reference_level_ ? over_ + 1 : 0;
+  if (over_ >= config_.guard.blocks) {
+    growth_pending_ = true;
+    reference_level_ = level;
+    over_ = 0;
+  }
+}
+
+void AdaptationThread::decide_excitation() {
+  if (ports_.excitation == nullptr)
+    return;
+  // The window lacks excitation when the commands' own motion (excitation taken out) moves
+  // less, sample to sample, than the excitation would.
+  const double own = difference_rms(snapshot_.command - snapshot_.excitation);
+  const double rms = std::sqrt(snapshot_.excitation.squaredNorm() /
+                               static_cast<double>(snapshot_.excitation.size()));
+  if (rms > 0.0)
+    excitation_activity_ = difference_rms(snapshot_.excitation) / rms;
+  const bool lacking =
+      excitation_activity_ <= 0.0 || own < excitation_activity_ * config_.excitation_rms_rad;
+  excitation_rms_ = lacking ? config_.excitation_rms_rad : 0.0;
+  ports_.excitation->set_excitation_rms(excitation_rms_);
+}
+
+}  // namespace midaas::adaptation

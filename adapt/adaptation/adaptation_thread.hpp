@@ -1,0 +1,112 @@
+#pragma once
+// The adaptation thread inside the flight computer: it keeps a window of the loop's own data
+// (fed one sample at a time from the telemetry drain, never from the loop), decides when a cycle
+// is due, runs it at low priority on its own core, and hands the loop a new set only when the
+// cycle found one inside the envelope. Triggers: a full new window, a surface newly flagged (a
+// redesign without it on the last identified model), a flexible response that grew with no
+// swap, an operator request. After a swap the guard watches the flexible response and rolls
+// back to the previous set (or SAS only) when it grows. Excitation is asked for while the
+// windows lack it. Everything the thread does to the outside happens inside feed(), on the
+// feeder's thread, so a lockstep run is repeatable: with publish_after_samples > 0 a cycle's
+// outcome is handed over exactly that many samples after its trigger (feed() waits for it there).
+
+#include <Eigen/Dense>
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include "adapt/adaptation/adaptation_config.hpp"
+#include "adapt/adaptation/adaptation_cycle.hpp"
+#include "adapt/adaptation/adaptation_ports.hpp"
+#include "adapt/adaptation/design_library.hpp"
+#include "adapt/adaptation/flexible_response_monitor.hpp"
+#include "adapt/adaptation/loop_data_window.hpp"
+
+namespace midaas::adaptation {
+
+struct ThreadOptions {
+  double loop_period_s = 0.004;
+  Eigen::Index surfaces = 3;
+  Eigen::Index sensors = 81;
+  int cpu = -1;                             // core of the thread (-1: not pinned); never the loop's
+  std::uint64_t publish_after_samples = 0;  // lockstep latency of a cycle; 0: when ready
+};
+
+struct AdaptationCounts {
+  std::uint64_t cycles = 0, adopted = 0, refused = 0, failed = 0, rollbacks = 0;
+};
+
+class AdaptationThread {
+ public:
+  AdaptationThread(AdaptationConfig config, DesignLibrary library, const ThreadOptions& options,
+                   const AdaptationPorts& ports);
+  ~AdaptationThread();
+  AdaptationThread(const AdaptationThread&) = delete;
+  AdaptationThread& operator=(const AdaptationThread&) = delete;
+
+  // The cycle thread: SCHED_OTHER, pinned to options.cpu when >= 0, BLAS on one thread.
+  Status start();
+  void stop();
+
+  // Feeder thread: one loop sample, in order. The spans have the configured sizes.
+  void feed(const LoopSample& sample);
+  // Any thread: run a cycle on the current window as soon as one can run.
+  void request_cycle() { operator_request_.store(true, std::memory_order_relaxed); }
+  AdaptationCounts counts() const;
+
+ private:
+  enum class Job { none, cycle, redesign };
+  void body();
+  void start_jobs();
+  void hand_over();
+  void guard(double time_s);
+  void decide_excitation();
+  void publish(PublishedSet set);
+
+  AdaptationConfig config_;
+  DesignLibrary library_;
+  ThreadOptions options_;
+  AdaptationPorts ports_;
+
+  mutable std::mutex mutex_;
+  std::condition_variable wake_, done_;
+  LoopDataWindow window_;
+  WindowSnapshot snapshot_;  // written by feed() only while no job runs
+  FlexibleResponseMonitor monitor_;
+  std::uint64_t samples_ = 0;
+  std::uint32_t lost_ = 0;  // surfaces flagged so far
+  bool redesign_pending_ = false;
+  bool growth_pending_ = false;
+  std::atomic<bool> operator_request_{false};
+
+  Job job_ = Job::none;
+  bool running_ = false;  // a job was posted and its outcome is not handed over yet
+  bool finished_ = false;
+  std::string trigger_;
+  std::uint32_t job_lost_ = 0;
+  std::uint64_t job_sample_ = 0;
+  CycleReport result_;
+  PublishedSet result_set_;
+  std::optional<IdentifiedModel> result_model_;
+  std::optional<IdentifiedModel> held_model_;
+
+  std::uint64_t next_version_ = 1;
+  PublishedSet current_, previous_;  // version 0: SAS only
+  bool guarding_ = false;
+  std::uint64_t swap_block_ = 0;
+  double level_before_ = 0.0, reference_level_ = 0.0;
+  int over_ = 0;
+  double excitation_rms_ = 0.0;
+  double excitation_activity_ = 0.0;  // first-difference RMS per rad of excitation, when known
+  AdaptationCounts counts_;
+
+  bool stop_ = false;
+  std::thread thread_;
+};
+
+}  // namespace midaas::adaptation

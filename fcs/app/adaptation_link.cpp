@@ -1,0 +1,101 @@
+#include "fcs/app/adaptation_link.hpp"
+
+#include <cerrno>
+#include <cstring>
+#include <span>
+
+#include "adapt/adaptation/report_json.hpp"
+
+namespace midaas::fcs {
+
+Result<std::unique_ptr<AdaptationLink>> AdaptationLink::create(GainSlot& slot,
+                                                               ExcitationSource& excitation,
+                                                               std::size_t sensors,
+                                                               const std::filesystem::path& log) {
+  std::FILE* f = nullptr;
+  if (!log.empty()) {
+    f = std::fopen(log.c_str(), "w");
+    if (f == nullptr)
+      return make_error(log.string(),
+                        std::string("cannot write the run log: ") + std::strerror(errno));
+  }
+  return std::unique_ptr<AdaptationLink>(new AdaptationLink(slot, excitation, sensors, f));
+}
+
+AdaptationLink::AdaptationLink(GainSlot& slot, ExcitationSource& excitation, std::size_t sensors,
+                               std::FILE* log)
+    : slot_(slot), excitation_(excitation), sensors_(sensors), log_(log) {}
+
+AdaptationLink::~AdaptationLink() {
+  thread_.reset();  // joins before the log closes
+  if (log_ != nullptr)
+    std::fclose(log_);
+}
+
+void AdaptationLink::consume(const TelemetryRecord& r) {
+  if (!thread_)
+    return;
+  std::uint32_t flags = 0;
+  for (std::size_t i = 0; i < kSurfaces; ++i)
+    flags |= (r.surface_flags[i] != 0 ? 1u : 0u) << i;
+  adaptation::LoopSample s;
+  s.time_ns = r.deadline_ns;
+  s.excitation = std::span<const double>(r.excitation.data(), kSurfaces);
+  s.command = std::span<const double>(r.command.data(), kSurfaces);
+  s.y = std::span<const double>(r.y.data(), sensors_);
+  s.sensor_flags = std::span<const std::uint8_t>(r.sensor_flags.data(), sensors_);
+  s.surface_flags = flags;
+  s.gain_version = r.gain_version;
+  thread_->feed(s);
+}
+
+void AdaptationLink::publish(const adaptation::PublishedSet& set) {
+  staged_ = GainSet{};
+  staged_.version = set.version;
+  staged_.inputs = static_cast<std::uint16_t>(kInputs);
+  staged_.sensors = static_cast<std::uint16_t>(sensors_);
+  staged_.valid = true;
+  for (Eigen::Index i = 0; i < set.G.rows() && i < static_cast<Eigen::Index>(kSurfaces); ++i) {
+    for (Eigen::Index j = 0; j < set.G.cols(); ++j)
+      staged_.at(static_cast<std::size_t>(i), static_cast<std::size_t>(j)) = set.G(i, j);
+  }
+  slot_.publish(staged_);
+  flown_ = set;
+}
+
+void AdaptationLink::set_excitation_rms(double rms_rad) {
+  excitation_.set_rms(rms_rad);
+}
+
+void AdaptationLink::cycle(const adaptation::CycleReport& r) {
+  std::printf("adaptation cycle %llu (%s, window to %.2f s): %s",
+              static_cast<unsigned long long>(r.cycle), r.trigger.c_str(), r.window_end_s,
+              adaptation::outcome_name(r.outcome));
+  if (r.outcome == adaptation::CycleOutcome::adopt) {
+    std::printf(" set %llu:", static_cast<unsigned long long>(r.version));
+    for (const auto& t : r.targets)
+      std::printf(" %.2f Hz %s zeta %.3f", t.frequency_hz, t.status.c_str(), t.reported_damping);
+  } else {
+    std::printf(" -- %s", r.reason.c_str());
+  }
+  std::printf(" (%.0f ms)\n", 1e3 * r.seconds);
+  if (log_ != nullptr) {
+    std::fprintf(log_, "%s\n", adaptation::to_json(r).dump().c_str());
+    std::fflush(log_);
+  }
+}
+
+void AdaptationLink::rollback(const adaptation::GuardEvent& e) {
+  std::printf(
+      "adaptation guard at %.2f s: flexible response %.3g -> %.3g, set %llu rolled back "
+      "to %llu (published as %llu)\n",
+      e.time_s, e.level_before, e.level_now, static_cast<unsigned long long>(e.from_version),
+      static_cast<unsigned long long>(e.to_version),
+      static_cast<unsigned long long>(e.published_version));
+  if (log_ != nullptr) {
+    std::fprintf(log_, "%s\n", adaptation::to_json(e).dump().c_str());
+    std::fflush(log_);
+  }
+}
+
+}  // namespace midaas::fcs

@@ -1,0 +1,124 @@
+#include "tools/midaas/fly_adaptation.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include "adapt/envelope/validation.hpp"
+
+namespace midaas::cli {
+
+Result<std::unique_ptr<FlightAdaptation>> FlightAdaptation::create(
+    const std::filesystem::path& config, const fcs::FcsConfig& fcs, std::size_t sensors,
+    double latency_s, const std::filesystem::path& log, fcs::GainSlot& slot) {
+  auto c = adaptation::load_adaptation_config(config);
+  if (!c.ok())
+    return c.error();
+  auto library = adaptation::DesignLibrary::load(c.value(), fcs::kSurfaces,
+                                                 static_cast<Eigen::Index>(sensors));
+  if (!library.ok())
+    return library.error();
+  std::unique_ptr<FlightAdaptation> f(new FlightAdaptation);
+  f->config_ = c.value();
+  f->sensors_ = sensors;
+  f->excitation_ = std::make_unique<fcs::ExcitationSource>(fcs.excitation, fcs.loop.period_s);
+  auto link = fcs::AdaptationLink::create(slot, *f->excitation_, sensors, log);
+  if (!link.ok())
+    return link.error();
+  f->link_ = std::move(link).value();
+  adaptation::ThreadOptions o;
+  o.loop_period_s = fcs.loop.period_s;
+  o.surfaces = fcs::kSurfaces;
+  o.sensors = static_cast<Eigen::Index>(sensors);
+  o.publish_after_samples = std::max<std::uint64_t>(
+      1, static_cast<std::uint64_t>(std::llround(latency_s / o.loop_period_s)));
+  adaptation::AdaptationPorts ports;
+  ports.gains = f->link_.get();
+  ports.excitation = f->link_.get();
+  ports.status = f->link_.get();
+  f->link_->attach(std::make_unique<adaptation::AdaptationThread>(
+      std::move(c).value(), std::move(library).value(), o, ports));
+  return f;
+}
+
+Eigen::MatrixXd FlightAdaptation::flown_gains() const {
+  const auto& set = link_->flown();
+  Eigen::MatrixXd G = Eigen::MatrixXd::Zero(fcs::kInputs, static_cast<Eigen::Index>(sensors_));
+  if (set.G.size() > 0)
+    G.topRows(set.G.rows()) = set.G;
+  return G;
+}
+
+nlohmann::json FlightAdaptation::judge_on_truth(
+    const plant::AircraftModel& truth,
+    const std::vector<std::complex<double>>& truth_closed) const {
+  const adaptation::AdaptationCounts n = link_->thread()->counts();
+  const adaptation::PublishedSet& set = link_->flown();
+  nlohmann::json j;
+  j["cycles"] = n.cycles;
+  j["adopted"] = n.adopted;
+  j["refused"] = n.refused;
+  j["failed"] = n.failed;
+  j["rollbacks"] = n.rollbacks;
+  j["version"] = set.version;
+  std::printf(
+      "\nadaptation: %llu cycles, %llu adopted, %llu refused, %llu failed, %llu rollbacks; "
+      "flying set %llu\n",
+      static_cast<unsigned long long>(n.cycles), static_cast<unsigned long long>(n.adopted),
+      static_cast<unsigned long long>(n.refused), static_cast<unsigned long long>(n.failed),
+      static_cast<unsigned long long>(n.rollbacks), static_cast<unsigned long long>(set.version));
+  nlohmann::json targets = nlohmann::json::array();
+  if (set.G.size() == 0 || set.G.isZero(0.0)) {
+    j["targets"] = targets;
+    j["envelope_on_truth"] = nullptr;
+    return j;
+  }
+  std::printf("%-10s %-10s %14s %14s %12s %8s\n", "target Hz", "status", "zeta reported",
+              "truth mode Hz", "zeta truth", "|diff|");
+  for (const auto& t : set.targets) {
+    if (t.status == "left out")
+      continue;
+    std::size_t best = 0;
+    for (std::size_t i = 1; i < truth.modes.size(); ++i) {
+      if (std::fabs(truth.modes[i].hz - t.frequency_hz) <
+          std::fabs(truth.modes[best].hz - t.frequency_hz))
+        best = i;
+    }
+    const auto p = truth_closed[best];
+    const double zeta = -p.real() / std::abs(p);
+    std::printf("%-10.3f %-10s %14.4f %14.3f %12.4f %8.4f\n", t.frequency_hz, t.status.c_str(),
+                t.reported_damping, truth.modes[best].hz, zeta,
+                std::fabs(zeta - t.reported_damping));
+    targets.push_back({{"hz", t.frequency_hz},
+                       {"status", t.status},
+                       {"zeta_reported", t.reported_damping},
+                       {"truth_hz", truth.modes[best].hz},
+                       {"truth_label", truth.modes[best].label},
+                       {"zeta_truth_open", truth.modes[best].damping},
+                       {"zeta_truth", zeta}});
+  }
+  j["targets"] = targets;
+  // The whole envelope on the truth (the simulator's model of the aircraft flown).
+  envelope::NominalModel model{truth.continuous, truth.gust_disturbances(), truth.activity_model(),
+                               "truth"};
+  synthesis::GainSet gains;
+  gains.G = set.G;
+  gains.input_names.assign(truth.continuous.input_names.begin(),
+                           truth.continuous.input_names.begin() + set.G.rows());
+  gains.output_names = truth.continuous.output_names;
+  synthesis::Verdict v;
+  envelope::envelope_on(v, model, gains, config_.synthesis);
+  bool holds = !v.checks.empty();
+  std::string failures;
+  for (const auto& c : v.checks) {
+    holds = holds && c.passed;
+    if (!c.passed)
+      failures += c.name + ": " + c.detail + "\n";
+  }
+  std::printf("safety envelope on the truth: %s (%zu checks)\n%s", holds ? "holds" : "VIOLATED",
+              v.checks.size(), failures.c_str());
+  j["envelope_on_truth"] = holds;
+  j["envelope_failures"] = failures;
+  return j;
+}
+
+}  // namespace midaas::cli

@@ -1,0 +1,52 @@
+#pragma once
+// `midaas fly --adapt CONFIG`: the flight computer's own adaptation thread in the lockstep
+// flight, wired as midaas-fcs wires it (fcs/app AdaptationLink), with a fixed cycle latency in
+// flight time so the run stays repeatable; and, after the flight, the adopted set judged on the
+// truth the flight flew: every target's reported damping against the truth's, and the whole
+// safety envelope on the truth model.
+
+#include <Eigen/Dense>
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "adapt/adaptation/adaptation_thread.hpp"
+#include "fcs/app/adaptation_link.hpp"
+#include "fcs/config/fcs_config.hpp"
+#include "plant_sim/aircraft/aircraft_model.hpp"
+#include "platform/core/result.hpp"
+
+namespace midaas::cli {
+
+class FlightAdaptation {
+ public:
+  // latency_s: flight time from a cycle's trigger to its outcome (the compute budget).
+  static Result<std::unique_ptr<FlightAdaptation>> create(const std::filesystem::path& config,
+                                                          const fcs::FcsConfig& fcs,
+                                                          std::size_t sensors, double latency_s,
+                                                          const std::filesystem::path& log,
+                                                          fcs::GainSlot& slot);
+  fcs::ExcitationSource& excitation() { return *excitation_; }
+  fcs::AdaptationLink& link() { return *link_; }
+  Status start() { return link_->thread()->start(); }
+  void stop() { link_->thread()->stop(); }
+
+  // The set the loop was last handed (kInputs x sensors; zero: SAS only) and its targets.
+  Eigen::MatrixXd flown_gains() const;
+  // Prints the table and returns its JSON: counts, the targets' reported and truth damping,
+  // the envelope on the truth; `truth_closed`: truth structural poles with SAS + flown G,
+  // aligned with truth.modes.
+  nlohmann::json judge_on_truth(const plant::AircraftModel& truth,
+                                const std::vector<std::complex<double>>& truth_closed) const;
+
+ private:
+  FlightAdaptation() = default;
+  std::unique_ptr<fcs::ExcitationSource> excitation_;
+  std::unique_ptr<fcs::AdaptationLink> link_;
+  adaptation::AdaptationConfig config_;
+  std::size_t sensors_ = 0;
+};
+
+}  // namespace midaas::cli
