@@ -27,6 +27,9 @@ struct AdaptationConfig {
   std::vector<std::filesystem::path> nominal_models;
   ssid::IdentifyOptions identify;
   synthesis::SynthesisOptions synthesis;
+  // The output blends' fit tolerance on an identified model (synthesis.blend_fit_tolerance, when
+  // that is not set): the relative singular value below which a fit direction is dropped.
+  double identified_fit_tolerance = 1e-3;
   // Excitation per surface while a window lacks it (its surface commands move less than the
   // excitation would move them), within the loop's excitation budget.
   double excitation_rms_rad = 0.01;

@@ -81,6 +81,12 @@ CycleReport design(CycleReport r, Stages& stages, const IdentifiedModel& model,
   synthesis::SynthesisOptions options = config.synthesis;
   if (options.blend_noise_rms.size() == 0)
     options.blend_noise_rms = library.nominal.front().activity.sensor_noise;
+  // Its C is known to the fit's accuracy, not to roundoff; and its rigid-body poles are
+  // estimates, held to the tolerance of a nominal model's.
+  if (options.blend_fit_tolerance == 0.0)
+    options.blend_fit_tolerance = config.identified_fit_tolerance;
+  options.validation.rigid_pole_tolerance = std::max(
+      options.validation.rigid_pole_tolerance, options.validation.nominal_rigid_pole_tolerance);
   auto d = envelope::design_inside_envelope(model.model, w, library.rigid_outputs,
                                             lti::ActivityModel{}, library.nominal, options);
   stages.done("synthesis");

@@ -327,9 +327,14 @@ void run(const FlyOptions& o) {
                   first_flag_step[i] * period, loop->surface_flags(i));
     }
   }
+  // The adopted set on the truth the flight ended in (a stores release switches it).
   nlohmann::json adapted;
-  if (adaptation)
-    adapted = adaptation->judge_on_truth(model, closed);
+  if (adaptation) {
+    auto a = adaptation->judge_on_truth(station->model(), cfg->sas, period);
+    if (!a.ok())
+      fail(a.error().message);
+    adapted = std::move(a).value();
+  }
   if (!o.summary.empty()) {
     nlohmann::json j;
     if (adaptation)

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "adapt/envelope/validation.hpp"
+#include "fcs/app/closed_loop.hpp"
 
 namespace midaas::cli {
 
@@ -48,9 +49,9 @@ Eigen::MatrixXd FlightAdaptation::flown_gains() const {
   return G;
 }
 
-nlohmann::json FlightAdaptation::judge_on_truth(
-    const plant::AircraftModel& truth,
-    const std::vector<std::complex<double>>& truth_closed) const {
+Result<nlohmann::json> FlightAdaptation::judge_on_truth(const plant::AircraftModel& truth,
+                                                        const fcs::SasConfig& sas,
+                                                        double period_s) const {
   const adaptation::AdaptationCounts n = link_->thread()->counts();
   const adaptation::PublishedSet& set = link_->flown();
   nlohmann::json j;
@@ -72,8 +73,20 @@ nlohmann::json FlightAdaptation::judge_on_truth(
     j["envelope_on_truth"] = nullptr;
     return j;
   }
-  std::printf("%-10s %-10s %14s %14s %12s %8s\n", "target Hz", "status", "zeta reported",
-              "truth mode Hz", "zeta truth", "|diff|");
+  std::vector<std::complex<double>> open;
+  for (const auto& m : truth.modes)
+    open.push_back(m.pole);
+  const Eigen::MatrixXd G = flown_gains();
+  auto with_g = fcs::track_closed_loop_poles(truth.continuous, sas, G, period_s, open);
+  auto sas_only = fcs::track_closed_loop_poles(
+      truth.continuous, sas, Eigen::MatrixXd::Zero(G.rows(), G.cols()), period_s, open);
+  if (!with_g.ok())
+    return with_g.error();
+  if (!sas_only.ok())
+    return sas_only.error();
+  const std::vector<std::complex<double>>& truth_closed = with_g.value();
+  std::printf("%-10s %-10s %14s %14s %10s %12s %8s\n", "target Hz", "status", "zeta reported",
+              "truth mode Hz", "zeta SAS", "zeta SAS+G", "|diff|");
   for (const auto& t : set.targets) {
     if (t.status == "left out")
       continue;
@@ -84,9 +97,11 @@ nlohmann::json FlightAdaptation::judge_on_truth(
         best = i;
     }
     const auto p = truth_closed[best];
+    const auto q = sas_only.value()[best];
     const double zeta = -p.real() / std::abs(p);
-    std::printf("%-10.3f %-10s %14.4f %14.3f %12.4f %8.4f\n", t.frequency_hz, t.status.c_str(),
-                t.reported_damping, truth.modes[best].hz, zeta,
+    const double zeta_sas = -q.real() / std::abs(q);
+    std::printf("%-10.3f %-10s %14.4f %14.3f %10.4f %12.4f %8.4f\n", t.frequency_hz,
+                t.status.c_str(), t.reported_damping, truth.modes[best].hz, zeta_sas, zeta,
                 std::fabs(zeta - t.reported_damping));
     targets.push_back({{"hz", t.frequency_hz},
                        {"status", t.status},
@@ -94,6 +109,7 @@ nlohmann::json FlightAdaptation::judge_on_truth(
                        {"truth_hz", truth.modes[best].hz},
                        {"truth_label", truth.modes[best].label},
                        {"zeta_truth_open", truth.modes[best].damping},
+                       {"zeta_truth_sas", zeta_sas},
                        {"zeta_truth", zeta}});
   }
   j["targets"] = targets;

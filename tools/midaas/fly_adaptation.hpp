@@ -35,11 +35,11 @@ class FlightAdaptation {
 
   // The set the loop was last handed (kInputs x sensors; zero: SAS only) and its targets.
   Eigen::MatrixXd flown_gains() const;
-  // Prints the table and returns its JSON: counts, the targets' reported and truth damping,
-  // the envelope on the truth; `truth_closed`: truth structural poles with SAS + flown G,
-  // aligned with truth.modes.
-  nlohmann::json judge_on_truth(const plant::AircraftModel& truth,
-                                const std::vector<std::complex<double>>& truth_closed) const;
+  // Prints the table and returns its JSON: counts, each target's reported damping against the
+  // truth's (the truth's structural poles with SAS only and with SAS + the flown G, followed
+  // through the gain homotopy), and the whole envelope on the truth.
+  Result<nlohmann::json> judge_on_truth(const plant::AircraftModel& truth,
+                                        const fcs::SasConfig& sas, double period_s) const;
 
  private:
   FlightAdaptation() = default;

@@ -6,7 +6,7 @@ namespace midaas::synthesis {
 
 Result<OutputBlend> OutputBlend::create(const Eigen::MatrixXd& C, const Eigen::MatrixXd& D,
                                         const Eigen::MatrixXd& V, double rank_tolerance,
-                                        const Eigen::VectorXd& noise_rms) {
+                                        const Eigen::VectorXd& noise_rms, double fit_tolerance) {
   if (D.rows() != C.rows() || V.rows() != C.cols()) {
     return make_error("output blend", "C, D and V have inconsistent shapes");
   }
@@ -50,9 +50,9 @@ Result<OutputBlend> OutputBlend::create(const Eigen::MatrixXd& C, const Eigen::M
             "disturbances included)");
   }
   const Eigen::MatrixXd M = (out.Z_.transpose() * Cs).transpose();  // n x k
-  out.cod_.setThreshold(rank_tolerance);
+  out.fit_tolerance_ = fit_tolerance > 0.0 ? fit_tolerance : rank_tolerance;
+  out.cod_.setThreshold(out.fit_tolerance_);
   out.cod_.compute(M);
-  out.rank_tolerance_ = rank_tolerance;
   return out;
 }
 
@@ -67,7 +67,7 @@ Result<BlendPair> OutputBlend::isolate(const Eigen::MatrixXcd& X, Eigen::Index k
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(M, Eigen::ComputeThinU | Eigen::ComputeThinV);
   const Eigen::VectorXd& s = svd.singularValues();
   Eigen::Index r = 0;
-  while (r < s.size() && s(r) > rank_tolerance_ * s(0))
+  while (r < s.size() && s(r) > fit_tolerance_ * s(0))
     ++r;
   const Eigen::MatrixXd range = svd.matrixU().leftCols(r).transpose();  // r x n
   const Eigen::MatrixXd to_blend =

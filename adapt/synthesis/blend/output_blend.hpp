@@ -29,13 +29,16 @@ struct BlendPair {
 class OutputBlend {
  public:
   // C p x n, D p x m, V n x r (orthonormal rigid-body basis). rank_tolerance is relative to the
-  // largest singular value (of N, and of Z' C).
+  // largest singular value of N (the constraints).
   // noise_rms (p, optional): each sensor's noise; the minimum-norm fits are then taken in
   // noise units, so a blend is the fit of least sensor noise (a weak channel is not amplified).
   // Empty: each sensor row is scaled by its own norm.
+  // fit_tolerance (0: rank_tolerance): the relative singular value of Z' C below which a fit
+  // direction is dropped -- larger for a model whose C is known only roughly (identified).
   static Result<OutputBlend> create(const Eigen::MatrixXd& C, const Eigen::MatrixXd& D,
                                     const Eigen::MatrixXd& V, double rank_tolerance,
-                                    const Eigen::VectorXd& noise_rms = Eigen::VectorXd());
+                                    const Eigen::VectorXd& noise_rms = Eigen::VectorXd(),
+                                    double fit_tolerance = 0.0);
 
   // Minimum-norm constrained fit (not normalised): L with L C ~ w.
   Eigen::RowVectorXd fit(const Eigen::RowVectorXd& w) const;
@@ -53,7 +56,7 @@ class OutputBlend {
   Eigen::VectorXd row_scale_;  // 1 / (noise or norm of each sensor row of [C, D]): unit-free
   Eigen::MatrixXd Z_;          // p x k
   Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod_;  // of (Z' C)' (n x k)
-  double rank_tolerance_ = 0.0;
+  double fit_tolerance_ = 0.0;
 };
 
 // alpha = -j sgn(Im p) (p / |p|) conj(y b) / |y b|: puts the zero of the ideally isolated blended

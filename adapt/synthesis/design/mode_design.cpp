@@ -298,8 +298,8 @@ Result<ModeSetup> set_up_mode(const lti::StateSpace& sys, const std::vector<Eige
   }
   // L D = 0 over ALL inputs (also those not used for synthesis, e.g. throttle): no input's
   // feed-through may reach the blended signal.
-  auto blend =
-      OutputBlend::create(sys.C, sys.D, split.V, options.rank_tolerance, options.blend_noise_rms);
+  auto blend = OutputBlend::create(sys.C, sys.D, split.V, options.rank_tolerance,
+                                   options.blend_noise_rms, options.blend_fit_tolerance);
   if (!blend.ok())
     return make_error(where, blend.error().message);
   return ModeSetup{std::move(Br), std::move(lqr.value()), k, std::move(blend.value())};

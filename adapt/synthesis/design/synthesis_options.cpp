@@ -122,6 +122,7 @@ Result<SynthesisOptions> options_from_json(const json& j, const std::string& whe
   MIDAAS_READ_CHOICE(j, "state_basis", o.state_basis, kStateBases);
   MIDAAS_READ(j, "blend_ridge", o.blend_ridge);
   MIDAAS_READ(j, "rank_tolerance", o.rank_tolerance);
+  MIDAAS_READ(j, "blend_fit_tolerance", o.blend_fit_tolerance);
   MIDAAS_READ(j, "reachability_tolerance", o.reachability_tolerance);
   MIDAAS_READ(j, "kl_max_iterations", o.kl_max_iterations);
   MIDAAS_READ(j, "kl_tolerance", o.kl_tolerance);
@@ -220,6 +221,8 @@ Result<SynthesisOptions> options_from_json(const json& j, const std::string& whe
     return make_error(where, "rho must be positive");
   if (!(o.blend_ridge > 0.0))
     return make_error(where, "blend_ridge must be positive");
+  if (!(o.blend_fit_tolerance >= 0.0 && o.blend_fit_tolerance < 1.0))
+    return make_error(where, "blend_fit_tolerance must be in [0, 1)");
   if (o.max_nesting_sweeps < 1)  // sweep 1 is the design itself
     return make_error(where, "max_nesting_sweeps must be >= 1");
   if (!(o.rho_ratio_tolerance > 1.0))  // the rho search narrows hi/lo below it: must exceed 1
@@ -277,6 +280,7 @@ json options_to_json(const SynthesisOptions& o) {
   j["state_basis"] = name_of(kStateBases, o.state_basis);
   j["blend_ridge"] = o.blend_ridge;
   j["rank_tolerance"] = o.rank_tolerance;
+  j["blend_fit_tolerance"] = o.blend_fit_tolerance;
   j["reachability_tolerance"] = o.reachability_tolerance;
   j["kl_max_iterations"] = o.kl_max_iterations;
   j["kl_tolerance"] = o.kl_tolerance;

@@ -81,6 +81,10 @@ struct SynthesisOptions {
   StateBasis state_basis = StateBasis::modal_balanced;  // canonical coordinates (README)
   double blend_ridge = 1e-8;      // modal filter: ridge relative to the mean leakage weight
   double rank_tolerance = 1e-10;  // pseudo-inverse / null space (relative)
+  // Fit directions of the output blend dropped below this relative singular value (0: the
+  // rank_tolerance). A model identified from data knows its C only roughly: fitting it exactly
+  // along a weak direction gives blends of enormous norm (the adaptation cycle's default, 1e-3).
+  double blend_fit_tolerance = 0.0;
   // Per sensor noise RMS: each output blend is then the fit of least sensor noise (empty: each
   // sensor row scaled by its norm). Model data, not a JSON key: the caller sets it from a
   // model's declared sensor noise (the adaptation cycle, for an identified model).
