@@ -8,17 +8,23 @@ from scipy import signal
 ACCEL_QUANTITIES = (6, 7, 8)  # ax ay az of each location (9 quantities per location)
 
 
-def band_accel_rms(csv_file, hz, rate_hz=250.0, width=0.15):
+def band_accel_rms(csv_file, hz, rate_hz=250.0, width=0.15, span=None):
     """RMS over the accelerometer channels of `midaas fly --out` telemetry, band-passed to
-    +/- width around hz (4th-order Butterworth, zero phase)."""
+    +/- width around hz (4th-order Butterworth, zero phase); span=(t0, t1): only those seconds
+    of the filtered record."""
     with open(csv_file) as f:
         rows = csv.reader(f)
         header = next(rows)
         cols = [i for i, name in enumerate(header)
                 if name.startswith("y") and name[1:].isdigit()
                 and int(name[1:]) % 9 in ACCEL_QUANTITIES]
-        data = np.array([[float(r[i]) for i in cols] for r in rows])
+        t_col = header.index("t_s")
+        table = [r for r in rows]
+        data = np.array([[float(r[i]) for i in cols] for r in table])
+        t = np.array([float(r[t_col]) for r in table])
     sos = signal.butter(2, [(1 - width) * hz, (1 + width) * hz], btype="bandpass", fs=rate_hz,
                         output="sos")
     filtered = signal.sosfiltfilt(sos, data - data.mean(axis=0), axis=0)
+    if span is not None:
+        filtered = filtered[(t >= span[0]) & (t < span[1])]
     return float(np.sqrt(np.mean(filtered ** 2)))

@@ -32,9 +32,13 @@ class Stages {
   Clock::time_point t0_, start_;
 };
 
-CycleReport refuse(CycleReport r, CycleOutcome outcome, std::string reason) {
+void reject(CycleReport& r, CycleOutcome outcome, std::string reason) {
   r.outcome = outcome;
   r.reason = std::move(reason);
+}
+
+CycleReport refuse(CycleReport r, CycleOutcome outcome, std::string reason) {
+  reject(r, outcome, std::move(reason));
   return r;
 }
 
@@ -63,17 +67,16 @@ lti::StateSpace with_inputs(const lti::StateSpace& sys, const std::vector<Eigen:
   return s;
 }
 
-// Design on `model` and judge; fills the report's targets and the set on adopt.
-CycleReport design(CycleReport r, Stages& stages, const IdentifiedModel& model,
-                   const DesignLibrary& library, const AdaptationConfig& config,
-                   PublishedSet& set) {
+// Design on `model` and judge; fills the report's targets, and the set on adopt.
+void design(CycleReport& r, Stages& stages, const IdentifiedModel& model,
+            const DesignLibrary& library, const AdaptationConfig& config, PublishedSet& set) {
   for (Eigen::Index s : model.surfaces)
     r.surfaces_used.push_back(library.surface_names[static_cast<std::size_t>(s)]);
   lti::Disturbances w;
   if (!library.disturbances.empty()) {
     auto b = envelope::borrowed_disturbances("adaptation", library.nominal.front(), model.model);
     if (!b.ok())
-      return refuse(std::move(r), CycleOutcome::failed, b.error().message);
+      return reject(r, CycleOutcome::failed, b.error().message);
     w = std::move(b).value();
   }
   // The identified model knows nothing of the sensors' noise: the blends take the library's,
@@ -91,7 +94,7 @@ CycleReport design(CycleReport r, Stages& stages, const IdentifiedModel& model,
                                             lti::ActivityModel{}, library.nominal, options);
   stages.done("synthesis");
   if (!d.ok())
-    return refuse(std::move(r), CycleOutcome::failed, "synthesis: " + d.error().message);
+    return reject(r, CycleOutcome::failed, "synthesis: " + d.error().message);
   r.checks = d->verdict.checks.size();
   for (const auto& m : d->gains.modes) {
     TargetReport t{m.target.frequency_hz, m.target.damping, std::nan(""),
@@ -107,13 +110,12 @@ CycleReport design(CycleReport r, Stages& stages, const IdentifiedModel& model,
                          synthesis::goal_status_name(synthesis::GoalStatus::left_out), l.reason});
   }
   if (d->gains.modes.empty()) {
-    return refuse(std::move(r), CycleOutcome::refused,
-                  "envelope: no target can gain damping inside it");
+    return reject(r, CycleOutcome::refused, "envelope: no target can gain damping inside it");
   }
   if (!d->verdict.valid) {
     r.failed_checks = d->verdict.failures();
-    return refuse(
-        std::move(r), CycleOutcome::refused,
+    return reject(
+        r, CycleOutcome::refused,
         "envelope: the set lies outside it on " +
             std::to_string(std::count(r.failed_checks.begin(), r.failed_checks.end(), '\n')) +
             " check(s)");
@@ -124,7 +126,6 @@ CycleReport design(CycleReport r, Stages& stages, const IdentifiedModel& model,
     set.G.row(model.surfaces[k]) = d->gains.G.row(static_cast<Eigen::Index>(k));
   set.targets = r.targets;
   r.outcome = CycleOutcome::adopt;
-  return r;
 }
 
 }  // namespace
@@ -233,7 +234,8 @@ CycleReport run_cycle(const WindowSnapshot& window, double Ts, std::uint32_t los
                       std::to_string(config.min_mean_vaf_percent) + " %");
   }
   model = m;
-  return design(std::move(r), stages, m, library, config, set);
+  design(r, stages, m, library, config, set);
+  return r;
 }
 
 CycleReport redesign(const IdentifiedModel& model, std::uint32_t lost, const DesignLibrary& library,
@@ -255,7 +257,8 @@ CycleReport redesign(const IdentifiedModel& model, std::uint32_t lost, const Des
     return refuse(std::move(r), CycleOutcome::refused, "data: no healthy surface left");
   m.model = with_inputs(model.model, keep);
   stages.done("data");
-  return design(std::move(r), stages, m, library, config, set);
+  design(r, stages, m, library, config, set);
+  return r;
 }
 
 }  // namespace midaas::adaptation

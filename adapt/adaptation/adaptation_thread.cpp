@@ -108,6 +108,7 @@ void AdaptationThread::body() {
 void AdaptationThread::feed(const LoopSample& s) {
   std::unique_lock lock(mutex_);
   ++samples_;
+  last_time_ns_ = s.time_ns;
   window_.push(s);
   const double t = static_cast<double>(s.time_ns) * 1e-9;
   if (monitor_.add(s.y))
@@ -154,6 +155,7 @@ void AdaptationThread::start_jobs() {
   job_ = job;
   job_lost_ = lost_;
   job_sample_ = samples_;
+  job_time_ns_ = last_time_ns_;
   running_ = true;
   finished_ = false;
   wake_.notify_all();
@@ -164,6 +166,8 @@ void AdaptationThread::hand_over() {
   CycleReport& r = result_;
   r.cycle = ++counts_.cycles;
   r.trigger = trigger_;
+  if (r.window_end_s == 0.0)  // a redesign: no new window, the time it was asked for
+    r.window_end_s = static_cast<double>(job_time_ns_) * 1e-9;
   if (result_model_)
     held_model_ = std::move(result_model_);
   result_model_.reset();

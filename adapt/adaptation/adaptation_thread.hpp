@@ -79,6 +79,7 @@ class AdaptationThread {
   WindowSnapshot snapshot_;  // written by feed() only while no job runs
   FlexibleResponseMonitor monitor_;
   std::uint64_t samples_ = 0;
+  std::int64_t last_time_ns_ = 0;
   std::uint32_t lost_ = 0;  // surfaces flagged so far
   bool redesign_pending_ = false;
   bool growth_pending_ = false;
@@ -90,6 +91,7 @@ class AdaptationThread {
   std::string trigger_;
   std::uint32_t job_lost_ = 0;
   std::uint64_t job_sample_ = 0;
+  std::int64_t job_time_ns_ = 0;
   CycleReport result_;
   PublishedSet result_set_;
   std::optional<IdentifiedModel> result_model_;

@@ -40,6 +40,7 @@ void AdaptationLink::consume(const TelemetryRecord& r) {
     flags |= (r.surface_flags[i] != 0 ? 1u : 0u) << i;
   adaptation::LoopSample s;
   s.time_ns = r.deadline_ns;
+  now_ns_ = r.deadline_ns;
   s.excitation = std::span<const double>(r.excitation.data(), kSurfaces);
   s.command = std::span<const double>(r.command.data(), kSurfaces);
   s.y = std::span<const double>(r.y.data(), sensors_);
@@ -60,7 +61,7 @@ void AdaptationLink::publish(const adaptation::PublishedSet& set) {
       staged_.at(static_cast<std::size_t>(i), static_cast<std::size_t>(j)) = set.G(i, j);
   }
   slot_.publish(staged_);
-  flown_ = set;
+  handovers_.push_back({static_cast<double>(now_ns_) * 1e-9, set});
 }
 
 void AdaptationLink::set_excitation_rms(double rms_rad) {

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <vector>
 
 #include "adapt/adaptation/adaptation_thread.hpp"
 #include "fcs/app/telemetry_writer.hpp"
@@ -32,8 +33,12 @@ class AdaptationLink final : public TelemetryConsumer,
   // The thread fed by this link; owned by the link, set once before the loop starts.
   void attach(std::unique_ptr<adaptation::AdaptationThread> thread) { thread_ = std::move(thread); }
   adaptation::AdaptationThread* thread() { return thread_.get(); }
-  // The set last handed to the loop (version 0, empty G: none yet).
-  const adaptation::PublishedSet& flown() const { return flown_; }
+  // Every set handed to the loop, in order, with the loop time it was handed over at.
+  struct Handover {
+    double time_s = 0.0;
+    adaptation::PublishedSet set;
+  };
+  const std::vector<Handover>& handovers() const { return handovers_; }
 
   void consume(const TelemetryRecord& record) override;
   void publish(const adaptation::PublishedSet& set) override;
@@ -48,7 +53,8 @@ class AdaptationLink final : public TelemetryConsumer,
   std::size_t sensors_;
   std::FILE* log_;
   GainSet staged_{};
-  adaptation::PublishedSet flown_;
+  std::int64_t now_ns_ = 0;  // time of the record being consumed
+  std::vector<Handover> handovers_;
   std::unique_ptr<adaptation::AdaptationThread> thread_;
 };
 

@@ -242,8 +242,7 @@ void run(const FlyOptions& o) {
   // damped.
   std::vector<double> design_hz;
   if (adaptation) {
-    for (const auto& t : adaptation->link().flown().targets)
-      design_hz.push_back(t.frequency_hz);
+    design_hz = adaptation->flown_targets_hz();
   } else if (gains) {
     design_hz = gains->mode_hz;
   } else if (!o.modes_of.empty()) {

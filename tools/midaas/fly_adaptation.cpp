@@ -41,99 +41,114 @@ Result<std::unique_ptr<FlightAdaptation>> FlightAdaptation::create(
   return f;
 }
 
-Eigen::MatrixXd FlightAdaptation::flown_gains() const {
-  const auto& set = link_->flown();
+Eigen::MatrixXd FlightAdaptation::loop_gains(const adaptation::PublishedSet& set) const {
   Eigen::MatrixXd G = Eigen::MatrixXd::Zero(fcs::kInputs, static_cast<Eigen::Index>(sensors_));
   if (set.G.size() > 0)
     G.topRows(set.G.rows()) = set.G;
   return G;
 }
 
+Eigen::MatrixXd FlightAdaptation::flown_gains() const {
+  const auto& h = link_->handovers();
+  return h.empty() ? loop_gains({}) : loop_gains(h.back().set);
+}
+
+std::vector<double> FlightAdaptation::flown_targets_hz() const {
+  std::vector<double> hz;
+  if (!link_->handovers().empty()) {
+    for (const auto& t : link_->handovers().back().set.targets)
+      hz.push_back(t.frequency_hz);
+  }
+  return hz;
+}
+
 Result<nlohmann::json> FlightAdaptation::judge_on_truth(const plant::AircraftModel& truth,
                                                         const fcs::SasConfig& sas,
                                                         double period_s) const {
   const adaptation::AdaptationCounts n = link_->thread()->counts();
-  const adaptation::PublishedSet& set = link_->flown();
   nlohmann::json j;
   j["cycles"] = n.cycles;
   j["adopted"] = n.adopted;
   j["refused"] = n.refused;
   j["failed"] = n.failed;
   j["rollbacks"] = n.rollbacks;
-  j["version"] = set.version;
-  std::printf(
-      "\nadaptation: %llu cycles, %llu adopted, %llu refused, %llu failed, %llu rollbacks; "
-      "flying set %llu\n",
-      static_cast<unsigned long long>(n.cycles), static_cast<unsigned long long>(n.adopted),
-      static_cast<unsigned long long>(n.refused), static_cast<unsigned long long>(n.failed),
-      static_cast<unsigned long long>(n.rollbacks), static_cast<unsigned long long>(set.version));
-  nlohmann::json targets = nlohmann::json::array();
-  if (set.G.size() == 0 || set.G.isZero(0.0)) {
-    j["targets"] = targets;
-    j["envelope_on_truth"] = nullptr;
-    return j;
-  }
+  j["truth"] = truth.configuration + " " + truth.condition;
+  std::printf("\nadaptation: %llu cycles, %llu adopted, %llu refused, %llu failed, %llu "
+              "rollbacks; every set handed over, on the truth at the end (%s, %s):\n",
+              static_cast<unsigned long long>(n.cycles), static_cast<unsigned long long>(n.adopted),
+              static_cast<unsigned long long>(n.refused), static_cast<unsigned long long>(n.failed),
+              static_cast<unsigned long long>(n.rollbacks), truth.configuration.c_str(),
+              truth.condition.c_str());
   std::vector<std::complex<double>> open;
   for (const auto& m : truth.modes)
     open.push_back(m.pole);
-  const Eigen::MatrixXd G = flown_gains();
-  auto with_g = fcs::track_closed_loop_poles(truth.continuous, sas, G, period_s, open);
-  auto sas_only = fcs::track_closed_loop_poles(
-      truth.continuous, sas, Eigen::MatrixXd::Zero(G.rows(), G.cols()), period_s, open);
-  if (!with_g.ok())
-    return with_g.error();
+  auto sas_only = fcs::track_closed_loop_poles(truth.continuous, sas, loop_gains({}), period_s, open);
   if (!sas_only.ok())
     return sas_only.error();
-  const std::vector<std::complex<double>>& truth_closed = with_g.value();
-  std::printf("%-10s %-10s %14s %14s %10s %12s %8s\n", "target Hz", "status", "zeta reported",
-              "truth mode Hz", "zeta SAS", "zeta SAS+G", "|diff|");
-  for (const auto& t : set.targets) {
-    if (t.status == "left out")
-      continue;
-    std::size_t best = 0;
-    for (std::size_t i = 1; i < truth.modes.size(); ++i) {
-      if (std::fabs(truth.modes[i].hz - t.frequency_hz) <
-          std::fabs(truth.modes[best].hz - t.frequency_hz))
-        best = i;
+  const envelope::NominalModel model{truth.continuous, truth.gust_disturbances(),
+                                     truth.activity_model(), "truth"};
+  std::printf("%4s %8s %-10s %-10s %14s %14s %10s %12s %8s\n", "set", "t [s]", "target Hz",
+              "status", "zeta reported", "truth mode Hz", "zeta SAS", "zeta SAS+G", "|diff|");
+  nlohmann::json sets = nlohmann::json::array();
+  for (const auto& h : link_->handovers()) {
+    nlohmann::json one{{"version", h.set.version}, {"time_s", h.time_s}};
+    const Eigen::MatrixXd G = loop_gains(h.set);
+    auto with_g = fcs::track_closed_loop_poles(truth.continuous, sas, G, period_s, open);
+    if (!with_g.ok())
+      return with_g.error();
+    nlohmann::json targets = nlohmann::json::array();
+    for (const auto& t : h.set.targets) {
+      if (t.status == "left out")
+        continue;
+      std::size_t best = 0;
+      for (std::size_t i = 1; i < truth.modes.size(); ++i) {
+        if (std::fabs(truth.modes[i].hz - t.frequency_hz) <
+            std::fabs(truth.modes[best].hz - t.frequency_hz))
+          best = i;
+      }
+      const auto p = with_g.value()[best];
+      const auto q = sas_only.value()[best];
+      const double zeta = -p.real() / std::abs(p);
+      const double zeta_sas = -q.real() / std::abs(q);
+      std::printf("%4llu %8.2f %-10.3f %-10s %14.4f %14.3f %10.4f %12.4f %8.4f\n",
+                  static_cast<unsigned long long>(h.set.version), h.time_s, t.frequency_hz,
+                  t.status.c_str(), t.reported_damping, truth.modes[best].hz, zeta_sas, zeta,
+                  std::fabs(zeta - t.reported_damping));
+      targets.push_back({{"hz", t.frequency_hz},
+                         {"status", t.status},
+                         {"zeta_reported", t.reported_damping},
+                         {"truth_hz", truth.modes[best].hz},
+                         {"truth_label", truth.modes[best].label},
+                         {"zeta_truth_sas", zeta_sas},
+                         {"zeta_truth", zeta}});
     }
-    const auto p = truth_closed[best];
-    const auto q = sas_only.value()[best];
-    const double zeta = -p.real() / std::abs(p);
-    const double zeta_sas = -q.real() / std::abs(q);
-    std::printf("%-10.3f %-10s %14.4f %14.3f %10.4f %12.4f %8.4f\n", t.frequency_hz,
-                t.status.c_str(), t.reported_damping, truth.modes[best].hz, zeta_sas, zeta,
-                std::fabs(zeta - t.reported_damping));
-    targets.push_back({{"hz", t.frequency_hz},
-                       {"status", t.status},
-                       {"zeta_reported", t.reported_damping},
-                       {"truth_hz", truth.modes[best].hz},
-                       {"truth_label", truth.modes[best].label},
-                       {"zeta_truth_open", truth.modes[best].damping},
-                       {"zeta_truth_sas", zeta_sas},
-                       {"zeta_truth", zeta}});
+    one["targets"] = targets;
+    one["sas_only"] = h.set.G.size() == 0 || h.set.G.isZero(0.0);
+    // The whole envelope on the truth (the simulator's model of the aircraft flown).
+    if (!one["sas_only"].get<bool>()) {
+      synthesis::GainSet gains;
+      gains.G = h.set.G;
+      gains.input_names.assign(truth.continuous.input_names.begin(),
+                               truth.continuous.input_names.begin() + h.set.G.rows());
+      gains.output_names = truth.continuous.output_names;
+      synthesis::Verdict v;
+      envelope::envelope_on(v, model, gains, config_.synthesis);
+      bool holds = !v.checks.empty();
+      std::string failures;
+      for (const auto& c : v.checks) {
+        holds = holds && c.passed;
+        if (!c.passed)
+          failures += c.name + ": " + c.detail + "\n";
+      }
+      std::printf("     set %llu: safety envelope on the truth %s (%zu checks)\n%s",
+                  static_cast<unsigned long long>(h.set.version), holds ? "holds" : "VIOLATED",
+                  v.checks.size(), failures.c_str());
+      one["envelope_on_truth"] = holds;
+      one["envelope_failures"] = failures;
+    }
+    sets.push_back(one);
   }
-  j["targets"] = targets;
-  // The whole envelope on the truth (the simulator's model of the aircraft flown).
-  envelope::NominalModel model{truth.continuous, truth.gust_disturbances(), truth.activity_model(),
-                               "truth"};
-  synthesis::GainSet gains;
-  gains.G = set.G;
-  gains.input_names.assign(truth.continuous.input_names.begin(),
-                           truth.continuous.input_names.begin() + set.G.rows());
-  gains.output_names = truth.continuous.output_names;
-  synthesis::Verdict v;
-  envelope::envelope_on(v, model, gains, config_.synthesis);
-  bool holds = !v.checks.empty();
-  std::string failures;
-  for (const auto& c : v.checks) {
-    holds = holds && c.passed;
-    if (!c.passed)
-      failures += c.name + ": " + c.detail + "\n";
-  }
-  std::printf("safety envelope on the truth: %s (%zu checks)\n%s", holds ? "holds" : "VIOLATED",
-              v.checks.size(), failures.c_str());
-  j["envelope_on_truth"] = holds;
-  j["envelope_failures"] = failures;
+  j["sets"] = sets;
   return j;
 }
 

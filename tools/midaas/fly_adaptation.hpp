@@ -35,14 +35,16 @@ class FlightAdaptation {
 
   // The set the loop was last handed (kInputs x sensors; zero: SAS only) and its targets.
   Eigen::MatrixXd flown_gains() const;
-  // Prints the table and returns its JSON: counts, each target's reported damping against the
-  // truth's (the truth's structural poles with SAS only and with SAS + the flown G, followed
-  // through the gain homotopy), and the whole envelope on the truth.
+  std::vector<double> flown_targets_hz() const;
+  // Prints the table and returns its JSON: counts, and for every set handed over, each target's
+  // reported damping against the truth's (the truth's structural poles with SAS only and with
+  // SAS + that G, followed through the gain homotopy) and the whole envelope on the truth.
   Result<nlohmann::json> judge_on_truth(const plant::AircraftModel& truth,
                                         const fcs::SasConfig& sas, double period_s) const;
 
  private:
   FlightAdaptation() = default;
+  Eigen::MatrixXd loop_gains(const adaptation::PublishedSet& set) const;
   std::unique_ptr<fcs::ExcitationSource> excitation_;
   std::unique_ptr<fcs::AdaptationLink> link_;
   adaptation::AdaptationConfig config_;

@@ -1,0 +1,174 @@
+#!/usr/bin/python3
+"""An adaptation scenario (issue 12): the flight computer's own adaptation thread flies a truth
+the nominal library it carries does not contain (`midaas fly --adapt`, lockstep), then the
+scenario's checks run on its run log, summary and telemetry. Prints the table: each set handed
+over, its targets' truth damping before (SAS only) and after, the resonant response (accelerometers
+band-passed at the mode) before the first set and at the end, time to adapt, verdicts.
+
+    run_scenario.py MIDAAS_BIN SCENARIO.json WORK_DIR
+"""
+import json
+import os
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "..", "tools"))
+from flight_metrics import band_accel_rms  # noqa: E402
+
+TRACKING = os.path.join(HERE, "..", "..", "plant_sim", "node", "scenarios", "tracking_task.json")
+FADE_S = 1.0  # fcs.json gains.fade_time_s
+
+
+def fail(message):
+    print("FAIL: " + message)
+    sys.exit(1)
+
+
+def main():
+    midaas, scenario_file, work = sys.argv[1:4]
+    with open(scenario_file) as f:
+        sc = json.load(f)
+    os.makedirs(work, exist_ok=True)
+    library = []
+    for configuration, condition in sc["library"]:
+        name = f"{configuration}-{condition}.mat"
+        subprocess.run([midaas, "model", "export", "--config", configuration, "--condition",
+                        condition, "--out", os.path.join(work, name)], check=True,
+                       stdout=subprocess.DEVNULL)
+        library.append(name)
+    with open(os.path.join(work, "adaptation.json"), "w") as f:
+        json.dump({"nominal_models": library, **sc.get("adaptation", {})}, f)
+    with open(TRACKING) as f:
+        plant = json.load(f)
+    plant["events"] = sc.get("events", [])
+    plant["pilot"] = sc.get("pilot_segments", plant["pilot"])
+    with open(os.path.join(work, "plant.json"), "w") as f:
+        json.dump(plant, f)
+    log, summary, csv = (os.path.join(work, n) for n in ("run.jsonl", "summary.json", "run.csv"))
+    run = subprocess.run([midaas, "fly", "--config", sc["truth"]["configuration"], "--condition",
+                          sc["truth"]["condition"], "--gains", "none", "--seconds",
+                          str(sc["seconds"]), "--scenario", os.path.join(work, "plant.json"),
+                          "--adapt", os.path.join(work, "adaptation.json"), "--adapt-log", log,
+                          "--summary", summary, "--out", csv],
+                         capture_output=True, text=True)
+    print(run.stdout)
+    if run.returncode != 0:
+        print(run.stderr)
+        fail(f"midaas fly exited {run.returncode}")
+    with open(summary) as f:
+        s = json.load(f)
+    with open(log) as f:
+        events = [json.loads(line) for line in f]
+    cycles = [e for e in events if e["event"] == "cycle"]
+    a = s["adaptation"]
+    print(f"== {os.path.basename(scenario_file)}: {sc['description']}")
+    print(f"{'cycle':>5} {'trigger':<24} {'window to':>9} {'outcome':<8} {'set':>4} "
+          f"{'ms':>6}  reason / targets (zeta reported)")
+    for c in cycles:
+        what = c["reason"] if c["outcome"] != "adopt" else ", ".join(
+            f"{t['hz']:.2f} Hz {t['status']} {t['zeta_reported']:.3f}" for t in c["targets"])
+        print(f"{c['cycle']:>5} {c['trigger']:<24} {c['window_end_s']:>9.2f} {c['outcome']:<8} "
+              f"{c['version']:>4} {1e3 * c['seconds']:>6.0f}  {what}")
+    sets = [x for x in a["sets"] if not x["sas_only"]]
+    end = float(sc["seconds"])
+    if sets:
+        first = sets[0]["time_s"]
+        last = sets[-1]["time_s"] + FADE_S
+        print(f"first set handed over at {first:.2f} s; resonant response (band-passed "
+              f"accelerometers, RMS) before it and after the last set faded in ({last:.1f} s):")
+        for t in sets[-1]["targets"]:
+            before = band_accel_rms(csv, t["truth_hz"], span=(2.0, first))
+            after = band_accel_rms(csv, t["truth_hz"], span=(last, end))
+            t["resonant_before"], t["resonant_after"] = before, after
+            print(f"  {t['truth_hz']:6.2f} Hz {t['truth_label']:<34} {before:.4g} -> {after:.4g} "
+                  f"m/s^2 ({100 * (after / before - 1):+.0f} %)")
+    checks = sc["checks"]
+    # Never a set outside the envelope on the truth it was flown on (the final truth: a set
+    # handed over before a configuration change is judged in the scenario's own check).
+    for x in sets:
+        if x["time_s"] >= checks.get("envelope_from_s", 0.0) and not x["envelope_on_truth"]:
+            fail(f"set {x['version']} lies outside the envelope on the truth:\n"
+                 + x["envelope_failures"])
+    globals()["check_" + checks["kind"]](checks, cycles, sets, s)
+    print("PASS")
+
+
+def reported_within(sets, tol, since=0.0):
+    for x in sets:
+        if x["time_s"] < since:
+            continue
+        for t in x["targets"]:
+            if abs(t["zeta_truth"] - t["zeta_reported"]) > tol:
+                fail(f"set {x['version']}: {t['hz']:.2f} Hz reported zeta {t['zeta_reported']:.4f},"
+                     f" truth {t['zeta_truth']:.4f}")
+
+
+def check_adopts(checks, cycles, sets, s):
+    if not sets:
+        fail("no set was adopted")
+    if sets[0]["time_s"] > checks["adopt_by_s"]:
+        fail(f"first set at {sets[0]['time_s']:.2f} s, later than {checks['adopt_by_s']} s")
+    reported_within(sets, checks["zeta_tolerance"])
+    if not s["stable"]:
+        fail("the closed loop is not stable")
+
+
+def check_stores_release(checks, cycles, sets, s):
+    release = checks["release_s"]
+    before = [x for x in sets if x["time_s"] < release]
+    after = [x for x in sets if x["time_s"] >= release]
+    if not before or not after:
+        fail(f"need a set before and after the release at {release} s "
+             f"({len(before)} before, {len(after)} after)")
+    if after[0]["time_s"] > release + checks["adapt_within_s"]:
+        fail(f"first set after the release at {after[0]['time_s']:.2f} s")
+    reported_within(after, checks["zeta_tolerance"])
+    old, new = before[-1], after[-1]
+    print(f"set {old['version']} (before the release) on the new truth: " + ", ".join(
+        f"{t['truth_hz']:.2f} Hz zeta {t['zeta_truth']:.4f} (reported {t['zeta_reported']:.4f})"
+        for t in old["targets"]))
+    if not s["stable"]:
+        fail("the closed loop is not stable")
+
+
+def check_frozen_surface(checks, cycles, sets, s):
+    frozen = checks["surface"]
+    later = [c for c in cycles if c["trigger"] == "surface flagged"]
+    if not later:
+        fail("no redesign after the surface was flagged")
+    for c in cycles:
+        if c["trigger"] == "surface flagged" and frozen in c["surfaces"]:
+            fail(f"cycle {c['cycle']} redesigned with the frozen {frozen}")
+    if sets and sets[-1]["time_s"] >= checks["freeze_s"]:
+        print("after the freeze the remaining surfaces reach: " + ", ".join(
+            f"{t['truth_hz']:.2f} Hz zeta {t['zeta_truth']:.4f}" for t in sets[-1]["targets"]))
+    print(f"redesigns without {frozen}: " + ", ".join(
+        f"cycle {c['cycle']} {c['outcome']}" for c in later))
+    if not s["stable"]:
+        fail("the closed loop is not stable")
+
+
+def check_bad_data(checks, cycles, sets, s):
+    sensor, t0 = checks["sensor"], checks["fault_s"]
+    seen = False
+    for c in cycles:
+        window = (c["window_end_s"] - 20.0, c["window_end_s"])
+        if c["trigger"] == "surface flagged" or window[1] < t0:
+            continue
+        seen = True
+        if c["outcome"] == "adopt":
+            fail(f"cycle {c['cycle']} (window to {c['window_end_s']:.1f} s, with {sensor} bad) "
+                 "published a set")
+        if sensor not in c["reason"]:
+            fail(f"cycle {c['cycle']} refused without naming {sensor}: {c['reason']}")
+    if not seen:
+        fail("no cycle saw the bad sensor")
+    for x in sets:
+        if x["time_s"] > t0:
+            fail(f"set {x['version']} was handed over at {x['time_s']:.2f} s, after {sensor} "
+                 "went bad")
+
+
+if __name__ == "__main__":
+    main()
