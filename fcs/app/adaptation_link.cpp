@@ -8,23 +8,45 @@
 
 namespace midaas::fcs {
 
-Result<std::unique_ptr<AdaptationLink>> AdaptationLink::create(GainSlot& slot,
-                                                               ExcitationSource& excitation,
+Result<std::unique_ptr<AdaptationLink>> AdaptationLink::create(const Options& options,
+                                                               const FcsConfig& fcs,
                                                                std::size_t sensors,
-                                                               const std::filesystem::path& log) {
+                                                               GainSlot& slot) {
+  auto config = adaptation::load_adaptation_config(options.config);
+  if (!config.ok())
+    return config.error();
+  auto library = adaptation::DesignLibrary::load(config.value(), kSurfaces,
+                                                 static_cast<Eigen::Index>(sensors));
+  if (!library.ok())
+    return library.error();
   std::FILE* f = nullptr;
-  if (!log.empty()) {
-    f = std::fopen(log.c_str(), "w");
-    if (f == nullptr)
-      return make_error(log.string(),
+  if (!options.log.empty()) {
+    f = std::fopen(options.log.c_str(), "w");
+    if (f == nullptr) {
+      return make_error(options.log.string(),
                         std::string("cannot write the run log: ") + std::strerror(errno));
+    }
   }
-  return std::unique_ptr<AdaptationLink>(new AdaptationLink(slot, excitation, sensors, f));
+  std::unique_ptr<AdaptationLink> link(new AdaptationLink(slot, sensors, f));
+  link->config_ = config.value();
+  link->excitation_ = std::make_unique<ExcitationSource>(fcs.excitation, fcs.loop.period_s);
+  adaptation::ThreadOptions o;
+  o.loop_period_s = fcs.loop.period_s;
+  o.surfaces = kSurfaces;
+  o.sensors = static_cast<Eigen::Index>(sensors);
+  o.cpu = options.cpu;
+  o.publish_after_samples = options.publish_after_samples;
+  adaptation::AdaptationPorts ports;
+  ports.gains = link.get();
+  ports.excitation = link.get();
+  ports.status = link.get();
+  link->thread_ = std::make_unique<adaptation::AdaptationThread>(
+      std::move(config).value(), std::move(library).value(), o, ports);
+  return link;
 }
 
-AdaptationLink::AdaptationLink(GainSlot& slot, ExcitationSource& excitation, std::size_t sensors,
-                               std::FILE* log)
-    : slot_(slot), excitation_(excitation), sensors_(sensors), log_(log) {}
+AdaptationLink::AdaptationLink(GainSlot& slot, std::size_t sensors, std::FILE* log)
+    : slot_(slot), sensors_(sensors), log_(log) {}
 
 AdaptationLink::~AdaptationLink() {
   thread_.reset();  // joins before the log closes
@@ -33,8 +55,6 @@ AdaptationLink::~AdaptationLink() {
 }
 
 void AdaptationLink::consume(const TelemetryRecord& r) {
-  if (!thread_)
-    return;
   std::uint32_t flags = 0;
   for (std::size_t i = 0; i < kSurfaces; ++i)
     flags |= (r.surface_flags[i] != 0 ? 1u : 0u) << i;
@@ -65,7 +85,7 @@ void AdaptationLink::publish(const adaptation::PublishedSet& set) {
 }
 
 void AdaptationLink::set_excitation_rms(double rms_rad) {
-  excitation_.set_rms(rms_rad);
+  excitation_->set_rms(rms_rad);
 }
 
 void AdaptationLink::cycle(const adaptation::CycleReport& r) {

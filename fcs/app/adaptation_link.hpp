@@ -1,9 +1,10 @@
 #pragma once
 // Where the adaptation thread meets the loop (composition root only: adapt never knows fcs, the
-// loop never knows adapt). The telemetry drain hands each record to the thread as a loop sample;
-// the thread's sets go into the loop's gain slot (the loop adopts them at a frame boundary and
-// fades them in); its excitation level goes to the loop's excitation source; its reports go to
-// the run log (JSON lines) and a one-line account on stdout.
+// loop never knows adapt). The link reads the adaptation config and its nominal library, owns
+// the loop's excitation source and the thread. The telemetry drain hands each record to the
+// thread as a loop sample; the thread's sets go into the loop's gain slot (the loop adopts them
+// at a frame boundary and fades them in); its excitation level goes to the excitation source;
+// its reports go to the run log (JSON lines) and a one-line account on stdout.
 
 #include <cstdio>
 #include <filesystem>
@@ -23,16 +24,23 @@ class AdaptationLink final : public TelemetryConsumer,
                              public adaptation::ExcitationControl,
                              public adaptation::StatusSink {
  public:
-  // slot and excitation must outlive the link; log: JSON-lines run log (empty: none).
-  static Result<std::unique_ptr<AdaptationLink>> create(GainSlot& slot,
-                                                        ExcitationSource& excitation,
-                                                        std::size_t sensors,
-                                                        const std::filesystem::path& log);
+  struct Options {
+    std::filesystem::path config;  // the adaptation config (fcs/config/adaptation.json form)
+    std::filesystem::path log;     // JSON-lines run log (empty: none)
+    int cpu = -1;                  // core of the adaptation thread (-1: not pinned)
+    std::uint64_t publish_after_samples = 0;  // lockstep cycle latency (ThreadOptions)
+  };
+  // slot must outlive the link. Errors name the file and field.
+  static Result<std::unique_ptr<AdaptationLink>> create(const Options& options,
+                                                        const FcsConfig& fcs, std::size_t sensors,
+                                                        GainSlot& slot);
   ~AdaptationLink() override;
 
-  // The thread fed by this link; owned by the link, set once before the loop starts.
-  void attach(std::unique_ptr<adaptation::AdaptationThread> thread) { thread_ = std::move(thread); }
-  adaptation::AdaptationThread* thread() { return thread_.get(); }
+  ExcitationSource& excitation() { return *excitation_; }  // for LoopPorts::excitation
+  adaptation::AdaptationThread& thread() { return *thread_; }
+  const adaptation::AdaptationThread& thread() const { return *thread_; }
+  const adaptation::AdaptationConfig& config() const { return config_; }
+
   // Every set handed to the loop, in order, with the loop time it was handed over at.
   struct Handover {
     double time_s = 0.0;
@@ -47,11 +55,12 @@ class AdaptationLink final : public TelemetryConsumer,
   void rollback(const adaptation::GuardEvent& event) override;
 
  private:
-  AdaptationLink(GainSlot& slot, ExcitationSource& excitation, std::size_t sensors, std::FILE* log);
+  AdaptationLink(GainSlot& slot, std::size_t sensors, std::FILE* log);
   GainSlot& slot_;
-  ExcitationSource& excitation_;
   std::size_t sensors_;
   std::FILE* log_;
+  adaptation::AdaptationConfig config_;
+  std::unique_ptr<ExcitationSource> excitation_;
   GainSet staged_{};
   std::int64_t now_ns_ = 0;  // time of the record being consumed
   std::vector<Handover> handovers_;

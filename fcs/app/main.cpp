@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "fcs/app/adaptation_link.hpp"
 #include "fcs/app/gain_file.hpp"
 #include "fcs/app/loop_thread.hpp"
 #include "fcs/app/service_heartbeat.hpp"
@@ -63,6 +64,8 @@ int main(int argc, char** argv) {
   bool allow_non_rt = false;
   bool lockstep = false;
   bool sas_only = false;
+  std::string adapt_path, adapt_log;
+  int adapt_cpu = -2;  // -2: the other core of a two-core target (0 when the loop has 1)
   app.add_option("--config", config_path, "flight computer config (fcs.json)");
   app.add_option("--gains", gains_path, "MIDAAS gain file G.mat (overrides gains.gain_file)");
   app.add_option("--can", can_iface, "SocketCAN interface (overrides transport.can_interface)");
@@ -78,6 +81,11 @@ int main(int argc, char** argv) {
   app.add_flag("--lockstep", lockstep,
                "step on each new sensor sample (stepped clock) instead of the real-time timer");
   app.add_flag("--sas-only", sas_only, "start with the MIDAAS gains faded out");
+  app.add_option("--adapt", adapt_path,
+                 "adaptation config: run the adaptation thread (identify, design, swap in flight)");
+  app.add_option("--adapt-log", adapt_log, "adaptation run log (JSON lines)");
+  app.add_option("--adapt-cpu", adapt_cpu,
+                 "core of the adaptation thread (-1: no pin; default: the loop's other core)");
   CLI11_PARSE(app, argc, argv);
 
   auto cfg = fcs::load_fcs_config(config_path);
@@ -155,6 +163,24 @@ int main(int argc, char** argv) {
     if (auto s = writer.open(c.transport.telemetry_file, p); !s.ok())
       return fail(s.error().message);
   }
+  // The adaptation thread: fed by the telemetry drain, publishing into the gain slot.
+  std::unique_ptr<fcs::AdaptationLink> adaptation;
+  if (!adapt_path.empty()) {
+    fcs::AdaptationLink::Options o;
+    o.config = adapt_path;
+    o.log = adapt_log;
+    o.cpu = adapt_cpu != -2 ? adapt_cpu : (c.loop.cpu == 0 ? 1 : (c.loop.cpu > 0 ? 0 : -1));
+    // Lockstep: a cycle's outcome one second of flight time after its trigger (repeatable).
+    if (lockstep)
+      o.publish_after_samples = static_cast<std::uint64_t>(1.0 / c.loop.period_s + 0.5);
+    auto a = fcs::AdaptationLink::create(o, c, p, *slot);
+    if (!a.ok())
+      return fail(a.error().message);
+    adaptation = std::move(a).value();
+    writer.forward_to(adaptation.get());
+    if (auto s = adaptation->thread().start(); !s.ok())
+      return fail(s.error().message);
+  }
   platform::MonotonicClock mono;
   platform::SteppedClock stepped;
   platform::Clock& clock = lockstep ? static_cast<platform::Clock&>(stepped) : mono;
@@ -167,6 +193,8 @@ int main(int argc, char** argv) {
   ports.gains = slot.get();
   ports.telemetry = ring.get();
   ports.clock = &clock;
+  if (adaptation)
+    ports.excitation = &adaptation->excitation();
   auto loop = std::make_unique<fcs::FlightLoop>(c, ports);
   loop->request_sas_only(sas_only);
 
@@ -224,6 +252,15 @@ int main(int argc, char** argv) {
     loop_thread->fly(body);
   }
   writer.stop();
+  if (adaptation) {
+    adaptation->thread().stop();
+    const auto a = adaptation->thread().counts();
+    std::printf(
+        "adaptation: %llu cycles, %llu adopted, %llu refused, %llu failed, %llu rollbacks\n",
+        static_cast<unsigned long long>(a.cycles), static_cast<unsigned long long>(a.adopted),
+        static_cast<unsigned long long>(a.refused), static_cast<unsigned long long>(a.failed),
+        static_cast<unsigned long long>(a.rollbacks));
+  }
 
   const fcs::LoopCounters& n = loop->counters();
   const auto& late = timer.lateness();

@@ -11,33 +11,17 @@ namespace midaas::cli {
 Result<std::unique_ptr<FlightAdaptation>> FlightAdaptation::create(
     const std::filesystem::path& config, const fcs::FcsConfig& fcs, std::size_t sensors,
     double latency_s, const std::filesystem::path& log, fcs::GainSlot& slot) {
-  auto c = adaptation::load_adaptation_config(config);
-  if (!c.ok())
-    return c.error();
-  auto library = adaptation::DesignLibrary::load(c.value(), fcs::kSurfaces,
-                                                 static_cast<Eigen::Index>(sensors));
-  if (!library.ok())
-    return library.error();
-  std::unique_ptr<FlightAdaptation> f(new FlightAdaptation);
-  f->config_ = c.value();
-  f->sensors_ = sensors;
-  f->excitation_ = std::make_unique<fcs::ExcitationSource>(fcs.excitation, fcs.loop.period_s);
-  auto link = fcs::AdaptationLink::create(slot, *f->excitation_, sensors, log);
+  fcs::AdaptationLink::Options o;
+  o.config = config;
+  o.log = log;
+  o.publish_after_samples = std::max<std::uint64_t>(
+      1, static_cast<std::uint64_t>(std::llround(latency_s / fcs.loop.period_s)));
+  auto link = fcs::AdaptationLink::create(o, fcs, sensors, slot);
   if (!link.ok())
     return link.error();
+  std::unique_ptr<FlightAdaptation> f(new FlightAdaptation);
+  f->sensors_ = sensors;
   f->link_ = std::move(link).value();
-  adaptation::ThreadOptions o;
-  o.loop_period_s = fcs.loop.period_s;
-  o.surfaces = fcs::kSurfaces;
-  o.sensors = static_cast<Eigen::Index>(sensors);
-  o.publish_after_samples = std::max<std::uint64_t>(
-      1, static_cast<std::uint64_t>(std::llround(latency_s / o.loop_period_s)));
-  adaptation::AdaptationPorts ports;
-  ports.gains = f->link_.get();
-  ports.excitation = f->link_.get();
-  ports.status = f->link_.get();
-  f->link_->attach(std::make_unique<adaptation::AdaptationThread>(
-      std::move(c).value(), std::move(library).value(), o, ports));
   return f;
 }
 
@@ -65,7 +49,7 @@ std::vector<double> FlightAdaptation::flown_targets_hz() const {
 Result<nlohmann::json> FlightAdaptation::judge_on_truth(const plant::AircraftModel& truth,
                                                         const fcs::SasConfig& sas,
                                                         double period_s) const {
-  const adaptation::AdaptationCounts n = link_->thread()->counts();
+  const adaptation::AdaptationCounts n = link_->thread().counts();
   nlohmann::json j;
   j["cycles"] = n.cycles;
   j["adopted"] = n.adopted;
@@ -73,16 +57,18 @@ Result<nlohmann::json> FlightAdaptation::judge_on_truth(const plant::AircraftMod
   j["failed"] = n.failed;
   j["rollbacks"] = n.rollbacks;
   j["truth"] = truth.configuration + " " + truth.condition;
-  std::printf("\nadaptation: %llu cycles, %llu adopted, %llu refused, %llu failed, %llu "
-              "rollbacks; every set handed over, on the truth at the end (%s, %s):\n",
-              static_cast<unsigned long long>(n.cycles), static_cast<unsigned long long>(n.adopted),
-              static_cast<unsigned long long>(n.refused), static_cast<unsigned long long>(n.failed),
-              static_cast<unsigned long long>(n.rollbacks), truth.configuration.c_str(),
-              truth.condition.c_str());
+  std::printf(
+      "\nadaptation: %llu cycles, %llu adopted, %llu refused, %llu failed, %llu "
+      "rollbacks; every set handed over, on the truth at the end (%s, %s):\n",
+      static_cast<unsigned long long>(n.cycles), static_cast<unsigned long long>(n.adopted),
+      static_cast<unsigned long long>(n.refused), static_cast<unsigned long long>(n.failed),
+      static_cast<unsigned long long>(n.rollbacks), truth.configuration.c_str(),
+      truth.condition.c_str());
   std::vector<std::complex<double>> open;
   for (const auto& m : truth.modes)
     open.push_back(m.pole);
-  auto sas_only = fcs::track_closed_loop_poles(truth.continuous, sas, loop_gains({}), period_s, open);
+  auto sas_only =
+      fcs::track_closed_loop_poles(truth.continuous, sas, loop_gains({}), period_s, open);
   if (!sas_only.ok())
     return sas_only.error();
   const envelope::NominalModel model{truth.continuous, truth.gust_disturbances(),
@@ -132,7 +118,7 @@ Result<nlohmann::json> FlightAdaptation::judge_on_truth(const plant::AircraftMod
                                truth.continuous.input_names.begin() + h.set.G.rows());
       gains.output_names = truth.continuous.output_names;
       synthesis::Verdict v;
-      envelope::envelope_on(v, model, gains, config_.synthesis);
+      envelope::envelope_on(v, model, gains, link_->config().synthesis);
       bool holds = !v.checks.empty();
       std::string failures;
       for (const auto& c : v.checks) {

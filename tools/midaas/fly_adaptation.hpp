@@ -28,10 +28,10 @@ class FlightAdaptation {
                                                           std::size_t sensors, double latency_s,
                                                           const std::filesystem::path& log,
                                                           fcs::GainSlot& slot);
-  fcs::ExcitationSource& excitation() { return *excitation_; }
+  fcs::ExcitationSource& excitation() { return link_->excitation(); }
   fcs::AdaptationLink& link() { return *link_; }
-  Status start() { return link_->thread()->start(); }
-  void stop() { link_->thread()->stop(); }
+  Status start() { return link_->thread().start(); }
+  void stop() { link_->thread().stop(); }
 
   // The set the loop was last handed (kInputs x sensors; zero: SAS only) and its targets.
   Eigen::MatrixXd flown_gains() const;
@@ -45,9 +45,7 @@ class FlightAdaptation {
  private:
   FlightAdaptation() = default;
   Eigen::MatrixXd loop_gains(const adaptation::PublishedSet& set) const;
-  std::unique_ptr<fcs::ExcitationSource> excitation_;
   std::unique_ptr<fcs::AdaptationLink> link_;
-  adaptation::AdaptationConfig config_;
   std::size_t sensors_ = 0;
 };
 
