@@ -42,9 +42,15 @@ Result<AdaptationConfig> load_adaptation_config(const std::filesystem::path& fil
   }
   if (!j.is_object())
     return make_error(where, "must be a JSON object");
-  static const char* kKeys[] = {
-      "window_s",           "nominal_models",       "identify",       "synthesis",
-      "excitation_rms_rad", "min_mean_vaf_percent", "stuck_sensor_s", "guard"};
+  static const char* kKeys[] = {"window_s",
+                                "nominal_models",
+                                "identify",
+                                "synthesis",
+                                "excitation_rms_rad",
+                                "min_mean_vaf_percent",
+                                "stuck_sensor_s",
+                                "guard",
+                                "identified_fit_tolerance"};
   for (const auto& [key, value] : j.items()) {
     if (std::find(std::begin(kKeys), std::end(kKeys), key) == std::end(kKeys))
       return make_error(where + "." + key, "unknown key");

@@ -4,10 +4,11 @@ midaas_gtest(NAME test_adaptation LABEL unit
              SOURCES loop_data_window_test.cpp adaptation_config_test.cpp
              DEPS midaas::adaptation)
 # Issue 12's scenarios, each a lockstep flight of the flight computer with its adaptation thread
-# on a truth its nominal library does not hold (run_scenario.py prints the table and checks).
+# on a truth its nominal library does not hold (tools/adaptation_scenario.py prints the table and
+# checks).
 foreach(scenario cold_start stores_release frozen_aileron bad_sensor)
   add_test(NAME adaptation_${scenario}
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_scenario.py $<TARGET_FILE:midaas>
+           COMMAND ${PROJECT_SOURCE_DIR}/tools/adaptation_scenario.py $<TARGET_FILE:midaas>
                    ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/${scenario}.json
                    ${CMAKE_CURRENT_BINARY_DIR}/${scenario})
   set_tests_properties(adaptation_${scenario} PROPERTIES LABELS adaptation TIMEOUT 300

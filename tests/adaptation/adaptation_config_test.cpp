@@ -28,6 +28,22 @@ TEST(AdaptationConfig, DefaultsAndPathsRelativeToTheFile) {
   EXPECT_EQ(c->nominal_models[1], std::filesystem::path("/abs/b.mat"));
 }
 
+TEST(AdaptationConfig, ShippedFileStatesTheDefaults) {
+  auto c = load_adaptation_config(MIDAAS_SOURCE_DIR "/fcs/config/adaptation.json");
+  ASSERT_TRUE(c.ok()) << c.error().message;
+  const AdaptationConfig d;
+  EXPECT_EQ(c->window_s, d.window_s);
+  EXPECT_EQ(c->identified_fit_tolerance, d.identified_fit_tolerance);
+  EXPECT_EQ(c->excitation_rms_rad, d.excitation_rms_rad);
+  EXPECT_EQ(c->min_mean_vaf_percent, d.min_mean_vaf_percent);
+  EXPECT_EQ(c->stuck_sensor_s, d.stuck_sensor_s);
+  EXPECT_EQ(c->guard.block_s, d.guard.block_s);
+  EXPECT_EQ(c->guard.growth, d.guard.growth);
+  EXPECT_EQ(c->guard.blocks, d.guard.blocks);
+  EXPECT_EQ(c->guard.settle_s, d.guard.settle_s);
+  EXPECT_EQ(c->nominal_models.size(), 2u);
+}
+
 TEST(AdaptationConfig, ErrorsNameTheFileAndKey) {
   struct Case {
     const char* text;

@@ -5,7 +5,7 @@ scenario's checks run on its run log, summary and telemetry. Prints the table: e
 over, its targets' truth damping before (SAS only) and after, the resonant response (accelerometers
 band-passed at the mode) before the first set and at the end, time to adapt, verdicts.
 
-    run_scenario.py MIDAAS_BIN SCENARIO.json WORK_DIR
+    adaptation_scenario.py MIDAAS_BIN SCENARIO.json WORK_DIR   (scenarios: tests/adaptation/scenarios)
 """
 import json
 import os
@@ -13,10 +13,10 @@ import subprocess
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.join(HERE, "..", "..", "tools"))
+sys.path.insert(0, HERE)
 from flight_metrics import band_accel_rms  # noqa: E402
 
-TRACKING = os.path.join(HERE, "..", "..", "plant_sim", "node", "scenarios", "tracking_task.json")
+TRACKING = os.path.join(HERE, "..", "plant_sim", "node", "scenarios", "tracking_task.json")
 FADE_S = 1.0  # fcs.json gains.fade_time_s
 
 
@@ -91,6 +91,10 @@ def main():
             fail(f"set {x['version']} lies outside the envelope on the truth:\n"
                  + x["envelope_failures"])
     globals()["check_" + checks["kind"]](checks, cycles, sets, s)
+    adopted = [c for c in cycles if c["outcome"] == "adopt"]
+    print(f"RESULT {os.path.basename(scenario_file)}: {len(adopted)} of {len(cycles)} cycles "
+          f"adopted" + (f", first set at {sets[0]['time_s']:.1f} s" if sets else "") +
+          ", every set inside the envelope on the truth, reported damping within the truth's")
     print("PASS")
 
 
