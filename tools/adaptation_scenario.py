@@ -5,7 +5,9 @@ scenario's checks run on its run log, summary and telemetry. Prints the table: e
 over, its targets' truth damping before (SAS only) and after, the resonant response (accelerometers
 band-passed at the mode) before the first set and at the end, time to adapt, verdicts.
 
-    adaptation_scenario.py MIDAAS_BIN SCENARIO.json WORK_DIR   (scenarios: tests/adaptation/scenarios)
+    adaptation_scenario.py MIDAAS_BIN SCENARIO.json WORK_DIR [SEED]
+(scenarios: tests/adaptation/scenarios; SEED replaces the flight's random seed: pilot targets,
+turbulence, sensor noise)
 """
 import json
 import os
@@ -14,6 +16,7 @@ import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
+from adaptation_report import print_cycles  # noqa: E402
 from flight_metrics import band_accel_rms  # noqa: E402
 
 TRACKING = os.path.join(HERE, "..", "plant_sim", "node", "scenarios", "tracking_task.json")
@@ -43,6 +46,8 @@ def main():
         plant = json.load(f)
     plant["events"] = sc.get("events", [])
     plant["pilot"] = sc.get("pilot_segments", plant["pilot"])
+    if len(sys.argv) > 4:
+        plant["seed"] = int(sys.argv[4])
     with open(os.path.join(work, "plant.json"), "w") as f:
         json.dump(plant, f)
     log, summary, csv = (os.path.join(work, n) for n in ("run.jsonl", "summary.json", "run.csv"))
@@ -63,13 +68,7 @@ def main():
     cycles = [e for e in events if e["event"] == "cycle"]
     a = s["adaptation"]
     print(f"== {os.path.basename(scenario_file)}: {sc['description']}")
-    print(f"{'cycle':>5} {'trigger':<24} {'window to':>9} {'outcome':<8} {'set':>4} "
-          f"{'ms':>6}  reason / targets (zeta reported)")
-    for c in cycles:
-        what = c["reason"] if c["outcome"] != "adopt" else ", ".join(
-            f"{t['hz']:.2f} Hz {t['status']} {t['zeta_reported']:.3f}" for t in c["targets"])
-        print(f"{c['cycle']:>5} {c['trigger']:<24} {c['window_end_s']:>9.2f} {c['outcome']:<8} "
-              f"{c['version']:>4} {1e3 * c['seconds']:>6.0f}  {what}")
+    print_cycles(events)
     sets = [x for x in a["sets"] if not x["sas_only"]]
     end = float(sc["seconds"])
     if sets:

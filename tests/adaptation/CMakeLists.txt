@@ -14,3 +14,10 @@ foreach(scenario cold_start stores_release frozen_aileron bad_sensor)
   set_tests_properties(adaptation_${scenario} PROPERTIES LABELS adaptation TIMEOUT 300
                        ENVIRONMENT OPENBLAS_NUM_THREADS=1)
 endforeach()
+set_tests_properties(adaptation_cold_start PROPERTIES FIXTURES_SETUP adaptation_run_log)
+# `midaas report` turns that flight's run log into the cycle and stage tables.
+add_test(NAME adaptation_report
+         COMMAND sh -c "\"$0\" report \"$1\" > \"$2\" && grep -q 'new window' \"$2\" && grep -q 'synthesis ms' \"$2\" && ! \"$0\" report \"$1.missing\" 2>/dev/null"
+                 $<TARGET_FILE:midaas> ${CMAKE_CURRENT_BINARY_DIR}/cold_start/run.jsonl
+                 ${CMAKE_CURRENT_BINARY_DIR}/report.txt)
+set_tests_properties(adaptation_report PROPERTIES LABELS adaptation FIXTURES_REQUIRED adaptation_run_log)

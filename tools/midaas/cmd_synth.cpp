@@ -87,18 +87,11 @@ std::vector<double> parse_modes(const std::string& text) {
   return out;
 }
 
-// tools/NAME beside the build tree (MIDAAS_PLOT_SCRIPT overrides the synthesis plots' script).
+// The synthesis plots' script (MIDAAS_PLOT_SCRIPT overrides it) or another tools/ script.
 std::filesystem::path plot_script(const std::string& name = "plot_synthesis.py") {
   if (const char* env = std::getenv("MIDAAS_PLOT_SCRIPT"); env && name == "plot_synthesis.py")
     return env;
-  std::error_code ec;
-  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    const auto candidate = exe.parent_path().parent_path().parent_path() / "tools" / name;
-    if (std::filesystem::exists(candidate))
-      return candidate;
-  }
-  return "tools/" + name;
+  return midaas::cli::tools_script(name);
 }
 
 // --tradeoff DIR: each target's front (tradeoff_fronts) as a table, DIR/tradeoff.json and a PNG.

@@ -31,4 +31,15 @@ CLI::App& command_group(CLI::App& parent, const std::string& name, const std::st
   return *group;
 }
 
+std::filesystem::path tools_script(const std::string& name) {
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const auto candidate = exe.parent_path().parent_path().parent_path() / "tools" / name;
+    if (std::filesystem::exists(candidate))
+      return candidate;
+  }
+  return "tools/" + name;
+}
+
 }  // namespace midaas::cli

@@ -8,6 +8,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <filesystem>
 #include <string>
 
 namespace midaas::cli {
@@ -24,6 +25,10 @@ void add_registered_commands(CLI::App& root);
 // The subcommand `name` of parent, created on first use: lets `model poles` and `model export`
 // (or `bench timer` and `bench loop`) live in different files.
 CLI::App& command_group(CLI::App& parent, const std::string& name, const std::string& description);
+
+// tools/NAME of the source tree the executable was built in (the build tree sits beside it),
+// else the relative path tools/NAME.
+std::filesystem::path tools_script(const std::string& name);
 
 // Thrown by a command callback after printing why it failed.
 struct CommandFailed : CLI::RuntimeError {
