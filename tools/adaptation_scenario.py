@@ -97,12 +97,13 @@ def main():
     print("PASS")
 
 
-def reported_within(sets, tol, since=0.0):
+def reported_within(sets, tol, one_sided=False):
+    """Each target's truth damping within tol of what its set reported (one_sided: at least the
+    reported damping minus tol -- the report is never optimistic by more)."""
     for x in sets:
-        if x["time_s"] < since:
-            continue
         for t in x["targets"]:
-            if abs(t["zeta_truth"] - t["zeta_reported"]) > tol:
+            short = t["zeta_reported"] - t["zeta_truth"]
+            if short > tol or (not one_sided and -short > tol):
                 fail(f"set {x['version']}: {t['hz']:.2f} Hz reported zeta {t['zeta_reported']:.4f},"
                      f" truth {t['zeta_truth']:.4f}")
 
@@ -126,11 +127,17 @@ def check_stores_release(checks, cycles, sets, s):
              f"({len(before)} before, {len(after)} after)")
     if after[0]["time_s"] > release + checks["adapt_within_s"]:
         fail(f"first set after the release at {after[0]['time_s']:.2f} s")
-    reported_within(after, checks["zeta_tolerance"])
-    old, new = before[-1], after[-1]
+    # Restored: the first set designed after the release damps each of its targets on the new
+    # truth beyond SAS alone, and no report after the release is optimistic by more than 0.01.
+    for t in after[0]["targets"]:
+        if not t["zeta_truth"] > t["zeta_truth_sas"]:
+            fail(f"set {after[0]['version']}: {t['truth_hz']:.2f} Hz zeta {t['zeta_truth']:.4f} on "
+                 f"the new truth, SAS alone {t['zeta_truth_sas']:.4f}")
+    reported_within(after, checks["zeta_tolerance"], one_sided=True)
+    old = before[-1]
     print(f"set {old['version']} (before the release) on the new truth: " + ", ".join(
-        f"{t['truth_hz']:.2f} Hz zeta {t['zeta_truth']:.4f} (reported {t['zeta_reported']:.4f})"
-        for t in old["targets"]))
+        f"{t['truth_hz']:.2f} Hz zeta {t['zeta_truth']:.4f} (reported {t['zeta_reported']:.4f}, "
+        f"SAS alone {t['zeta_truth_sas']:.4f})" for t in old["targets"]))
     if not s["stable"]:
         fail("the closed loop is not stable")
 

@@ -29,7 +29,7 @@ struct AdaptationConfig {
   synthesis::SynthesisOptions synthesis;
   // The output blends' fit tolerance on an identified model (synthesis.blend_fit_tolerance, when
   // that is not set): the relative singular value below which a fit direction is dropped.
-  double identified_fit_tolerance = 1e-3;
+  double identified_fit_tolerance = 1e-2;
   // Excitation per surface while a window lacks it (its surface commands move less than the
   // excitation would move them), within the loop's excitation budget.
   double excitation_rms_rad = 0.01;

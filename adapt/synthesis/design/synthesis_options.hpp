@@ -83,7 +83,7 @@ struct SynthesisOptions {
   double rank_tolerance = 1e-10;  // pseudo-inverse / null space (relative)
   // Fit directions of the output blend dropped below this relative singular value (0: the
   // rank_tolerance). A model identified from data knows its C only roughly: fitting it exactly
-  // along a weak direction gives blends of enormous norm (the adaptation cycle's default, 1e-3).
+  // along a weak direction gives blends of enormous norm (the adaptation cycle's default, 1e-2).
   double blend_fit_tolerance = 0.0;
   // Per sensor noise RMS: each output blend is then the fit of least sensor noise (empty: each
   // sensor row scaled by its norm). Model data, not a JSON key: the caller sets it from a
