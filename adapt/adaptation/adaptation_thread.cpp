@@ -32,7 +32,8 @@ AdaptationThread::AdaptationThread(AdaptationConfig config, DesignLibrary librar
       window_(samples_of(config_.window_s, options.loop_period_s), options.surfaces,
               options.sensors),
       snapshot_(window_.capacity(), options.surfaces, options.sensors),
-      monitor_(options.sensors, samples_of(config_.guard.block_s, options.loop_period_s)) {
+      monitor_(options.sensors, samples_of(config_.guard.block_s, options.loop_period_s)),
+      guard_(config_.guard, config_.window_s) {
   current_.G = Eigen::MatrixXd::Zero(options.surfaces, options.sensors);
   previous_ = current_;
   // Cold start: no window yet to say whether the aircraft's own motion excites enough.
@@ -193,54 +194,34 @@ void AdaptationThread::publish(PublishedSet set) {
   previous_ = current_;
   current_ = std::move(set);
   ports_.gains->publish(current_);
-  guarding_ = true;
-  swap_block_ = monitor_.blocks();
-  level_before_ = monitor_.block_level();
-  over_ = 0;
+  guard_.swapped(monitor_.block_level());
 }
 
 void AdaptationThread::guard(double time_s) {
-  const double level = monitor_.block_level();
-  const double since_swap =
-      static_cast<double>(monitor_.blocks() - swap_block_) * config_.guard.block_s;
-  if (guarding_ && since_swap > config_.guard.settle_s) {
-    over_ = level > config_.guard.growth * level_before_ ? over_ + 1 : 0;
-    if (over_ >= config_.guard.blocks) {
-      GuardEvent e;
-      e.time_s = time_s;
-      e.from_version = current_.version;
-      e.to_version = previous_.version;
-      e.level_before = level_before_;
-      e.level_now = level;
-      PublishedSet back = previous_;
-      publish(std::move(back));
-      guarding_ = false;  // the set rolled back to is not guarded against itself
-      e.published_version = current_.version;
-      ++counts_.rollbacks;
-      if (ports_.status != nullptr)
-        ports_.status->rollback(e);
-      reference_level_ = level;
+  switch (guard_.block(monitor_.block_level())) {
+    case SwapGuard::Action::none:
       return;
-    }
-    if (since_swap > config_.guard.settle_s + config_.window_s) {
-      guarding_ = false;
-      reference_level_ = level;
-    }
-    return;
+    case SwapGuard::Action::new_cycle:
+      growth_pending_ = true;
+      return;
+    case SwapGuard::Action::roll_back:
+      break;
   }
-  if (guarding_)
-    return;
-  // No swap to blame: a response that grew asks for a new design.
-  if (reference_level_ <= 0.0) {
-    reference_level_ = level;
-    return;
-  }
-  over_ = level > config_.guard.growth * reference_level_ ? over_ + 1 : 0;
-  if (over_ >= config_.guard.blocks) {
-    growth_pending_ = true;
-    reference_level_ = level;
-    over_ = 0;
-  }
+  GuardEvent e;
+  e.time_s = time_s;
+  e.from_version = current_.version;
+  e.to_version = previous_.version;
+  e.level_before = guard_.level_before();
+  e.level_now = monitor_.block_level();
+  // The previous set again, under a new version; the refused one is forgotten.
+  current_ = previous_;
+  current_.version = next_version_++;
+  ports_.gains->publish(current_);
+  guard_.rolled_back(e.level_now);
+  e.published_version = current_.version;
+  ++counts_.rollbacks;
+  if (ports_.status != nullptr)
+    ports_.status->rollback(e);
 }
 
 void AdaptationThread::decide_excitation() {

@@ -26,6 +26,7 @@
 #include "adapt/adaptation/design_library.hpp"
 #include "adapt/adaptation/flexible_response_monitor.hpp"
 #include "adapt/adaptation/loop_data_window.hpp"
+#include "adapt/adaptation/swap_guard.hpp"
 
 namespace midaas::adaptation {
 
@@ -78,6 +79,7 @@ class AdaptationThread {
   LoopDataWindow window_;
   WindowSnapshot snapshot_;  // written by feed() only while no job runs
   FlexibleResponseMonitor monitor_;
+  SwapGuard guard_;
   std::uint64_t samples_ = 0;
   std::int64_t last_time_ns_ = 0;
   std::uint32_t lost_ = 0;  // surfaces flagged so far
@@ -99,10 +101,6 @@ class AdaptationThread {
 
   std::uint64_t next_version_ = 1;
   PublishedSet current_, previous_;  // version 0: SAS only
-  bool guarding_ = false;
-  std::uint64_t swap_block_ = 0;
-  double level_before_ = 0.0, reference_level_ = 0.0;
-  int over_ = 0;
   double excitation_rms_ = 0.0;
   double excitation_activity_ = 0.0;  // first-difference RMS per rad of excitation, when known
   AdaptationCounts counts_;

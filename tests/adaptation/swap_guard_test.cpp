@@ -1,0 +1,60 @@
+// The guard after a swap: quiet while the set settles, a roll-back after `blocks` grown blocks
+// (not after fewer, nor for growth below the threshold), trust after a window, and a new cycle
+// asked for when the response grows with no swap to blame.
+#include <gtest/gtest.h>
+
+#include "adapt/adaptation/swap_guard.hpp"
+
+namespace midaas::adaptation {
+namespace {
+
+using Action = SwapGuard::Action;
+
+GuardConfig config() {
+  GuardConfig c;  // 1 s blocks, growth 1.5, 2 blocks, settle 2 s
+  return c;
+}
+
+TEST(SwapGuard, RollsBackAfterConsecutiveGrownBlocksOnceSettled) {
+  SwapGuard g(config(), 20.0);
+  g.swapped(1.0);
+  EXPECT_EQ(g.block(10.0), Action::none);  // settling: the fade
+  EXPECT_EQ(g.block(10.0), Action::none);
+  EXPECT_EQ(g.block(1.6), Action::none);  // one grown block is not enough
+  EXPECT_EQ(g.block(1.2), Action::none);  // and the count restarts
+  EXPECT_EQ(g.block(1.6), Action::none);
+  EXPECT_EQ(g.block(1.7), Action::roll_back);
+  EXPECT_DOUBLE_EQ(g.level_before(), 1.0);
+}
+
+TEST(SwapGuard, GrowthBelowTheThresholdNeverRollsBack) {
+  SwapGuard g(config(), 20.0);
+  g.swapped(1.0);
+  for (int k = 0; k < 10; ++k)
+    EXPECT_EQ(g.block(1.49), Action::none);
+}
+
+TEST(SwapGuard, TrustsTheSetAfterAWindowThenAsksForACycleOnGrowth) {
+  SwapGuard g(config(), 5.0);
+  g.swapped(1.0);
+  for (int k = 0; k < 8; ++k)  // settle 2 s + window 5 s: trusted from the 8th block on
+    EXPECT_EQ(g.block(1.0), Action::none);
+  EXPECT_EQ(g.block(1.6), Action::none);
+  EXPECT_EQ(g.block(1.6), Action::new_cycle);  // growth with no swap to blame
+  EXPECT_EQ(g.block(1.6), Action::none);       // the grown level is the new reference
+}
+
+TEST(SwapGuard, ASetRolledBackToIsNotGuardedAgainstItself) {
+  SwapGuard g(config(), 20.0);
+  g.swapped(1.0);
+  g.block(1.0);
+  g.block(1.0);
+  g.block(2.0);
+  ASSERT_EQ(g.block(2.0), Action::roll_back);
+  g.rolled_back(2.0);
+  EXPECT_EQ(g.block(2.0), Action::none);
+  EXPECT_EQ(g.block(2.0), Action::none);
+}
+
+}  // namespace
+}  // namespace midaas::adaptation
