@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "adapt/ssid/hankel_correlation.hpp"
+#include "adapt/ssid/input_band.hpp"
 #include "adapt/ssid/output_equation.hpp"
 #include "adapt/ssid/subspace.hpp"
 #include "platform/core/blas_threads.hpp"
@@ -45,7 +46,14 @@ Result<Identification> identify(const IoData& data, double Ts, const IdentifyOpt
   if (o.order < 0 || (o.order == 0 && o.max_order < 1)) {
     return make_error("ssid", "order must be >= 1 (or 0 with max_order >= 1)");
   }
-  const Index s = o.block_rows > 0 ? o.block_rows : default_block_rows(o.order, p, o);
+  // The excitation's band: of the known excitation when given (the leading channels; in closed
+  // loop the model inputs also carry the feedback), else of the model inputs.
+  const Index band_channels = o.excitation_channels > 0 ? o.excitation_channels : m;
+  const double input_band = input_band_hz(data, 0, band_channels, Ts, o.band_power_fraction);
+  const double band = o.reduction_band_hz > 0.0 ? o.reduction_band_hz : input_band;
+  const Index s = o.block_rows > 0
+                      ? o.block_rows
+                      : default_block_rows(m, data.inputs(), p, data.samples(), band * Ts, o);
   const auto report = [&](const char* stage, Index done, Index total) {
     if (o.progress)
       o.progress(stage, total > 0 ? double(done) / double(total) : 1.0);
@@ -60,17 +68,15 @@ Result<Identification> identify(const IoData& data, double Ts, const IdentifyOpt
   id.seconds_correlation = since(t0);
 
   t0 = Clock::now();
-  // The subspace step runs at identification_order when that is larger than the model order:
-  // the model is then reduced to `order` states by modal dominance (below).
-  IdentifyOptions so = o;
-  if (o.order > 0 && o.identification_order > o.order)
-    so.order = o.identification_order;
-  auto sub = estimate_subspace(*hc, so);
+  // The subspace step runs at its identification order (sub->states); when that is above the
+  // model order the model is reduced to sub->order states by modal dominance (below).
+  auto sub = estimate_subspace(*hc, o, input_band);
   if (!sub)
     return sub.error();
   id.singular_values = sub->singular_values;
-  id.svd_order = sub->order;
+  id.svd_order = sub->states;
   id.block_rows = s;
+  id.reduction_band_hz = band;
   auto modal = real_modal_form(sub->A, o.modal_condition_limit);
   if (!modal)
     return modal.error();
@@ -81,7 +87,7 @@ Result<Identification> identify(const IoData& data, double Ts, const IdentifyOpt
       id.unconstrained_poles.push_back(std::conj(b.pole));
   }
   std::vector<ModalBlock> blocks = modal->blocks;
-  std::vector<Index> kept(static_cast<std::size_t>(sub->order));
+  std::vector<Index> kept(static_cast<std::size_t>(sub->states));
   std::iota(kept.begin(), kept.end(), Index{0});
   id.pole_issues = constrain_poles(blocks, kept, o);
   const Index n = static_cast<Index>(kept.size());
@@ -101,21 +107,22 @@ Result<Identification> identify(const IoData& data, double Ts, const IdentifyOpt
   if (!fit)
     return fit.error();
   Index n_kept = n;
-  if (o.order > 0 && n > o.order) {
+  const Index order = sub->order;
+  if (n > order) {
     // Modal reduction: keep the `order` states of the most dominant modal terms (peak gain in
     // weighted units: outputs as in the subspace step, inputs per unit RMS), modes inside
-    // reduction_band_hz first; then refit B, D, x0 for the kept ones.
+    // the band first; then refit B, D, x0 for the kept ones.
     const auto dominance = modal_peak_gains(blocks, sub->output_scale.asDiagonal() * cm,
                                             fit->B * sub->input_scale.cwiseInverse().asDiagonal());
     std::vector<char> in_band(blocks.size(), 1);
     for (std::size_t j = 0; j < blocks.size(); ++j) {
       const double hz = std::abs(std::log(blocks[j].pole)) / (2.0 * M_PI * Ts);
-      in_band[j] = o.reduction_band_hz <= 0.0 || hz <= o.reduction_band_hz;
+      in_band[j] = hz <= band;
     }
-    Eigen::MatrixXd cr(p, o.order);
+    Eigen::MatrixXd cr(p, order);
     std::vector<ModalBlock> reduced;
     Index next = 0;
-    for (const std::size_t j : select_dominant_modes(blocks, dominance, in_band, o.order)) {
+    for (const std::size_t j : select_dominant_modes(blocks, dominance, in_band, order)) {
       ModalBlock b = blocks[j];
       cr.middleCols(next, b.size) = cm.middleCols(b.start, b.size);
       b.start = next;

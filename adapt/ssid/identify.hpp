@@ -20,8 +20,9 @@ struct Identification {
   Eigen::VectorXd x0;     // initial state of the estimation record, in the model's basis
   Eigen::VectorXd singular_values;
   Eigen::Index order = 0;      // states of `model` (after removed poles)
-  Eigen::Index svd_order = 0;  // order chosen from the singular values
+  Eigen::Index svd_order = 0;  // order of the subspace step (singular vectors used, >= order)
   Eigen::Index block_rows = 0;
+  double reduction_band_hz = 0;  // modes up to this ranked first in the reduction
   std::vector<std::complex<double>> unconstrained_poles;  // eig(A) as identified
   std::vector<PoleIssue> pole_issues;  // unstable / non-physical poles and what was done
   double modal_condition = 1.0;

@@ -77,10 +77,15 @@ Result<IdentifyOptions> options_from_json(const std::string& json_text, const Id
         o.output_weighting = value == "rms" ? OutputWeighting::rms : OutputWeighting::innovation;
     } else if (key == "chunk") {
       ok = as_index(o.chunk) && o.chunk > 0, want = "a positive integer";
-    } else if (key == "regularization") {
-      ok = as_double(o.regularization) && o.regularization >= 0, want = "a number >= 0";
-    } else if (key == "excitation_tolerance") {
-      ok = as_double(o.excitation_tolerance) && o.excitation_tolerance >= 0, want = ">= 0";
+    } else if (key == "rank_tolerance") {
+      ok = as_double(o.rank_tolerance) && o.rank_tolerance > 0 && o.rank_tolerance < 1,
+      want = "a number in (0, 1)";
+    } else if (key == "over_order_factor") {
+      ok = as_double(o.over_order_factor) && o.over_order_factor >= 1, want = "a number >= 1";
+    } else if (key == "band_power_fraction") {
+      ok = as_double(o.band_power_fraction) && o.band_power_fraction > 0 &&
+           o.band_power_fraction < 1,
+      want = "a number in (0, 1)";
     } else if (key == "order_tolerance") {
       ok = as_double(o.order_tolerance) && o.order_tolerance >= 0, want = "a number >= 0";
     } else if (key == "max_pole_radius") {

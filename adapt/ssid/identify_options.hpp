@@ -29,15 +29,25 @@ enum class StabilityConstraint {
 
 struct IdentifyOptions {
   Eigen::Index order = 0;  // n; 0 = from the largest singular-value gap
-  // Order of the subspace step when larger than `order`: A, C are identified at this order and
-  // the model is reduced to `order` states by modal dominance (0 = identify at `order`).
+  // Order of the subspace step. Identified above the model order, the extra states take up
+  // noise, turbulence and modes outside the band; the model is then reduced to `order` states
+  // by modal dominance. 0 = over_order_factor * n, within what the data support (the shift
+  // (s-1) p, the instruments' numerical rank, singular values above the rank tolerance); a
+  // value <= order = identify at the order.
   Eigen::Index identification_order = 0;
+  double over_order_factor = 3.0;
   // Modal reduction ranks the modes with natural frequency up to this (Hz) before all others:
   // above the excitation bandwidth a mode's input coupling is not determined by the experiment.
-  // 0 = no band.
+  // 0 = from the inputs: the frequency below which they carry band_power_fraction of their
+  // power (input_band.hpp); at or above Nyquist = no band.
   double reduction_band_hz = 0.0;
+  double band_power_fraction = 0.8;
   Eigen::Index max_order = 40;  // gap search range when order == 0
-  Eigen::Index block_rows = 0;  // s; 0 = max(2, ceil(n/p) + block_rows_margin)
+  // s; 0 = from the data: enough rows for the identification order's shift ((s-1) p, PI-MOESP
+  // also s m instruments) plus block_rows_margin, and a past horizon of at least half a period
+  // of the input band (oversampled band-limited data: shorter windows leave the past nearly
+  // collinear), within what the record's length allows.
+  Eigen::Index block_rows = 0;
   Eigen::Index block_rows_margin = 2;
   Method method = Method::po_moesp;
   // The first `excitation_channels` input columns of the data are the known excitation added at
@@ -52,12 +62,12 @@ struct IdentifyOptions {
   // Innovation weighting: a prediction error below this fraction of the channel's energy is
   // raised to it (noise-free channels would otherwise get unbounded weight).
   double innovation_floor = 1e-6;
-  // Ridge added to the instrument Gram, relative to its mean diagonal: noise-free records give
-  // a rank-deficient past-output block (rank n, not p s).
-  double regularization = 1e-10;
-  // The input block-Hankel Gram must have every Cholesky pivot^2 above this times its mean
-  // diagonal; otherwise the input is not persistently exciting of order 2s (an error).
-  double excitation_tolerance = 1e-13;
+  // Rank decisions of the projection (rank-revealing Cholesky of the input and instrument
+  // Grams, QR of the inputs' coordinates): a direction whose pivot^2 is below this times the
+  // largest is dropped (a singular value below sqrt of it relative: round-off in the Gram).
+  // Band-limited inputs and noise-free outputs make these Grams numerically singular; what
+  // remains is projected exactly.
+  double rank_tolerance = 1e-12;
   // sigma_n / sigma_1 below this: the data do not support order n (an error).
   double order_tolerance = 1e-12;
   bool estimate_d = true;

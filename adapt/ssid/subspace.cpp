@@ -26,22 +26,77 @@ Eigen::MatrixXd pick(const Eigen::MatrixXd& g, const std::vector<Index>& rows,
   return out;
 }
 
-// Lower Cholesky factor in place; false when not positive definite.
-bool cholesky_lower(Eigen::MatrixXd& a) {
-  const int n = static_cast<int>(a.rows());
-  int info = 0;
+// Rank-revealing Cholesky of a Gram (LAPACK dpstrf, complete pivoting): the rows it keeps, in
+// pivot order, span the others to within `tolerance` (pivot^2 relative to the largest
+// diagonal), and l (rank x rank, lower) factors the Gram of those rows.
+struct PivotedCholesky {
+  std::vector<Index> rows;  // indices into the Gram
+  Eigen::MatrixXd l;
+};
+
+PivotedCholesky pivoted_cholesky(Eigen::MatrixXd g, double tolerance) {
+  const int n = static_cast<int>(g.rows());
+  PivotedCholesky out;
+  if (n == 0)
+    return out;
+  const double max_diag = g.diagonal().maxCoeff();
+  if (!(max_diag > 0.0))
+    return out;
+  std::vector<int> piv(static_cast<std::size_t>(n));
+  std::vector<double> work(2 * static_cast<std::size_t>(n));
+  int rank = 0, info = 0;
+  const double tol = tolerance * max_diag;
   const char uplo = 'L';
-  if (n > 0)
-    dpotrf_(&uplo, &n, a.data(), &n, &info);
-  a.triangularView<Eigen::StrictlyUpper>().setZero();
-  return info == 0;
+  dpstrf_(&uplo, &n, g.data(), &n, piv.data(), &rank, &tol, work.data(), &info);
+  if (info < 0)
+    return out;
+  for (int k = 0; k < rank; ++k)
+    out.rows.push_back(piv[static_cast<std::size_t>(k)] - 1);
+  out.l = g.topLeftCorner(rank, rank).triangularView<Eigen::Lower>();
+  return out;
+}
+
+// b L^-T in place (b: rows x rank).
+void solve_right_lower_transposed(const Eigen::MatrixXd& l, Eigen::MatrixXd& b) {
+  const char side = 'R', uplo = 'L', tr = 'T', diag = 'N';
+  const int rows = static_cast<int>(b.rows()), cols = static_cast<int>(l.rows());
+  const double one = 1.0;
+  if (rows > 0 && cols > 0)
+    dtrsm_(&side, &uplo, &tr, &diag, &rows, &cols, &one, l.data(), &cols, b.data(), &rows);
+}
+
+std::vector<Index> subset(const std::vector<Index>& of, const std::vector<Index>& at) {
+  std::vector<Index> out;
+  for (const Index k : at)
+    out.push_back(of[static_cast<std::size_t>(k)]);
+  return out;
+}
+
+// The identification order asked for around model order n (before the data's limits).
+Index over_order(Index n, const IdentifyOptions& o) {
+  if (o.identification_order > 0)
+    return std::max(n, o.identification_order);
+  return std::max(n, static_cast<Index>(std::ceil(o.over_order_factor * static_cast<double>(n))));
 }
 
 }  // namespace
 
-Index default_block_rows(Index order, Index outputs, const IdentifyOptions& options) {
-  const Index n = order > 0 ? order : options.max_order;
-  return std::max<Index>(2, (n + outputs - 1) / outputs + options.block_rows_margin);
+Index default_block_rows(Index inputs, Index channels, Index outputs, Index samples,
+                         double band_per_sample, const IdentifyOptions& o) {
+  const Index states = over_order(o.order > 0 ? o.order : o.max_order, o);
+  Index s = (states + outputs - 1) / outputs + o.block_rows_margin;
+  if (o.method == Method::pi_moesp)
+    s = std::max(s, (states + inputs - 1) / inputs + o.block_rows_margin);
+  // The horizon rule stops at s (m + p) = 1024: a 2048-square Gram (32 MB), about a second for
+  // the subspace step on one core.
+  constexpr Index kHorizonRows = 1024;
+  if (band_per_sample > 0.0) {
+    const auto horizon = static_cast<Index>(std::ceil(0.5 / band_per_sample));
+    s = std::max(s, std::min(horizon, kHorizonRows / (channels + outputs)));
+  }
+  // The correlation needs N >= 2 s (m + p + 1) - 1 samples.
+  const Index longest = (samples + 1) / (2 * (channels + outputs + 1));
+  return std::max<Index>(2, std::min(s, longest));
 }
 
 Index order_from_gap(const Eigen::VectorXd& sv, Index max_order, double tolerance) {
@@ -61,7 +116,8 @@ Index order_from_gap(const Eigen::VectorXd& sv, Index max_order, double toleranc
   return best;
 }
 
-Result<SubspaceEstimate> estimate_subspace(const HankelCorrelation& hc, const IdentifyOptions& o) {
+Result<SubspaceEstimate> estimate_subspace(const HankelCorrelation& hc, const IdentifyOptions& o,
+                                           double input_band_hz) {
   const Index mi = hc.inputs();  // excitation channels first, then the model inputs
   const Index k_exc = o.excitation_channels;
   const Index m = mi - k_exc;
@@ -124,27 +180,12 @@ Result<SubspaceEstimate> estimate_subspace(const HankelCorrelation& hc, const Id
   }
   const bool excitation_iv = k_exc > 0;
 
-  // Persistent excitation: the input Hankel Gram [U_f; U_p] (with excitation instruments:
-  // [R_f; R_p]) must be well conditioned.
-  {
-    std::vector<Index> uu = excitation_iv ? rf : uf;
-    uu.insert(uu.end(), excitation_iv ? rp.begin() : up.begin(),
-              excitation_iv ? rp.end() : up.end());
-    Eigen::MatrixXd guu = pick(g, uu, uu, w);
-    const double mean_diag = guu.diagonal().mean();
-    Eigen::MatrixXd l = guu;
-    const bool pd = cholesky_lower(l);
-    const double min_pivot = pd ? l.diagonal().cwiseAbs2().minCoeff() : 0.0;
-    if (!pd || min_pivot < o.excitation_tolerance * mean_diag) {
-      std::ostringstream os;
-      os << (excitation_iv ? "excitation" : "input")
-         << " is not persistently exciting of order 2s = " << 2 * s
-         << " (the input block-Hankel matrix is rank deficient: relative Cholesky pivot "
-         << min_pivot / mean_diag << " < " << o.excitation_tolerance
-         << "); excite every input with a broadband signal";
-      return make_error("ssid", os.str());
-    }
-  }
+  // Excitation: the numerical rank of the input Hankel rows [U_f; U_p] (with excitation
+  // instruments: [R_f; R_p]); a band-limited input leaves it below 2 s m.
+  std::vector<Index> uu = excitation_iv ? rf : uf;
+  uu.insert(uu.end(), excitation_iv ? rp.begin() : up.begin(), excitation_iv ? rp.end() : up.end());
+  const auto input_rank =
+      static_cast<Index>(pivoted_cholesky(pick(g, uu, uu, w), o.rank_tolerance).rows.size());
 
   // Leading rows of the factorisation: [U_f; Z] (PO/PI-MOESP: U_f is its own instrument), or
   // with excitation channels Z = [R_f; R_p; U_p [; Y_p]] alone: in closed loop U_f depends on
@@ -155,35 +196,18 @@ Result<SubspaceEstimate> estimate_subspace(const HankelCorrelation& hc, const Id
   lead.insert(lead.end(), up.begin(), up.end());
   if (o.method == Method::po_moesp)
     lead.insert(lead.end(), yp.begin(), yp.end());
-  const Index nf = static_cast<Index>(uf.size());
-  const Index nk = static_cast<Index>(lead.size());
   const Index ny = static_cast<Index>(yf.size());
 
-  // Cholesky of the correlation of [U_f; Z] = the LQ factor of those Hankel rows.
-  const Eigen::MatrixXd gkk = pick(g, lead, lead, w);
-  const double ridge0 = o.regularization * gkk.diagonal().mean();
-  Eigen::MatrixXd l;
-  bool factored = false;
-  for (double ridge = ridge0; ridge <= 1e4 * std::max(ridge0, 1e-300) && !factored; ridge *= 100) {
-    l = gkk;
-    l.diagonal().array() += ridge;
-    factored = cholesky_lower(l);
-    if (ridge0 == 0.0)
-      break;
-  }
-  if (!factored) {
-    return make_error("ssid",
-                      "the instrument correlation matrix is not positive definite even "
-                      "with regularisation (degenerate data)");
-  }
-  // L_yk = G_yk L^-T: Y_f's coordinates on the orthonormal rows of the LQ factor.
-  Eigen::MatrixXd lyk = pick(g, yf, lead, w);
-  {
-    const char side = 'R', uplo = 'L', tr = 'T', diag = 'N';
-    const int rows = static_cast<int>(ny), cols = static_cast<int>(nk);
-    const double one = 1.0;
-    dtrsm_(&side, &uplo, &tr, &diag, &rows, &cols, &one, l.data(), &cols, lyk.data(), &rows);
-  }
+  // Rank-revealing Cholesky of their correlation = the row-pivoted LQ factor of those Hankel
+  // rows: the kept rows span the rest (band-limited inputs, noise-free past outputs).
+  const PivotedCholesky basis = pivoted_cholesky(pick(g, lead, lead, w), o.rank_tolerance);
+  const std::vector<Index> kept = subset(lead, basis.rows);
+  const auto nk = static_cast<Index>(kept.size());
+  // Y_f's and U_f's coordinates on the orthonormal rows of the factor: G_yk L^-T.
+  Eigen::MatrixXd lyk = pick(g, yf, kept, w);
+  solve_right_lower_transposed(basis.l, lyk);
+  Eigen::MatrixXd luk = pick(g, uf, kept, w);
+  solve_right_lower_transposed(basis.l, luk);
   // Output weighting: every output row of the first future block is scaled by the inverse of
   // its one-step prediction error (the residual of y(k) given the leading rows, the Schur
   // complement of the factored Gram), so channels weigh by signal-to-noise, not by energy.
@@ -199,22 +223,15 @@ Result<SubspaceEstimate> estimate_subspace(const HankelCorrelation& hc, const Id
       lyk.middleRows(t * p, p) = yweight.asDiagonal() * lyk.middleRows(t * p, p);
   }
   // The part of Y_f along the instruments after U_f is removed; its left singular vectors span
-  // Gamma. MOESP: the coordinates beyond U_f's. Excitation instruments: Y_f's coordinates on Z
-  // minus their part along U_f's projection onto Z.
-  Eigen::MatrixXd ob;
-  Index rank_limit = nk - nf;
-  if (excitation_iv) {
-    Eigen::MatrixXd luk = pick(g, uf, lead, w);
-    const char side = 'R', uplo = 'L', tr = 'T', diag = 'N';
-    const int rows = static_cast<int>(nf), cols = static_cast<int>(nk);
-    const double one = 1.0;
-    dtrsm_(&side, &uplo, &tr, &diag, &rows, &cols, &one, l.data(), &cols, luk.data(), &rows);
-    const Eigen::HouseholderQR<Eigen::MatrixXd> qr(luk.transpose());
-    const Eigen::MatrixXd q1 = qr.householderQ() * Eigen::MatrixXd::Identity(nk, nf);
-    ob = lyk - (lyk * q1) * q1.transpose();
-  } else {
-    ob = lyk.rightCols(nk - nf);
-  }
+  // Gamma. U_f's span on the factor's rows comes from a rank-revealing QR of its coordinates
+  // (U_f itself among the rows for MOESP, its projection onto the instruments with excitation
+  // channels); its directions below the rank tolerance carry no excitation to remove.
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(luk.transpose());
+  qr.setThreshold(std::sqrt(o.rank_tolerance));
+  const Index uf_rank = qr.rank();
+  const Eigen::MatrixXd q1 = qr.householderQ() * Eigen::MatrixXd::Identity(nk, uf_rank);
+  const Eigen::MatrixXd ob = lyk - (lyk * q1) * q1.transpose();
+  const Index rank_limit = nk - uf_rank;
   Eigen::MatrixXd oo = Eigen::MatrixXd::Zero(ny, ny);
   detail::syrk_lower('N', static_cast<int>(ny), static_cast<int>(ob.cols()), 1.0, ob.data(),
                      static_cast<int>(ny), 0.0, oo.data(), static_cast<int>(ny));
@@ -245,13 +262,27 @@ Result<SubspaceEstimate> estimate_subspace(const HankelCorrelation& hc, const Id
   const Index shift_limit = (s - 1) * p;
   Index n = o.order;
   if (n == 0) {
-    n = order_from_gap(sv, std::min(o.max_order, shift_limit), o.order_tolerance);
+    n = order_from_gap(sv, std::min({o.max_order, shift_limit, rank_limit}), o.order_tolerance);
   }
-  if (n > shift_limit || n > rank_limit) {
+  if (n > shift_limit) {
     std::ostringstream os;
     os << "order " << n << " is larger than s = " << s
-       << " block rows support (need (s-1) p = " << shift_limit << " >= n and instrument rows "
-       << rank_limit << " >= n); raise --block-rows";
+       << " block rows support (need (s-1) p = " << shift_limit << " >= n); raise --block-rows";
+    return make_error("ssid", os.str());
+  }
+  // Refuse only what carries too little: inputs whose Hankel rows fall short of full rank must
+  // still excite n directions, and the instruments must keep n after U_f is removed.
+  const auto input_rows = static_cast<Index>(uu.size());
+  if ((input_rank < input_rows && input_rank < n) || rank_limit < n) {
+    std::ostringstream os;
+    os << (excitation_iv ? "excitation" : "input")
+       << " is not persistently exciting enough for order " << n << ": the " << input_rows
+       << " input block-Hankel rows (2s m, s = " << s << ") have numerical rank " << input_rank
+       << " and the instruments keep rank " << rank_limit
+       << " after the inputs are removed (relative pivot^2 tolerance " << o.rank_tolerance
+       << "); order " << n << " needs both >= " << n << ". The inputs carry "
+       << 100.0 * o.band_power_fraction << " % of their power below " << input_band_hz
+       << " Hz: excite a wider band, every input, or identify a lower order";
     return make_error("ssid", os.str());
   }
   if (!(sv(n - 1) > o.order_tolerance * sv(0))) {
@@ -260,10 +291,29 @@ Result<SubspaceEstimate> estimate_subspace(const HankelCorrelation& hc, const Id
        << sv(n - 1) << " (relative " << sv(n - 1) / sv(0) << ")";
     return make_error("ssid", os.str());
   }
+  // The subspace step's order: above n by the over-order (an explicit one must fit the shift),
+  // within the shift, the instruments' rank and the singular values the data resolve.
+  Index states = over_order(n, o);
+  if (o.identification_order > n && states > std::min(shift_limit, rank_limit)) {
+    std::ostringstream os;
+    os << "identification order " << states << " is larger than s = " << s
+       << " block rows support (need (s-1) p = " << shift_limit << " and instrument rank "
+       << rank_limit << " >= it); raise --block-rows";
+    return make_error("ssid", os.str());
+  }
+  if (o.identification_order == 0) {
+    const double floor = std::sqrt(o.rank_tolerance) * sv(0);
+    Index resolved = n;
+    while (resolved < sv.size() && sv(resolved) > floor)
+      ++resolved;
+    states = std::min({states, shift_limit, rank_limit, resolved});
+  }
   est.order = n;
+  est.states = states;
+  est.input_rank = input_rank;
   // Gamma = U_1 (columns reversed: dsyevd returns ascending eigenvalues).
-  Eigen::MatrixXd gamma(ny, n);
-  for (Index k = 0; k < n; ++k)
+  Eigen::MatrixXd gamma(ny, states);
+  for (Index k = 0; k < states; ++k)
     gamma.col(k) = oo.col(ny - 1 - k);
   est.A = gamma.topRows(shift_limit).colPivHouseholderQr().solve(gamma.bottomRows(shift_limit));
   est.input_scale = scale.segment(k_exc, m);

@@ -1,6 +1,7 @@
 midaas_gtest(NAME test_ssid LABEL unit
              SOURCES slicot_example_test.cpp daisy_test.cpp hankel_correlation_test.cpp
                      synthetic_test.cpp bad_input_test.cpp excitation_test.cpp
+                     foreign_model_test.cpp band_limited_test.cpp
              DEPS midaas::ssid midaas::lti TIMEOUT 120)
 # Aircraft acceptance (plant_sim flights, fcs SAS in lockstep; seeds 1-3 each; 19 ctest cases,
 # 12-20 s): the problem modes within 1 % / 0.01 and the rigid-body poles within 10 %, open and

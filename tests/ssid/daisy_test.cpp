@@ -2,6 +2,8 @@
 // with the estimated initial state against SLICOT's figures.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include "adapt/lti/mat_file.hpp"
 #include "adapt/ssid/fit_report.hpp"
 #include "adapt/ssid/identify.hpp"
@@ -34,6 +36,8 @@ TEST(DaisyRobotArm, SimulationVafWithEstimatedX0AtLeast99Point5) {
   ASSERT_TRUE(id.ok()) << id.error().message;
   auto fit = output_fit(id->model, io_of(u, y), id->x0);
   ASSERT_TRUE(fit.ok());
+  std::printf("robot arm: subspace order %ld -> %ld, VAF %.2f %%\n",
+              static_cast<long>(id->svd_order), static_cast<long>(id->order), fit->min_vaf);
   EXPECT_GE(fit->min_vaf, 99.5);  // SLICOT: 99.80 %
   // Re-estimating x0 alone with the model fixed cannot do worse than the joint estimate.
   auto refit = output_fit(id->model, io_of(u, y));
@@ -50,6 +54,9 @@ TEST(DaisyCdPlayerArm, SimulationVafAtLeastSlicots) {
   ASSERT_TRUE(id.ok()) << id.error().message;
   auto fit = output_fit(id->model, io_of(u, y), id->x0);
   ASSERT_TRUE(fit.ok());
+  std::printf("CD player arm: subspace order %ld -> %ld, VAF worst %.2f %% mean %.2f %%\n",
+              static_cast<long>(id->svd_order), static_cast<long>(id->order), fit->min_vaf,
+              fit->mean_vaf);
   EXPECT_GE(fit->min_vaf, 65.3);   // SLICOT: 65.3 % worst output
   EXPECT_GE(fit->mean_vaf, 71.1);  // SLICOT: 71.1 % mean
 }

@@ -59,6 +59,7 @@ IdentifyOptions slicot_options() {
   o.max_order = 14;
   o.normalize_channels = false;  // SLICOT works on the raw data
   o.method = Method::po_moesp;   // METH = 'M'
+  o.over_order_factor = 1.0;     // IB01BD identifies at the order
   return o;
 }
 
@@ -69,7 +70,7 @@ TEST(SlicotIb01, SingularValuesAndOrderMatchIb01adResults) {
   auto hc = HankelCorrelation::create(1, 1, 15);
   ASSERT_TRUE(hc.ok());
   hc->add(io_of(d.u, d.y));
-  auto est = estimate_subspace(*hc, slicot_options());
+  auto est = estimate_subspace(*hc, slicot_options(), 0.5);
   ASSERT_TRUE(est.ok()) << est.error().message;
   // IB01AD.res, printed to 4 decimals.
   const std::vector<double> expected = {69.8841, 14.9963, 3.6675, 1.9677, 0.3000,

@@ -1,6 +1,7 @@
 #pragma once
 // Small known discrete systems and their simulated records for the identification tests.
 #include <Eigen/Dense>
+#include <cmath>
 #include <complex>
 #include <random>
 #include <vector>
@@ -72,6 +73,29 @@ inline Record simulate(const lti::StateSpace& s, Eigen::Index samples, double no
     x = s.A * x + s.B * u;
   }
   return r;
+}
+
+// Output of a discrete system from rest for the given input record (samples x inputs).
+inline Eigen::MatrixXd respond(const lti::StateSpace& s, const Eigen::MatrixXd& u) {
+  Eigen::MatrixXd y(u.rows(), s.outputs());
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(s.states());
+  for (Eigen::Index k = 0; k < u.rows(); ++k) {
+    const Eigen::VectorXd uk = u.row(k).transpose();
+    y.row(k) = (s.C * x + s.D * uk).transpose();
+    x = s.A * x + s.B * uk;
+  }
+  return y;
+}
+
+// Adds white sensor noise of `fraction` times each channel's RMS.
+inline void add_relative_noise(Eigen::MatrixXd& y, double fraction, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  for (Eigen::Index c = 0; c < y.cols(); ++c) {
+    const double rms = std::sqrt(y.col(c).squaredNorm() / static_cast<double>(y.rows()));
+    for (Eigen::Index k = 0; k < y.rows(); ++k)
+      y(k, c) += fraction * rms * g(rng);
+  }
 }
 
 }  // namespace midaas::ssid::test_systems

@@ -120,6 +120,7 @@ TEST(Identify, UnstablePoleIsReportedAndReflectedIntoTheDisc) {
   IdentifyOptions o;
   o.order = 5;
   o.block_rows = 6;
+  o.over_order_factor = 1.0;  // the constraint on the poles of the order asked (no reduction)
   o.stability = StabilityConstraint::none;
   auto kept = identify(io_of(r.u, r.y), 1.0, o);
   ASSERT_TRUE(kept.ok()) << kept.error().message;
@@ -147,6 +148,7 @@ TEST(Identify, NegativeRealPoleIsRemovedAsNonPhysical) {
   IdentifyOptions o;
   o.order = 4;
   o.block_rows = 6;
+  o.over_order_factor = 1.0;  // the removal among the poles of the order asked (no reduction)
   auto id = identify(io_of(r.u, r.y), 1.0, o);
   ASSERT_TRUE(id.ok()) << id.error().message;
   ASSERT_EQ(id->pole_issues.size(), 1u);
@@ -165,7 +167,7 @@ TEST(Identify, OrderFromSingularValueGap) {
   o.block_rows = 6;
   auto id = identify(io_of(r.u, r.y), 1.0, o);
   ASSERT_TRUE(id.ok()) << id.error().message;
-  EXPECT_EQ(id->svd_order, 6);
+  EXPECT_EQ(id->order, 6);
 }
 
 }  // namespace

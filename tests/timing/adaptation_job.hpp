@@ -76,6 +76,7 @@ class AdaptationJob {
 
     ssid::IdentifyOptions id_options;
     id_options.order = plant.states();
+    id_options.over_order_factor = 1.0;  // the full order: nothing left to take up by over-order
     const synthesis::SynthesisOptions synth_options;
     while (!stop_.load(std::memory_order_relaxed)) {
       auto id = ssid::identify(ssid::io_of(u, y), ts, id_options);

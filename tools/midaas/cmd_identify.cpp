@@ -275,9 +275,11 @@ void run(const IdentifyCli& cli) {
   for (Eigen::Index k = 0; k < shown; ++k) {
     std::printf("%s%.4g", k % 10 == 0 ? "\n  " : " ", id->singular_values(k));
   }
-  std::printf("\norder: %ld from the SVD (%s), %ld in the model\n",
-              static_cast<long>(id->svd_order), o.order > 0 ? "given" : "largest gap",
-              static_cast<long>(id->order));
+  std::printf(
+      "\nsubspace step at order %ld, reduced by modal dominance (modes below %.2f Hz first) to "
+      "%ld states (order %s)\n",
+      static_cast<long>(id->svd_order), id->reduction_band_hz, static_cast<long>(id->order),
+      o.order > 0 ? "given" : "from the largest gap");
   for (const auto& is : id->pole_issues) {
     std::printf("pole z = %.6f%+.6fi: %s -> %s\n", is.original.real(), is.original.imag(),
                 is.reason.c_str(), is.action.c_str());
