@@ -85,15 +85,15 @@ Index default_block_rows(Index inputs, Index channels, Index outputs, Index samp
                          double band_per_sample, const IdentifyOptions& o) {
   const Index states = over_order(o.order > 0 ? o.order : o.max_order, o);
   Index s = (states + outputs - 1) / outputs + o.block_rows_margin;
+  // The rules beyond the shift stop at s (m + p) = 1024: a 2048-square Gram (32 MB), about a
+  // second for the subspace step on one core (the over-order then gives way to the rank).
+  const Index affordable = 1024 / (channels + outputs);
+  Index wanted = 0;
   if (o.method == Method::pi_moesp)
-    s = std::max(s, (states + inputs - 1) / inputs + o.block_rows_margin);
-  // The horizon rule stops at s (m + p) = 1024: a 2048-square Gram (32 MB), about a second for
-  // the subspace step on one core.
-  constexpr Index kHorizonRows = 1024;
-  if (band_per_sample > 0.0) {
-    const auto horizon = static_cast<Index>(std::ceil(0.5 / band_per_sample));
-    s = std::max(s, std::min(horizon, kHorizonRows / (channels + outputs)));
-  }
+    wanted = (states + inputs - 1) / inputs + o.block_rows_margin;
+  if (band_per_sample > 0.0)
+    wanted = std::max(wanted, static_cast<Index>(std::ceil(0.5 / band_per_sample)));
+  s = std::max(s, std::min(wanted, affordable));
   // The correlation needs N >= 2 s (m + p + 1) - 1 samples.
   const Index longest = (samples + 1) / (2 * (channels + outputs + 1));
   return std::max<Index>(2, std::min(s, longest));
