@@ -39,9 +39,10 @@ struct IdentifyOptions {
   // Modal reduction ranks the modes with natural frequency up to this (Hz) before all others:
   // above the excitation bandwidth a mode's input coupling is not determined by the experiment.
   // 0 = from the inputs: the frequency below which they carry band_power_fraction of their
-  // power (input_band.hpp); at or above Nyquist = no band.
+  // power per unit log-frequency (input_band.hpp; half: a Butterworth-2 excitation's cut-off);
+  // at or above Nyquist = no band.
   double reduction_band_hz = 0.0;
-  double band_power_fraction = 0.8;
+  double band_power_fraction = 0.5;
   Eigen::Index max_order = 40;  // gap search range when order == 0
   // s; 0 = from the data: enough rows for the identification order's shift ((s-1) p, PI-MOESP
   // also s m instruments) plus block_rows_margin, and a past horizon of at least half a period
@@ -58,7 +59,9 @@ struct IdentifyOptions {
   // Scale every channel to unit RMS before the SVD and the least squares, so sensors in
   // different units weigh alike (the model is returned in the original units).
   bool normalize_channels = true;
-  OutputWeighting output_weighting = OutputWeighting::rms;
+  // Innovation: channels weigh by signal-to-noise (sensors that see a mode through noise, next
+  // to ones that see the rigid body's large motion); SLICOT's figures need rms.
+  OutputWeighting output_weighting = OutputWeighting::innovation;
   // Innovation weighting: a prediction error below this fraction of the channel's energy is
   // raised to it (noise-free channels would otherwise get unbounded weight).
   double innovation_floor = 1e-6;

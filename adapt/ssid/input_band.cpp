@@ -9,16 +9,22 @@ namespace {
 
 using Index = Eigen::Index;
 
-// Fraction of the power in [0, w] (w in rad/sample) of the spectrum
-// S(w) = r0 + 2 sum_k (1 - k/L) r_k cos(w k): its integral over [0, w] divided by pi r0.
+// Power per unit log-frequency, w S(w), of the spectrum S(w) = r0 + 2 sum_k (1 - k/L) r_k
+// cos(w k), integrated over [0, w] (w in rad/sample), as a fraction of its integral over
+// [0, pi]. On a log-frequency axis a strong low band (power near the rigid body) weighs little
+// beside a broadband component: half of a Butterworth-2 excitation's w S lies below its cut-off.
 double power_below(const Eigen::VectorXd& r, double w) {
   const auto lags = static_cast<double>(r.size());
-  double sum = w;
-  for (Index k = 1; k < r.size(); ++k) {
-    const auto kd = static_cast<double>(k);
-    sum += 2.0 * (1.0 - kd / lags) * r(k) / r(0) * std::sin(w * kd) / kd;
-  }
-  return sum / M_PI;
+  const auto integral = [&](double x) {
+    double sum = 0.5 * x * x;
+    for (Eigen::Index k = 1; k < r.size(); ++k) {
+      const auto kd = static_cast<double>(k);
+      const double ck = (1.0 - kd / lags) * r(k) / r(0);
+      sum += 2.0 * ck * (x * std::sin(x * kd) / kd + (std::cos(x * kd) - 1.0) / (kd * kd));
+    }
+    return sum;
+  };
+  return integral(w) / integral(M_PI);
 }
 
 }  // namespace

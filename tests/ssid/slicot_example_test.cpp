@@ -57,9 +57,10 @@ IdentifyOptions slicot_options() {
   o.block_rows = 15;
   o.order = 0;  // from the gap, as IB01AD with TOL < 0
   o.max_order = 14;
-  o.normalize_channels = false;  // SLICOT works on the raw data
-  o.method = Method::po_moesp;   // METH = 'M'
-  o.over_order_factor = 1.0;     // IB01BD identifies at the order
+  o.normalize_channels = false;               // SLICOT works on the raw data
+  o.method = Method::po_moesp;                // METH = 'M'
+  o.over_order_factor = 1.0;                  // IB01BD identifies at the order
+  o.output_weighting = OutputWeighting::rms;  // and does not weight the outputs
   return o;
 }
 
