@@ -15,6 +15,7 @@ namespace midaas::adaptation {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+constexpr Eigen::Index kRigidBodyStates = 6;
 
 // Times the stages of one report.
 class Stages {
@@ -196,6 +197,11 @@ CycleReport run_cycle(const WindowSnapshot& window, double Ts, std::uint32_t los
   }
   ssid::IdentifyOptions io = config.identify;
   io.excitation_channels = excited ? k : 0;
+  // Unless configured: a pair of states per structural mode the library has in the target band,
+  // and six for the closed loop's rigid-body motion (short period, Dutch roll, roll, spiral) --
+  // the singular-value gap of closed-loop flight data picks the rigid body alone.
+  if (io.order == 0)
+    io.order = 2 * library.modes_in_band + kRigidBodyStates;
   auto id = ssid::identify(ssid::io_of(u, window.y), Ts, io);
   stages.done("ssid");
   if (!id.ok())

@@ -1,6 +1,7 @@
 #include "adapt/adaptation/design_library.hpp"
 
 #include "adapt/envelope/nominal_model_file.hpp"
+#include "adapt/lti/modal.hpp"
 #include "adapt/lti/model_file.hpp"
 
 namespace midaas::adaptation {
@@ -39,6 +40,11 @@ Result<DesignLibrary> DesignLibrary::load(const AdaptationConfig& config, Eigen:
   lib.surface_names.assign(reference->input_names.begin(),
                            reference->input_names.begin() + surfaces);
   lib.sensor_names = reference->output_names;
+  for (const lti::ModeRow& row : lti::modal_table(lib.nominal.front().sys)) {
+    if (row.mode_class == lti::ModeClass::structural && row.damping < 0.3 &&
+        row.frequency_hz <= config.synthesis.targets.band_max_hz)
+      ++lib.modes_in_band;
+  }
   return lib;
 }
 

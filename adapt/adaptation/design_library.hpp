@@ -20,6 +20,9 @@ struct DesignLibrary {
   Eigen::MatrixXd rigid_outputs;   // sensors x r (r may be 0)
   std::vector<std::string> surface_names;  // the loop's surfaces, in its order
   std::vector<std::string> sensor_names;
+  // Structural modes of the first model up to the synthesis target band's top (lightly damped,
+  // zeta < 0.3: not actuators): what an identified model must hold, for its default order.
+  int modes_in_band = 0;
 
   // surfaces, sensors: the loop's; each model must have those sensors and name its surface
   // inputs first (the export's stabilator_cmd, aileron_cmd, rudder_cmd, then throttle_cmd).
