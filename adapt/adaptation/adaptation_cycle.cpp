@@ -75,7 +75,8 @@ void design(CycleReport& r, Stages& stages, const IdentifiedModel& model,
     r.surfaces_used.push_back(library.surface_names[static_cast<std::size_t>(s)]);
   lti::Disturbances w;
   if (!library.disturbances.empty()) {
-    auto b = envelope::borrowed_disturbances("adaptation", library.nominal.front(), model.model);
+    auto b = envelope::borrowed_disturbances("adaptation " + library.nominal.front().label,
+                                             library.disturbances, model.model);
     if (!b.ok())
       return reject(r, CycleOutcome::failed, b.error().message);
     w = std::move(b).value();

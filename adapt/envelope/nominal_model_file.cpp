@@ -57,13 +57,14 @@ Result<NominalModel> read_nominal_model(const std::string& where, const std::str
   return n;
 }
 
-Result<lti::Disturbances> borrowed_disturbances(const std::string& where, const NominalModel& donor,
+Result<lti::Disturbances> borrowed_disturbances(const std::string& where,
+                                                const lti::Disturbances& w,
                                                 const lti::StateSpace& design) {
-  if (donor.disturbances.empty())
-    return make_error(where + " " + donor.label, "declares no disturbance inputs (Bw, Dw)");
-  lti::Disturbances w = donor.disturbances;
-  w.Bw = Eigen::MatrixXd::Zero(design.states(), w.count());
-  return w;
+  if (w.empty())
+    return make_error(where, "declares no disturbance inputs (Bw, Dw)");
+  lti::Disturbances out = w;
+  out.Bw = Eigen::MatrixXd::Zero(design.states(), w.count());
+  return out;
 }
 
 }  // namespace midaas::envelope

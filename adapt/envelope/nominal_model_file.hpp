@@ -23,10 +23,11 @@ Result<lti::StateSpace> read_sensor_donor(const std::string& where, const std::s
 Result<NominalModel> read_nominal_model(const std::string& where, const std::string& file,
                                         const lti::StateSpace& design);
 
-// The disturbance feed-through Dw the nominal model declares, for a design model in other state
-// coordinates: only Dw enters the synthesis, so Bw is replaced by zeros of the design's states.
-// Error when it declares none.
-Result<lti::Disturbances> borrowed_disturbances(const std::string& where, const NominalModel& donor,
+// The disturbance feed-through Dw a donor model declares (`w`, read with its own states), for a
+// design model in other state coordinates: only Dw enters the synthesis, so Bw is replaced by
+// zeros of the design's states. Error (naming `where`) when it declares none.
+Result<lti::Disturbances> borrowed_disturbances(const std::string& where,
+                                                const lti::Disturbances& w,
                                                 const lti::StateSpace& design);
 
 }  // namespace midaas::envelope

@@ -306,9 +306,14 @@ void run(const SynthCli& cli) {
       fail(cli.model + " declares its own disturbance inputs; --disturbances would replace them",
            2);
     // The nominal aircraft's gusts for an identified model, which cannot know them.
-    auto w = env::borrowed_disturbances(
-        "--disturbances", nominal_model("--disturbances", cli.disturbances, sys.value()),
-        sys.value());
+    auto donor = env::read_sensor_donor("--disturbances", cli.disturbances, sys.value());
+    if (!donor.ok())
+      fail(donor.error().message, 2);
+    auto declared = lti::read_disturbances(cli.disturbances, donor.value());
+    if (!declared.ok())
+      fail(declared.error().message, 2);
+    auto w = env::borrowed_disturbances("--disturbances " + cli.disturbances, declared.value(),
+                                        sys.value());
     if (!w.ok())
       fail(w.error().message, 2);
     disturbances = std::move(w).value();
