@@ -8,6 +8,9 @@
 #include <fstream>
 #include <mutex>
 #include <sstream>
+#include <string_view>
+
+#include "adapt/lti/mat_element_check.hpp"
 
 namespace midaas::lti {
 namespace {
@@ -189,6 +192,11 @@ Status check_container(const std::filesystem::path& file, bool& is_v73, bool& ha
                                    std::to_string(offset + 8 + nbytes) + " but the file has " +
                                    std::to_string(bytes.size()) + " bytes");
     }
+    const std::string_view element = std::string_view(bytes).substr(offset, size);
+    if (Status st =
+            check_element_counts(element, swap, where + ": variable " + std::to_string(index));
+        !st)
+      return st;
     offset += size;
   }
   return {};
@@ -214,16 +222,27 @@ struct VarHandle {
 };
 
 // Text of a char variable: UTF-8/ASCII bytes, or UTF-16 code units (BMP only) re-encoded.
-Result<std::vector<std::string>> char_rows(const matvar_t* v, const std::string& where) {
+// `max_elements`: what the file can hold (MatFileReader::Impl); dimensions beyond it, or beyond
+// the data libmatio read, are a corrupt file, not an allocation or a read past the buffer.
+Result<std::vector<std::string>> char_rows(const matvar_t* v, const std::string& where,
+                                           std::uintmax_t max_elements) {
   if (v->rank != 2)
     return make_error(where, "char array must be 2-D");
   const size_t rows = v->dims[0];
   const size_t cols = v->dims[1];
-  std::vector<std::string> out(rows);
+  if (rows > max_elements || (cols != 0 && rows > max_elements / cols)) {
+    return make_error(where, "char array declares " + std::to_string(rows) + " x " +
+                                 std::to_string(cols) + " characters, more than the file holds");
+  }
   if (rows * cols == 0)
-    return std::vector<std::string>(rows == 0 ? 0 : rows);
-  if (!v->data)
-    return make_error(where, "char array has no data");
+    return std::vector<std::string>(rows);
+  const size_t unit =
+      v->data_type == MAT_T_UINT16 || v->data_type == MAT_T_INT16 || v->data_type == MAT_T_UTF16
+          ? 2
+          : 1;
+  if (!v->data || v->nbytes < rows * cols * unit)
+    return make_error(where, "char array has less data than its dimensions (truncated or corrupt)");
+  std::vector<std::string> out(rows);
   for (size_t r = 0; r < rows; ++r) {
     std::string& s = out[r];
     for (size_t c = 0; c < cols; ++c) {
@@ -269,6 +288,7 @@ struct MatFileReader::Impl {
   MatHandle handle;
   std::vector<VarInfo> vars;
   bool has_subsystem = false;
+  std::uintmax_t file_bytes = 0;
 
   const VarInfo* find(const std::string& name) const {
     for (const VarInfo& v : vars) {
@@ -286,6 +306,25 @@ struct MatFileReader::Impl {
       return make_error(path.string(), "has no variable '" + name + "'");
     return info;
   }
+  // A variable's dimensions are the file's word, and libmatio allocates them before it reads:
+  // they must fit in what the file can hold (zlib inflates at most 1032:1; one byte an element
+  // is the smallest class), or a few lying bytes cost gigabytes.
+  std::uintmax_t max_elements() const {
+    constexpr std::uintmax_t kMaxInflation = 1032;
+    return kMaxInflation * file_bytes;
+  }
+  Status fits_in_file(const VarInfo& info, const std::string& name) const {
+    std::uintmax_t elements = 1;
+    for (size_t d : info.dims) {
+      if (d != 0 && elements > max_elements() / d) {
+        return make_error(where(name), "declares " + dims_text(info.dims) +
+                                           " elements, more than a file of " +
+                                           std::to_string(file_bytes) + " bytes can hold");
+      }
+      elements *= d;
+    }
+    return {};
+  }
 };
 
 Result<MatFileReader> MatFileReader::open(const std::filesystem::path& file) {
@@ -297,6 +336,8 @@ Result<MatFileReader> MatFileReader::open(const std::filesystem::path& file) {
   auto impl = std::make_unique<Impl>();
   impl->path = file;
   impl->has_subsystem = has_subsystem;
+  std::error_code ec;
+  impl->file_bytes = std::filesystem::file_size(file, ec);
   impl->handle.mat = Mat_Open(file.c_str(), MAT_ACC_RDONLY);
   if (!impl->handle.mat) {
     if (is_v73) {
@@ -373,6 +414,8 @@ Result<Eigen::MatrixXd> MatFileReader::matrix(const std::string& name) const {
   if (info.dims.size() != 2) {
     return make_error(where, "is " + dims_text(info.dims) + ", expected a 2-D matrix");
   }
+  if (Status fits = impl_->fits_in_file(info, name); !fits)
+    return fits.error();
   VarHandle v(Mat_VarRead(impl_->handle.mat, name.c_str()));
   if (!v.var) {
     return make_error(where, "could not be read (truncated or corrupt data)" + matio_reason());
@@ -381,8 +424,9 @@ Result<Eigen::MatrixXd> MatFileReader::matrix(const std::string& name) const {
                       static_cast<Eigen::Index>(info.dims[1]));
   if (out.size() == 0)
     return out;
-  if (!v.var->data)
-    return make_error(where, "has no data (truncated or corrupt)");
+  if (!v.var->data || v.var->data_size == 0 ||
+      v.var->nbytes / v.var->data_size < static_cast<size_t>(out.size()))
+    return make_error(where, "has less data than its dimensions (truncated or corrupt)");
   switch (v.var->class_type) {
     case MAT_C_DOUBLE:
       copy_as_double<double>(v.var->data, out);
@@ -441,12 +485,14 @@ Result<std::vector<std::string>> MatFileReader::strings(const std::string& name)
     return make_error(where, std::string("is ") + class_name(info.class_type) +
                                  ", expected a cell array of strings");
   }
+  if (Status fits = impl_->fits_in_file(info, name); !fits)
+    return fits.error();
   VarHandle v(Mat_VarRead(impl_->handle.mat, name.c_str()));
   if (!v.var) {
     return make_error(where, "could not be read (truncated or corrupt data)" + matio_reason());
   }
   if (info.class_type == MAT_C_CHAR)
-    return char_rows(v.var, where);
+    return char_rows(v.var, where, impl_->max_elements());
   std::vector<std::string> out;
   const size_t count = v.var->nbytes / std::max<size_t>(v.var->data_size, 1);
   for (size_t k = 0; k < count; ++k) {
@@ -466,7 +512,7 @@ Result<std::vector<std::string>> MatFileReader::strings(const std::string& name)
       return make_error(cell_where,
                         std::string("is ") + class_name(cell->class_type) + ", expected a string");
     }
-    Result<std::vector<std::string>> rows = char_rows(cell, cell_where);
+    Result<std::vector<std::string>> rows = char_rows(cell, cell_where, impl_->max_elements());
     if (!rows)
       return rows.error();
     if (rows->size() > 1)

@@ -181,7 +181,7 @@ Result<nlohmann::json> parse_json_object(const std::filesystem::path& file) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for 1e999
     return make_error(where, std::string("is not valid JSON: ") + e.what());
   }
   if (!j.is_object())

@@ -102,6 +102,8 @@ Status validate_rigid_outputs(const Eigen::MatrixXd& r, const StateSpace& sys,
 }
 
 Eigen::MatrixXd rigid_output_basis(const Eigen::MatrixXd& r) {
+  if (r.size() == 0)  // Eigen's QR reads past an empty matrix (a p x 0 rigid_outputs in a file)
+    return Eigen::MatrixXd(r.rows(), 0);
   const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(r);
   return qr.householderQ() * Eigen::MatrixXd::Identity(r.rows(), qr.rank());
 }

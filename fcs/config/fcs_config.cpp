@@ -59,10 +59,13 @@ class Reader {
       fail(path_ + "." + key, "must be an integer");
       return;
     }
-    const long long x = v.get<long long>();
-    if (x < lo || x > hi) {
-      fail(path_ + "." + key, "is " + std::to_string(x) + ", must be in [" + std::to_string(lo) +
-                                  ", " + std::to_string(hi) + "]");
+    // An unsigned beyond long long would wrap to a negative that may pass the range check.
+    const bool too_big =
+        v.is_number_unsigned() && v.get<unsigned long long>() > static_cast<unsigned long long>(hi);
+    const long long x = too_big ? hi : v.get<long long>();
+    if (too_big || x < lo || x > hi) {
+      fail(path_ + "." + key, "is " + v.dump() + ", must be in [" + std::to_string(lo) + ", " +
+                                  std::to_string(hi) + "]");
       return;
     }
     out = static_cast<Int>(x);
@@ -127,6 +130,17 @@ void read_config(const Reader& root, FcsConfig& c) {
   sas.integer("pitch_rate_channel", s.pitch_rate_channel, 0, last);
   sas.integer("yaw_rate_channel", s.yaw_rate_channel, 0, last);
   sas.integer("speed_channel", s.speed_channel, 0, last);
+  // A default channel is checked too: a smaller sensor_count alone must not leave it outside.
+  for (const auto& [key, channel] : {std::pair{"roll_rate_channel", s.roll_rate_channel},
+                                     std::pair{"pitch_rate_channel", s.pitch_rate_channel},
+                                     std::pair{"yaw_rate_channel", s.yaw_rate_channel},
+                                     std::pair{"speed_channel", s.speed_channel}}) {
+    if (static_cast<long long>(channel) > last) {
+      root.fail(std::string("sas.") + key, "is " + std::to_string(channel) +
+                                               ", beyond loop.sensor_count " +
+                                               std::to_string(c.loop.sensor_count));
+    }
+  }
   read_axis(sas.child("roll"), s.roll);
   read_axis(sas.child("pitch"), s.pitch);
   const Reader yaw = sas.child("yaw");

@@ -1,8 +1,24 @@
 #include "plant_sim/aircraft/json_reader.hpp"
 
+#include <cmath>
 #include <sstream>
 
 namespace midaas::plant::detail {
+namespace {
+
+bool plausible(double v) {
+  const double a = std::abs(v);
+  return a == 0.0 || (a >= JsonReader::kSmallest && a <= JsonReader::kLargest);
+}
+
+std::string magnitude_error(double v) {
+  std::ostringstream s;
+  s << "is " << v << ", not 0 nor of a magnitude in [" << JsonReader::kSmallest << ", "
+    << JsonReader::kLargest << "]";
+  return s.str();
+}
+
+}  // namespace
 
 Result<nlohmann::json> parse_json_text(const std::string& text, const std::string& source) {
   try {
@@ -25,6 +41,9 @@ Result<nlohmann::json> parse_json_text(const std::string& text, const std::strin
     const auto pos = what.find("syntax error");
     return make_error(s.str(),
                       "invalid JSON: " + (pos == std::string::npos ? what : what.substr(pos)));
+  } catch (const nlohmann::json::exception& e) {
+    // Not a syntax error but still the text's fault: a number beyond a double (1e999).
+    return make_error(source, std::string("invalid JSON: ") + e.what());
   }
 }
 
@@ -84,7 +103,10 @@ Result<double> JsonReader::number(const std::string& key) const {
     return m.error();
   if (!m->node().is_number())
     return error(key, "must be a number, got " + m->node().dump());
-  return m->node().get<double>();
+  const double v = m->node().get<double>();
+  if (!plausible(v))
+    return error(key, magnitude_error(v));
+  return v;
 }
 
 Result<double> JsonReader::number(const std::string& key, double fallback) const {
@@ -120,6 +142,8 @@ Result<std::vector<double>> JsonReader::numbers(const std::string& key, std::siz
   for (const auto& v : n) {
     if (!v.is_number())
       return error(key, "must be an array of numbers, got " + n.dump());
+    if (!plausible(v.get<double>()))
+      return error(key, magnitude_error(v.get<double>()));
     out.push_back(v.get<double>());
   }
   return out;

@@ -27,6 +27,10 @@ class JsonReader {
 
   Result<JsonReader> object(const std::string& key) const;              // required sub-object
   Result<std::vector<JsonReader>> array(const std::string& key) const;  // required array
+  // Numbers are 0 or of magnitude kSmallest..kLargest: no quantity of an aircraft or a scenario
+  // comes near either end, and beyond them the model's products and quotients overflow to inf
+  // (found by fuzzing: a coordinate of -1e308 passed every range check of its own).
+  static constexpr double kSmallest = 1e-12, kLargest = 1e16;
   Result<double> number(const std::string& key) const;
   Result<double> number(const std::string& key, double fallback) const;  // optional
   Result<std::string> text(const std::string& key) const;

@@ -70,7 +70,8 @@ Result<PilotSegment> parse_segment(const JsonReader& r) {
   s.amplitude = amp;
   if (s.type == PilotSegment::Type::doublet) {
     PLANT_TRY(hp, r.number("half_period_s", 0.5));
-    PLANT_CHECK(check_positive(r, "half_period_s", hp));
+    // Below a millisecond the doublet ends before it starts (start + 2 hp rounds to start).
+    PLANT_CHECK(check_range(r, "half_period_s", hp, 1e-3, 1e4));
     s.half_period_s = hp;
     s.end_s = start + 2 * hp;
   } else {

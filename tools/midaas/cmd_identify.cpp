@@ -13,16 +13,15 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "adapt/lti/discretize.hpp"
-#include "adapt/lti/mat_file.hpp"
 #include "adapt/lti/modal.hpp"
 #include "adapt/lti/model_file.hpp"
 #include "adapt/ssid/fit_report.hpp"
 #include "adapt/ssid/identify.hpp"
+#include "adapt/ssid/run_record.hpp"
 #include "tools/midaas/command.hpp"
 
 namespace {
@@ -44,157 +43,9 @@ struct IdentifyCli {
   double validation_fraction = 0.2;
 };
 
-struct Record {
-  Eigen::MatrixXd u, y;
-  double Ts = 0.0;
-  std::vector<std::string> input_names, output_names;
-};
-
 [[noreturn]] void fail(const std::string& message, int code = 1) {
   std::cerr << "midaas identify: " << message << "\n";
   throw midaas::cli::CommandFailed(code);
-}
-
-std::vector<std::string> split(const std::string& s, char sep) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, sep)) {
-    const auto b = item.find_first_not_of(" \t\r");
-    const auto e = item.find_last_not_of(" \t\r");
-    out.push_back(b == std::string::npos ? "" : item.substr(b, e - b + 1));
-  }
-  return out;
-}
-
-Record read_mat(const std::string& file, const std::string& input_list) {
-  auto r = lti::MatFileReader::open(file);
-  if (!r)
-    fail(r.error().message);
-  Record rec;
-  auto u = r->matrix("u");
-  if (!u)
-    fail(u.error().message);
-  auto y = r->matrix("y");
-  if (!y)
-    fail(y.error().message);
-  auto ts = r->scalar("Ts");
-  if (!ts)
-    fail(ts.error().message);
-  rec.u = *u;
-  rec.y = *y;
-  rec.Ts = *ts;
-  if (r->has("input_names")) {
-    auto n = r->strings("input_names");
-    if (!n)
-      fail(n.error().message);
-    rec.input_names = *n;
-  }
-  if (r->has("output_names")) {
-    auto n = r->strings("output_names");
-    if (!n)
-      fail(n.error().message);
-    rec.output_names = *n;
-  }
-  if (rec.u.rows() != rec.y.rows()) {
-    fail(file + ": mismatched lengths: u has " + std::to_string(rec.u.rows()) + " samples, y has " +
-         std::to_string(rec.y.rows()));
-  }
-  if (!input_list.empty()) {
-    // Keep the named input columns, in the order given (e.g. drop an unexcited throttle).
-    if (rec.input_names.size() != static_cast<std::size_t>(rec.u.cols()))
-      fail(file + ": --inputs needs input_names with one name per column of u");
-    const auto wanted = split(input_list, ',');
-    Eigen::MatrixXd u(rec.u.rows(), static_cast<Eigen::Index>(wanted.size()));
-    for (std::size_t j = 0; j < wanted.size(); ++j) {
-      const auto it = std::find(rec.input_names.begin(), rec.input_names.end(), wanted[j]);
-      if (it == rec.input_names.end())
-        fail(file + ": input '" + wanted[j] + "' not in input_names");
-      u.col(static_cast<Eigen::Index>(j)) = rec.u.col(it - rec.input_names.begin());
-    }
-    rec.u = u;
-    rec.input_names = wanted;
-  }
-  return rec;
-}
-
-Record read_csv(const std::string& file, const std::string& input_list) {
-  std::ifstream in(file);
-  if (!in)
-    fail(file + ": cannot open");
-  std::string line;
-  if (!std::getline(in, line))
-    fail(file + ": empty file (expected a header row)");
-  const auto header = split(line, ',');
-  if (header.size() < 3)
-    fail(file + ": need a time column and at least one input and output");
-  std::vector<bool> is_input(header.size(), false);
-  const auto wanted = input_list.empty() ? std::vector<std::string>{} : split(input_list, ',');
-  for (const auto& w : wanted) {
-    const auto it = std::find(header.begin() + 1, header.end(), w);
-    if (it == header.end())
-      fail(file + ": input column '" + w + "' not in the header");
-    is_input[static_cast<std::size_t>(it - header.begin())] = true;
-  }
-  if (wanted.empty()) {
-    for (std::size_t c = 1; c < header.size(); ++c) {
-      const auto& h = header[c];
-      is_input[c] = h.size() > 4 && h.compare(h.size() - 4, 4, "_cmd") == 0;
-    }
-  }
-  Record rec;
-  std::vector<std::size_t> ucols, ycols;
-  for (std::size_t c = 1; c < header.size(); ++c) {
-    (is_input[c] ? ucols : ycols).push_back(c);
-    (is_input[c] ? rec.input_names : rec.output_names).push_back(header[c]);
-  }
-  if (ucols.empty())
-    fail(file + ": no input columns (name them with --inputs or end them in _cmd)");
-  if (ycols.empty())
-    fail(file + ": no output columns");
-  std::vector<std::vector<double>> rows;
-  long lineno = 1;
-  while (std::getline(in, line)) {
-    ++lineno;
-    if (line.find_first_not_of(" \t\r") == std::string::npos)
-      continue;
-    const auto cells = split(line, ',');
-    if (cells.size() != header.size()) {
-      fail(file + ": line " + std::to_string(lineno) + " has " + std::to_string(cells.size()) +
-           " fields, the header has " + std::to_string(header.size()));
-    }
-    std::vector<double> v(cells.size());
-    for (std::size_t c = 0; c < cells.size(); ++c) {
-      char* end = nullptr;
-      v[c] = std::strtod(cells[c].c_str(), &end);
-      if (end == cells[c].c_str() || *end != '\0') {
-        fail(file + ": line " + std::to_string(lineno) + ", column '" + header[c] +
-             "': not a number ('" + cells[c] + "')");
-      }
-    }
-    rows.push_back(std::move(v));
-  }
-  if (rows.size() < 2)
-    fail(file + ": fewer than two samples");
-  const auto n = static_cast<Eigen::Index>(rows.size());
-  rec.u.resize(n, static_cast<Eigen::Index>(ucols.size()));
-  rec.y.resize(n, static_cast<Eigen::Index>(ycols.size()));
-  for (Eigen::Index k = 0; k < n; ++k) {
-    const auto& r = rows[static_cast<std::size_t>(k)];
-    for (std::size_t j = 0; j < ucols.size(); ++j)
-      rec.u(k, static_cast<Eigen::Index>(j)) = r[ucols[j]];
-    for (std::size_t j = 0; j < ycols.size(); ++j)
-      rec.y(k, static_cast<Eigen::Index>(j)) = r[ycols[j]];
-  }
-  rec.Ts = (rows.back()[0] - rows.front()[0]) / static_cast<double>(n - 1);
-  for (Eigen::Index k = 1; k < n; ++k) {
-    const double dt =
-        rows[static_cast<std::size_t>(k)][0] - rows[static_cast<std::size_t>(k - 1)][0];
-    if (std::abs(dt - rec.Ts) > 1e-3 * rec.Ts) {
-      fail(file + ": time column is not uniformly sampled near line " + std::to_string(k + 2));
-    }
-  }
-  return rec;
 }
 
 void print_modes(const std::vector<lti::ModeRow>& rows) {
@@ -236,14 +87,12 @@ void run(const IdentifyCli& cli) {
     };
   }
 
-  Record rec;
-  if (ends_with(cli.data, ".mat")) {
-    rec = read_mat(cli.data, cli.inputs);
-  } else if (ends_with(cli.data, ".csv")) {
-    rec = read_csv(cli.data, cli.inputs);
-  } else {
+  if (!ends_with(cli.data, ".mat") && !ends_with(cli.data, ".csv"))
     fail(cli.data + ": unknown data format (expected .mat or .csv)", 2);
-  }
+  auto read = ssid::read_run_record(cli.data, cli.inputs);
+  if (!read)
+    fail(read.error().message);
+  const ssid::RunRecord& rec = *read;
   const Eigen::Index total = rec.u.rows();
   const auto nval = static_cast<Eigen::Index>(std::floor(cli.validation_fraction * double(total)));
   const Eigen::Index nest = total - nval;
@@ -260,12 +109,8 @@ void run(const IdentifyCli& cli) {
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!id)
     fail(cli.data + ": " + id.error().message);
-  id->model.input_names = rec.input_names.size() == static_cast<std::size_t>(rec.u.cols())
-                              ? rec.input_names
-                              : std::vector<std::string>{};
-  id->model.output_names = rec.output_names.size() == static_cast<std::size_t>(rec.y.cols())
-                               ? rec.output_names
-                               : std::vector<std::string>{};
+  id->model.input_names = rec.input_names;  // each list empty or one name per channel
+  id->model.output_names = rec.output_names;
 
   std::printf("method %s, output weighting %s, block rows s = %ld\nsingular values:",
               ssid::to_string(o.method), ssid::to_string(o.output_weighting),

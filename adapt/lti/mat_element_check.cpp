@@ -1,0 +1,158 @@
+#include "adapt/lti/mat_element_check.hpp"
+
+#include <zlib.h>
+
+#include <cstdint>
+#include <cstring>
+#include <optional>
+#include <vector>
+
+namespace midaas::lti {
+namespace {
+
+constexpr std::uint32_t kMiInt8 = 1, kMiInt32 = 5, kMiUint32 = 6, kMiMatrix = 14,
+                        kMiCompressed = 15;
+constexpr std::uint32_t kCellClass = 1, kStructClass = 2;
+constexpr std::size_t kSmallestElement = 8;  // a tag alone
+// zlib inflates at most 1032:1; a compressed variable is inflated up to that or its end.
+constexpr std::size_t kMaxInflation = 1032;
+
+struct Tag {
+  std::uint32_t type = 0;
+  std::size_t data = 0;  // payload offset
+  std::size_t size = 0;  // payload bytes
+  std::size_t next = 0;  // offset of the following element
+};
+
+std::uint32_t u32(std::string_view b, std::size_t at, bool swap) {
+  std::uint32_t v = 0;
+  std::memcpy(&v, b.data() + at, 4);
+  return swap ? __builtin_bswap32(v) : v;
+}
+
+// The data element starting at `at`, if it lies within [at, end).
+std::optional<Tag> tag_at(std::string_view b, std::size_t at, std::size_t end, bool swap) {
+  if (at > end || end - at < 8)
+    return std::nullopt;
+  const std::uint32_t first = u32(b, at, swap);
+  Tag t;
+  if ((first >> 16) != 0) {  // small element: up to 4 bytes inside the tag
+    t = {first & 0xFFFF, at + 4, first >> 16, at + 8};
+    return t.size <= 4 ? std::optional<Tag>(t) : std::nullopt;
+  }
+  t.type = first;
+  t.data = at + 8;
+  t.size = u32(b, at + 4, swap);
+  if (t.size > end - t.data)
+    return std::nullopt;
+  t.next = t.data + (t.size + 7) / 8 * 8;
+  return t;
+}
+
+std::optional<std::string> inflate_all(std::string_view compressed) {
+  std::string out;
+  z_stream z{};
+  if (inflateInit(&z) != Z_OK)
+    return std::nullopt;
+  z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(compressed.data()));
+  z.avail_in = static_cast<uInt>(compressed.size());
+  const std::size_t limit = kMaxInflation * compressed.size() + 64;
+  int rc = Z_OK;
+  while (rc == Z_OK && out.size() < limit) {
+    const std::size_t done = out.size();
+    out.resize(std::min(limit, done + 65536));
+    z.next_out = reinterpret_cast<Bytef*>(out.data() + done);
+    z.avail_out = static_cast<uInt>(out.size() - done);
+    rc = inflate(&z, Z_NO_FLUSH);
+    out.resize(out.size() - z.avail_out);
+  }
+  inflateEnd(&z);
+  return out;  // a damaged stream is still checked as far as it inflated
+}
+
+// One miMATRIX payload [begin, end): its element count against its bytes; the elements of a cell
+// or struct go on `pending` (a work list, not recursion: nesting depth is the file's to choose).
+Status check_matrix(std::string_view b, std::size_t begin, std::size_t end, bool swap,
+                    std::vector<std::pair<std::size_t, std::size_t>>& pending,
+                    const std::string& where) {
+  // Every class starts with three complete data elements (flags, dimensions or name, name or
+  // class): libmatio allocates what their tags announce (a name of 2 GB) before it reads them.
+  const auto flags = tag_at(b, begin, end, swap);
+  const auto dims = flags ? tag_at(b, flags->next, end, swap) : std::nullopt;
+  const auto name = dims ? tag_at(b, dims->next, end, swap) : std::nullopt;
+  if (!name)
+    return make_error(where, "is corrupt: its array header runs past its " +
+                                 std::to_string(end - begin) + " bytes");
+  if (flags->type != kMiUint32 || flags->size < 4)
+    return {};
+  const std::uint32_t cls = u32(b, flags->data, swap) & 0xFF;
+  if (cls != kCellClass && cls != kStructClass)
+    return {};
+  if (dims->type != kMiInt32 || name->type != kMiInt8)
+    return {};
+  std::size_t at = name->next;
+  std::size_t per_element = 1;  // data elements per array element: 1, or the struct's fields
+  if (cls == kStructClass) {
+    const auto length = tag_at(b, at, end, swap);
+    if (!length || length->type != kMiInt32 || length->size != 4)
+      return {};
+    const auto names = tag_at(b, length->next, end, swap);
+    const std::uint32_t field_length = u32(b, length->data, swap);
+    if (!names || field_length == 0)
+      return {};
+    per_element = names->size / field_length;
+    at = names->next;
+  }
+  const std::size_t room = (end > at ? end - at : 0) / kSmallestElement;
+  std::size_t count = per_element;
+  for (std::size_t k = 0; k < dims->size / 4; ++k) {
+    const std::size_t d = u32(b, dims->data + 4 * k, swap);
+    if (d != 0 && count > room / d) {
+      return make_error(where, "is corrupt: a " +
+                                   std::string(cls == kCellClass ? "cell" : "struct") +
+                                   " array declares more elements than its " +
+                                   std::to_string(end - begin) + " bytes can hold");
+    }
+    count *= d;
+  }
+  for (std::size_t k = 0; k < count; ++k) {
+    const auto sub = tag_at(b, at, end, swap);
+    if (!sub || sub->type != kMiMatrix)
+      return {};
+    pending.emplace_back(sub->data, sub->data + sub->size);
+    at = sub->next;
+  }
+  return {};
+}
+
+Status check_matrix_tree(std::string_view b, const Tag& top, bool swap, const std::string& where) {
+  std::vector<std::pair<std::size_t, std::size_t>> pending{{top.data, top.data + top.size}};
+  while (!pending.empty()) {
+    const auto [begin, end] = pending.back();
+    pending.pop_back();
+    if (Status s = check_matrix(b, begin, end, swap, pending, where); !s)
+      return s;
+  }
+  return {};
+}
+
+}  // namespace
+
+Status check_element_counts(std::string_view element, bool swap, const std::string& where) {
+  const auto top = tag_at(element, 0, element.size(), swap);
+  if (!top)
+    return {};
+  if (top->type == kMiMatrix)
+    return check_matrix_tree(element, *top, swap, where);
+  if (top->type != kMiCompressed)
+    return {};
+  const auto inflated = inflate_all(element.substr(top->data, top->size));
+  if (!inflated)
+    return {};
+  const auto inner = tag_at(*inflated, 0, inflated->size(), swap);
+  if (!inner || inner->type != kMiMatrix)
+    return {};
+  return check_matrix_tree(*inflated, *inner, swap, where);
+}
+
+}  // namespace midaas::lti
