@@ -2,6 +2,7 @@
 
 #include <zlib.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <optional>
@@ -10,9 +11,11 @@
 namespace midaas::lti {
 namespace {
 
-constexpr std::uint32_t kMiInt8 = 1, kMiInt32 = 5, kMiUint32 = 6, kMiMatrix = 14,
-                        kMiCompressed = 15;
-constexpr std::uint32_t kCellClass = 1, kStructClass = 2;
+constexpr std::uint32_t kMiMatrix = 14, kMiCompressed = 15;
+// mxClassID: cell, struct, char, sparse; the dense numeric classes double .. uint64 are 6 .. 15;
+// opaque (MCOS objects) 17.
+constexpr std::uint32_t kCellClass = 1, kStructClass = 2, kCharClass = 4, kSparseClass = 5,
+                        kDoubleClass = 6, kUint64Class = 15, kOpaqueClass = 17;
 constexpr std::size_t kSmallestElement = 8;  // a tag alone
 // zlib inflates at most 1032:1; a compressed variable is inflated up to that or its end.
 constexpr std::size_t kMaxInflation = 1032;
@@ -75,51 +78,59 @@ std::optional<std::string> inflate_all(std::string_view compressed) {
 Status check_matrix(std::string_view b, std::size_t begin, std::size_t end, bool swap,
                     std::vector<std::pair<std::size_t, std::size_t>>& pending,
                     const std::string& where) {
-  // Every class starts with three complete data elements (flags, dimensions or name, name or
-  // class): libmatio allocates what their tags announce (a name of 2 GB) before it reads them.
-  const auto flags = tag_at(b, begin, end, swap);
-  const auto dims = flags ? tag_at(b, flags->next, end, swap) : std::nullopt;
+  // Every class starts with its array flags (libmatio reads a fixed 16 bytes, whatever their
+  // tag says), then two complete data elements (dimensions or name, name or class): libmatio
+  // allocates what their tags announce (a name of 2 GB, 2^30 dimensions) before it reads them.
+  const auto dims = end - begin >= 16 ? tag_at(b, begin + 16, end, swap) : std::nullopt;
   const auto name = dims ? tag_at(b, dims->next, end, swap) : std::nullopt;
   if (!name)
     return make_error(where, "is corrupt: its array header runs past its " +
                                  std::to_string(end - begin) + " bytes");
-  if (flags->type != kMiUint32 || flags->size < 4)
-    return {};
-  const std::uint32_t cls = u32(b, flags->data, swap) & 0xFF;
-  if (cls != kCellClass && cls != kStructClass)
-    return {};
-  if (dims->type != kMiInt32 || name->type != kMiInt8)
-    return {};
+  const std::uint32_t cls = u32(b, begin + 8, swap) & 0xFF;
+  const bool container = cls == kCellClass || cls == kStructClass;
+  const bool dense = cls == kCharClass || (cls >= kDoubleClass && cls <= kUint64Class);
+  if (cls == kSparseClass || cls == kOpaqueClass)
+    return {};  // sparse: dimensions beyond its data; opaque: no dimensions (another layout)
   std::size_t at = name->next;
   std::size_t per_element = 1;  // data elements per array element: 1, or the struct's fields
   if (cls == kStructClass) {
     const auto length = tag_at(b, at, end, swap);
-    if (!length || length->type != kMiInt32 || length->size != 4)
-      return {};
-    const auto names = tag_at(b, length->next, end, swap);
-    const std::uint32_t field_length = u32(b, length->data, swap);
-    if (!names || field_length == 0)
-      return {};
-    per_element = names->size / field_length;
+    const auto names = length ? tag_at(b, length->next, end, swap) : std::nullopt;
+    if (!names || length->size < 4 || u32(b, length->data, swap) == 0)
+      return make_error(where, "is corrupt: a struct's field names are missing or of length 0");
+    per_element = names->size / u32(b, length->data, swap);
     at = names->next;
   }
-  const std::size_t room = (end > at ? end - at : 0) / kSmallestElement;
+  // A container's elements are data elements (8 bytes at least); a dense array's a byte at least
+  // (MATLAB may store doubles as uint8).
+  const std::size_t room = (end > at ? end - at : 0) / (container ? kSmallestElement : 1);
   std::size_t count = per_element;
   for (std::size_t k = 0; k < dims->size / 4; ++k) {
     const std::size_t d = u32(b, dims->data + 4 * k, swap);
     if (d != 0 && count > room / d) {
-      return make_error(where, "is corrupt: a " +
-                                   std::string(cls == kCellClass ? "cell" : "struct") +
-                                   " array declares more elements than its " +
+      return make_error(where, "is corrupt: an array declares more elements than its " +
                                    std::to_string(end - begin) + " bytes can hold");
     }
     count *= d;
   }
+  if (dense) {
+    // libmatio allocates a data element's declared size (a char array's 0xfffffffe bytes).
+    while (end - at >= 8) {
+      const auto data = tag_at(b, at, end, swap);
+      if (!data)
+        return make_error(where, "is corrupt: a data element runs past its array");
+      at = data->next;
+    }
+    return {};
+  }
+  if (!container)
+    return {};  // objects, function handles: libmatio's listing allocates only their count
   for (std::size_t k = 0; k < count; ++k) {
     const auto sub = tag_at(b, at, end, swap);
-    if (!sub || sub->type != kMiMatrix)
-      return {};
-    pending.emplace_back(sub->data, sub->data + sub->size);
+    if (!sub)  // libmatio reads on into whatever follows
+      return make_error(where, "is corrupt: an element of a cell or struct runs past its array");
+    if (sub->type == kMiMatrix)
+      pending.emplace_back(sub->data, sub->data + sub->size);
     at = sub->next;
   }
   return {};
@@ -149,10 +160,12 @@ Status check_element_counts(std::string_view element, bool swap, const std::stri
   const auto inflated = inflate_all(element.substr(top->data, top->size));
   if (!inflated)
     return {};
-  const auto inner = tag_at(*inflated, 0, inflated->size(), swap);
-  if (!inner || inner->type != kMiMatrix)
+  if (inflated->size() < 8 || u32(*inflated, 0, swap) != kMiMatrix)
     return {};
-  return check_matrix_tree(*inflated, *inner, swap, where);
+  // The inner tag may claim more than inflated: libmatio reads what there is, so do we.
+  const std::size_t claimed = u32(*inflated, 4, swap);
+  const Tag inner{kMiMatrix, 8, std::min<std::size_t>(claimed, inflated->size() - 8), 0};
+  return check_matrix_tree(*inflated, inner, swap, where);
 }
 
 }  // namespace midaas::lti

@@ -2,8 +2,9 @@
 // A look at a MAT v5 file's variables before libmatio lists them: Mat_VarReadNextInfo allocates
 // and zeroes what the headers announce (a name's length, one pointer per cell or struct element),
 // so a few lying header bytes cost gigabytes (found by fuzzing, tests/fuzz). A header element
-// must fit in its variable, and every element of a cell or struct is itself a data element of at
-// least 8 bytes: a count that cannot fit in the bytes its array has is corrupt.
+// must fit in its variable, every element of a cell or struct is itself a data element of at
+// least 8 bytes, and a numeric or char element takes a byte at least: a count that cannot fit
+// in the bytes its array has is corrupt, at any depth of nesting.
 
 #include <string>
 #include <string_view>

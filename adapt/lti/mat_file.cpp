@@ -142,10 +142,14 @@ Status check_container(const std::filesystem::path& file, bool& is_v73, bool& ha
                                  " bytes, shorter than the 128-byte MAT-file header: truncated "
                                  "or not a MATLAB .mat file");
   }
-  is_v73 = bytes.rfind("MATLAB 7.3 MAT-file", 0) == 0;
-  if (is_v73)
+  // libmatio takes the format from the version field (0x0200: HDF5), not from the text: a
+  // "MATLAB 7.3" text over a v5 version is read as v5, and must be checked as one.
+  const auto* h = reinterpret_cast<const unsigned char*>(bytes.data());
+  is_v73 = (h[124] == 0x00 && h[125] == 0x02) || (h[124] == 0x02 && h[125] == 0x00);
+  if (is_v73 && bytes.rfind("MATLAB 7.3 MAT-file", 0) == 0)
     return {};
-  if (bytes.rfind("MATLAB 5.0 MAT-file", 0) != 0) {
+  is_v73 = false;
+  if (bytes.rfind("MATLAB 5.0 MAT-file", 0) != 0 && bytes.rfind("MATLAB 7.3 MAT-file", 0) != 0) {
     return make_error(where,
                       "is not a MATLAB v5/v7/v7.3 .mat file (its header does not start with "
                       "'MATLAB 5.0 MAT-file' or 'MATLAB 7.3 MAT-file'; v4 files are not read)");

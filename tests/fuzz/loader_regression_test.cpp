@@ -10,6 +10,7 @@
 #include <iterator>
 #include <vector>
 
+#include "adapt/lti/mat_file.hpp"
 #include "adapt/lti/model_file.hpp"
 #include "adapt/ssid/identify_options.hpp"
 #include "adapt/ssid/run_record.hpp"
@@ -120,6 +121,27 @@ TEST(LoaderRegression, AircraftNumbersOfImplausibleMagnitudeAreErrors) {
     const auto m = error_of(
         [&] { return plant::parse_aircraft_config(std::string(b.begin(), b.end()), "a"); });
     EXPECT_EQ(m.rfind(field, 0), 0u) << m;
+  }
+}
+
+TEST(LoaderRegression, MatHeadersThatLieAreCorruptNotAllocations) {
+  // libmatio 1.5.23 allocates what a header announces before reading it: a cell count behind an
+  // untyped name, a char data tag of 0xfffffffe bytes, a cell element running past its array, a
+  // dimensions tag read at a fixed offset, counts of function-handle arrays, a "MATLAB 7.3" text
+  // over a v5 version (gigabytes, or ASan's allocation-size-too-big, from ~1 KB files).
+  for (const auto& [corpus, file] :
+       {std::pair{"model_mat", "regress_cell_count_behind_untyped_name.mat"},
+        std::pair{"model_mat", "regress_char_count_in_cell.mat"},
+        std::pair{"model_mat", "regress_cell_element_past_its_array.mat"},
+        std::pair{"model_mat", "regress_dims_tag_at_fixed_offset.mat"},
+        std::pair{"model_mat", "regress_function_class_count.mat"},
+        std::pair{"run_mat", "regress_flags_tag_longer_than_8.mat"},
+        std::pair{"run_mat", "regress_v73_text_over_v5_version.mat"}}) {
+    const auto b = seed(corpus, file);
+    const auto path = scratch_file("lying.mat", b.data(), b.size());
+    const auto m = error_of([&] { return lti::MatFileReader::open(path); });
+    EXPECT_NE(m.find(": variable "), std::string::npos) << file << ": " << m;
+    EXPECT_NE(m.find("is corrupt"), std::string::npos) << file << ": " << m;
   }
 }
 
