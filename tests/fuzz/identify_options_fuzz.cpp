@@ -11,8 +11,8 @@ namespace {
 // The ranges identify_options.hpp documents, and every number finite.
 std::string check_options(const ssid::IdentifyOptions& o) {
   for (double v :
-       {o.reduction_band_hz, o.innovation_floor, o.regularization, o.excitation_tolerance,
-        o.order_tolerance, o.max_pole_radius, o.modal_condition_limit}) {
+       {o.reduction_band_hz, o.band_power_fraction, o.over_order_factor, o.innovation_floor,
+        o.rank_tolerance, o.order_tolerance, o.max_pole_radius, o.modal_condition_limit}) {
     if (!std::isfinite(v))
       return "a numeric option is not finite";
   }
@@ -22,8 +22,8 @@ std::string check_options(const ssid::IdentifyOptions& o) {
       return "a count option is negative";
   }
   if (!(o.innovation_floor > 0 && o.innovation_floor < 1) || o.chunk <= 0 ||
-      !(o.max_pole_radius > 0) || !(o.modal_condition_limit > 1) || o.regularization < 0 ||
-      o.reduction_band_hz < 0 || o.excitation_tolerance < 0 || o.order_tolerance < 0)
+      !(o.max_pole_radius > 0) || !(o.modal_condition_limit > 1) || o.rank_tolerance < 0 ||
+      o.reduction_band_hz < 0 || o.order_tolerance < 0)
     return "an option is outside its documented range";
   return "";
 }
