@@ -23,6 +23,12 @@ double difference_rms(const Eigen::MatrixXd& x) {
 
 }  // namespace
 
+std::string describe(const AdaptationCounts& n) {
+  return std::to_string(n.cycles) + " cycles, " + std::to_string(n.adopted) + " adopted, " +
+         std::to_string(n.refused) + " refused, " + std::to_string(n.failed) + " failed, " +
+         std::to_string(n.rollbacks) + " rollbacks";
+}
+
 AdaptationThread::AdaptationThread(AdaptationConfig config, DesignLibrary library,
                                    const ThreadOptions& options, const AdaptationPorts& ports)
     : config_(std::move(config)),
@@ -37,9 +43,8 @@ AdaptationThread::AdaptationThread(AdaptationConfig config, DesignLibrary librar
   current_.G = Eigen::MatrixXd::Zero(options.surfaces, options.sensors);
   previous_ = current_;
   // Cold start: no window yet to say whether the aircraft's own motion excites enough.
-  excitation_rms_ = config_.excitation_rms_rad;
   if (ports_.excitation != nullptr)
-    ports_.excitation->set_excitation_rms(excitation_rms_);
+    ports_.excitation->set_excitation_rms(config_.excitation_rms_rad);
 }
 
 AdaptationThread::~AdaptationThread() {
@@ -236,8 +241,7 @@ void AdaptationThread::decide_excitation() {
     excitation_activity_ = difference_rms(snapshot_.excitation) / rms;
   const bool lacking =
       excitation_activity_ <= 0.0 || own < excitation_activity_ * config_.excitation_rms_rad;
-  excitation_rms_ = lacking ? config_.excitation_rms_rad : 0.0;
-  ports_.excitation->set_excitation_rms(excitation_rms_);
+  ports_.excitation->set_excitation_rms(lacking ? config_.excitation_rms_rad : 0.0);
 }
 
 }  // namespace midaas::adaptation

@@ -41,6 +41,8 @@ struct ThreadOptions {
 struct AdaptationCounts {
   std::uint64_t cycles = 0, adopted = 0, refused = 0, failed = 0, rollbacks = 0;
 };
+// "N cycles, A adopted, R refused, F failed, B rollbacks" (the flight computers' summaries).
+std::string describe(const AdaptationCounts& counts);
 
 class AdaptationThread {
  public:
@@ -100,8 +102,7 @@ class AdaptationThread {
   std::optional<IdentifiedModel> held_model_;
 
   std::uint64_t next_version_ = 1;
-  PublishedSet current_, previous_;  // version 0: SAS only
-  double excitation_rms_ = 0.0;
+  PublishedSet current_, previous_;   // version 0: SAS only
   double excitation_activity_ = 0.0;  // first-difference RMS per rad of excitation, when known
   AdaptationCounts counts_;
 

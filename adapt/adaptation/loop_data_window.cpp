@@ -17,8 +17,7 @@ LoopDataWindow::LoopDataWindow(Eigen::Index capacity, Eigen::Index surfaces, Eig
       data_(capacity, 2 * surfaces + sensors),
       flags_(capacity, sensors),
       surface_flags_(static_cast<std::size_t>(capacity)),
-      time_ns_(static_cast<std::size_t>(capacity)),
-      version_(static_cast<std::size_t>(capacity)) {}
+      time_ns_(static_cast<std::size_t>(capacity)) {}
 
 void LoopDataWindow::push(const LoopSample& s) {
   auto row = data_.row(next_);
@@ -35,7 +34,6 @@ void LoopDataWindow::push(const LoopSample& s) {
   const auto k = static_cast<std::size_t>(next_);
   surface_flags_[k] = s.surface_flags;
   time_ns_[k] = s.time_ns;
-  version_[k] = s.gain_version;
   next_ = (next_ + 1) % capacity_;
   filled_ = std::min(filled_ + 1, capacity_);
   ++fresh_;
@@ -57,7 +55,6 @@ void LoopDataWindow::copy_to(WindowSnapshot& out) {
   const auto last = static_cast<std::size_t>((next_ + capacity_ - 1) % capacity_);
   out.surface_flags_now = surface_flags_[last];
   out.end_time_ns = time_ns_[last];
-  out.gain_version = version_[last];
   fresh_ = 0;
 }
 

@@ -20,7 +20,6 @@ struct WindowSnapshot {
   std::uint32_t surface_flags = 0;      // surfaces flagged at any time in the window
   std::uint32_t surface_flags_now = 0;  // at its last sample
   std::int64_t end_time_ns = 0;
-  std::uint64_t gain_version = 0;  // flown at its last sample
 
   WindowSnapshot(Eigen::Index samples, Eigen::Index surfaces, Eigen::Index sensors);
   Eigen::Index samples() const { return y.rows(); }
@@ -46,7 +45,6 @@ class LoopDataWindow {
   Eigen::Matrix<std::uint8_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> flags_;
   std::vector<std::uint32_t> surface_flags_;
   std::vector<std::int64_t> time_ns_;
-  std::vector<std::uint64_t> version_;
   Eigen::Index next_ = 0, filled_ = 0;
   std::uint64_t fresh_ = 0;
 };

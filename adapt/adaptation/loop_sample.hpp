@@ -15,7 +15,6 @@ struct LoopSample {
   std::span<const double> y;           // per sensor: the value the loop received
   std::span<const std::uint8_t> sensor_flags;  // per sensor: 0 valid, else why not
   std::uint32_t surface_flags = 0;             // bit i: surface i flagged (frozen, silent, ...)
-  std::uint64_t gain_version = 0;              // the set the loop flies (0: SAS only)
 };
 
 }  // namespace midaas::adaptation

@@ -66,7 +66,6 @@ void AdaptationLink::consume(const TelemetryRecord& r) {
   s.y = std::span<const double>(r.y.data(), sensors_);
   s.sensor_flags = std::span<const std::uint8_t>(r.sensor_flags.data(), sensors_);
   s.surface_flags = flags;
-  s.gain_version = r.gain_version;
   thread_->feed(s);
 }
 

@@ -254,12 +254,8 @@ int main(int argc, char** argv) {
   writer.stop();
   if (adaptation) {
     adaptation->thread().stop();
-    const auto a = adaptation->thread().counts();
-    std::printf(
-        "adaptation: %llu cycles, %llu adopted, %llu refused, %llu failed, %llu rollbacks\n",
-        static_cast<unsigned long long>(a.cycles), static_cast<unsigned long long>(a.adopted),
-        static_cast<unsigned long long>(a.refused), static_cast<unsigned long long>(a.failed),
-        static_cast<unsigned long long>(a.rollbacks));
+    std::printf("adaptation: %s\n",
+                midaas::adaptation::describe(adaptation->thread().counts()).c_str());
   }
 
   const fcs::LoopCounters& n = loop->counters();

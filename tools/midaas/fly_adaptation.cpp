@@ -57,13 +57,9 @@ Result<nlohmann::json> FlightAdaptation::judge_on_truth(const plant::AircraftMod
   j["failed"] = n.failed;
   j["rollbacks"] = n.rollbacks;
   j["truth"] = truth.configuration + " " + truth.condition;
-  std::printf(
-      "\nadaptation: %llu cycles, %llu adopted, %llu refused, %llu failed, %llu "
-      "rollbacks; every set handed over, on the truth at the end (%s, %s):\n",
-      static_cast<unsigned long long>(n.cycles), static_cast<unsigned long long>(n.adopted),
-      static_cast<unsigned long long>(n.refused), static_cast<unsigned long long>(n.failed),
-      static_cast<unsigned long long>(n.rollbacks), truth.configuration.c_str(),
-      truth.condition.c_str());
+  std::printf("\nadaptation: %s; every set handed over, on the truth at the end (%s, %s):\n",
+              adaptation::describe(n).c_str(), truth.configuration.c_str(),
+              truth.condition.c_str());
   std::vector<std::complex<double>> open;
   for (const auto& m : truth.modes)
     open.push_back(m.pole);
