@@ -1,9 +1,11 @@
 #!/usr/bin/python3
 """An adaptation scenario (issue 12): the flight computer's own adaptation thread flies a truth
 the nominal library it carries does not contain (`midaas fly --adapt`, lockstep), then the
-scenario's checks run on its run log, summary and telemetry. Prints the table: each set handed
-over, its targets' truth damping before (SAS only) and after, the resonant response (accelerometers
-band-passed at the mode) before the first set and at the end, time to adapt, verdicts.
+scenario's checks run on its run log, summary and telemetry. The same flight with the adaptation
+off (SAS only) flies beside it. Prints the table: each set handed over, its targets' truth damping
+before (SAS only) and after, the resonant response (accelerometers band-passed at the mode) before
+the first set and at the end, and at the end with the adaptation off, time to adapt, verdicts.
+Writes WORK_DIR/fig*.png like the paper's Figures 11-14 (tools/plot_adaptation.py).
 
     adaptation_scenario.py MIDAAS_BIN SCENARIO.json WORK_DIR [SEED]
 (scenarios: tests/adaptation/scenarios; SEED replaces the flight's random seed: pilot targets,
@@ -21,6 +23,7 @@ from flight_metrics import band_accel_rms  # noqa: E402
 
 TRACKING = os.path.join(HERE, "..", "plant_sim", "node", "scenarios", "tracking_task.json")
 FADE_S = 1.0  # fcs.json gains.fade_time_s
+UNSTABLE = 4  # midaas fly's exit status when the flight was not stable
 
 
 def fail(message):
@@ -51,14 +54,21 @@ def main():
     with open(os.path.join(work, "plant.json"), "w") as f:
         json.dump(plant, f)
     log, summary, csv = (os.path.join(work, n) for n in ("run.jsonl", "summary.json", "run.csv"))
-    run = subprocess.run([midaas, "fly", "--config", sc["truth"]["configuration"], "--condition",
-                          sc["truth"]["condition"], "--gains", "none", "--seconds",
-                          str(sc["seconds"]), "--scenario", os.path.join(work, "plant.json"),
-                          "--adapt", os.path.join(work, "adaptation.json"), "--adapt-log", log,
-                          "--summary", summary, "--out", csv],
+    flight = [midaas, "fly", "--config", sc["truth"]["configuration"], "--condition",
+              sc["truth"]["condition"], "--gains", "none", "--seconds", str(sc["seconds"]),
+              "--scenario", os.path.join(work, "plant.json")]
+    off_summary, off_csv = os.path.join(work, "off_summary.json"), os.path.join(work, "off.csv")
+    off = subprocess.run(flight + ["--summary", off_summary, "--out", off_csv],
+                         capture_output=True, text=True)
+    if off.returncode not in (0, UNSTABLE):
+        print(off.stdout + off.stderr)
+        fail(f"midaas fly (adaptation off) exited {off.returncode}")
+    run = subprocess.run(flight + ["--adapt", os.path.join(work, "adaptation.json"),
+                                   "--adapt-log", log, "--summary", summary, "--out", csv],
                          capture_output=True, text=True)
     print(run.stdout)
-    if run.returncode != 0:
+    may_diverge = sc["checks"]["kind"] == "towards_flutter"
+    if run.returncode != 0 and not (may_diverge and run.returncode == UNSTABLE):
         print(run.stderr)
         fail(f"midaas fly exited {run.returncode}")
     with open(summary) as f:
@@ -75,13 +85,16 @@ def main():
         first = sets[0]["time_s"]
         last = sets[-1]["time_s"] + FADE_S
         print(f"first set handed over at {first:.2f} s; resonant response (band-passed "
-              f"accelerometers, RMS) before it and after the last set faded in ({last:.1f} s):")
+              f"accelerometers, RMS) before it and after the last set faded in ({last:.1f} s), "
+              "and over those last seconds with the adaptation off:")
         for t in sets[-1]["targets"]:
             before = band_accel_rms(csv, t["truth_hz"], span=(2.0, first))
             after = band_accel_rms(csv, t["truth_hz"], span=(last, end))
+            off_after = band_accel_rms(off_csv, t["truth_hz"], span=(last, end))
             t["resonant_before"], t["resonant_after"] = before, after
             print(f"  {t['truth_hz']:6.2f} Hz {t['truth_label']:<34} {before:.4g} -> {after:.4g} "
-                  f"m/s^2 ({100 * (after / before - 1):+.0f} %)")
+                  f"m/s^2 ({100 * (after / before - 1):+.0f} %); off: {off_after:.4g} "
+                  f"({100 * (after / off_after - 1):+.0f} % with adaptation)")
     checks = sc["checks"]
     # Never a set outside the envelope on the truth it was flown on (the final truth: a set
     # handed over before a configuration change is judged in the scenario's own check).
@@ -89,11 +102,19 @@ def main():
         if x["time_s"] >= checks.get("envelope_from_s", 0.0) and not x["envelope_on_truth"]:
             fail(f"set {x['version']} lies outside the envelope on the truth:\n"
                  + x["envelope_failures"])
+    subprocess.run(["/usr/bin/python3", os.path.join(HERE, "plot_adaptation.py"), "--off", off_csv,
+                    "--on", csv, "--summary", summary, "--out", work,
+                    "--title", os.path.basename(scenario_file)[:-5], "--hz"]
+                   + [str(checks[k]) for k in ("flutter_hz",) if k in checks], check=True)
+    with open(off_summary) as f:
+        s["adaptation_off"] = json.load(f)
     globals()["check_" + checks["kind"]](checks, cycles, sets, s)
     adopted = [c for c in cycles if c["outcome"] == "adopt"]
+    judged = "every set inside the envelope on the truth" if checks.get(
+        "envelope_from_s", 0.0) <= end else "the envelope judged on the library in flight only"
     print(f"RESULT {os.path.basename(scenario_file)}: {len(adopted)} of {len(cycles)} cycles "
           f"adopted" + (f", first set at {sets[0]['time_s']:.1f} s" if sets else "") +
-          ", every set inside the envelope on the truth, reported damping within the truth's")
+          f", {judged}")
     print("PASS")
 
 
@@ -178,6 +199,41 @@ def check_bad_data(checks, cycles, sets, s):
         if x["time_s"] > t0:
             fail(f"set {x['version']} was handed over at {x['time_s']:.2f} s, after {sensor} "
                  "went bad")
+
+
+def check_towards_flutter(checks, cycles, sets, s):
+    """The same flight with the adaptation off diverges; with it on, every cycle that sees the
+    flutter mode lightly damped names it as a target, damped or left out with its binding bound.
+    Whether the aircraft stays stable with adaptation on is printed, not assumed."""
+    off = s["adaptation_off"]
+    if off["stable"]:
+        fail("with the adaptation off the flight did not diverge: the scenario does not reach "
+             "flutter")
+    print(f"adaptation off: diverges -- {off['verdict']}")
+    hz, light = checks["flutter_hz"], checks["light_zeta"]
+    near = lambda f: abs(f - hz) <= 0.03 * hz  # noqa: E731
+    seen_light = False
+    for c in cycles:
+        modes = [m for m in c["identified_modes"] if near(m["hz"])]
+        if not modes:
+            print(f"  cycle {c['cycle']} (window to {c['window_end_s']:.0f} s): flutter mode not "
+                  "identified")
+            continue
+        m = min(modes, key=lambda m: abs(m["hz"] - hz))
+        target = [t for t in c["targets"] if near(t["hz"])]
+        print(f"  cycle {c['cycle']} (window to {c['window_end_s']:.0f} s): identified "
+              f"{m['hz']:.3f} Hz zeta {m['zeta']:.4f}" + (
+                  f"; {target[0]['status']}, zeta {target[0]['zeta_reported']:.4f} ("
+                  f"{target[0]['binding']})" if target else "; not a target"))
+        if m["zeta"] < light:
+            seen_light = True
+            if not target and c["outcome"] != "failed":
+                fail(f"cycle {c['cycle']} identified the flutter mode at zeta {m['zeta']:.4f} and "
+                     "did not make it a target")
+    if not seen_light:
+        fail(f"no cycle identified the flutter mode near {hz} Hz below zeta {light}")
+    verdict = "stable" if s["stable"] else "diverges -- " + s["verdict"]
+    print(f"adaptation on: {verdict}")
 
 
 if __name__ == "__main__":

@@ -93,11 +93,17 @@ Result<AdaptationConfig> load_adaptation_config(const std::filesystem::path& fil
     const std::string gw = where + ".guard";
     if (!g.is_object())
       return make_error(gw, "must be an object");
+    static const char* kGuardKeys[] = {"block_s", "growth", "blocks", "settle_s", "watch_s"};
+    for (const auto& [key, value] : g.items()) {
+      if (std::find(std::begin(kGuardKeys), std::end(kGuardKeys), key) == std::end(kGuardKeys))
+        return make_error(gw + "." + key, "unknown key");
+    }
     double blocks = c.guard.blocks;
     for (Status s : {number(g, "block_s", c.guard.block_s, 0.05, 60.0, gw),
                      number(g, "growth", c.guard.growth, 1.0, 100.0, gw),
                      number(g, "blocks", blocks, 1.0, 100.0, gw),
-                     number(g, "settle_s", c.guard.settle_s, 0.0, 60.0, gw)}) {
+                     number(g, "settle_s", c.guard.settle_s, 0.0, 60.0, gw),
+                     number(g, "watch_s", c.guard.watch_s, 0.0, 600.0, gw)}) {
       if (!s)
         return s.error();
     }

@@ -17,6 +17,9 @@ struct GuardConfig {
   double growth = 1.5;    // a block above growth x the level before the swap counts
   int blocks = 2;         // consecutive such blocks: roll back
   double settle_s = 2.0;  // after a swap, before the guard judges (the fade)
+  // How long after settling growth is blamed on the swap: a set that destabilises a mode shows
+  // within a few of its periods; later growth is the aircraft changing, which asks for a cycle.
+  double watch_s = 5.0;
 };
 
 struct AdaptationConfig {

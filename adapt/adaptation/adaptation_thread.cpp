@@ -39,7 +39,7 @@ AdaptationThread::AdaptationThread(AdaptationConfig config, DesignLibrary librar
               options.sensors),
       snapshot_(window_.capacity(), options.surfaces, options.sensors),
       monitor_(options.sensors, samples_of(config_.guard.block_s, options.loop_period_s)),
-      guard_(config_.guard, config_.window_s) {
+      guard_(config_.guard) {
   current_.G = Eigen::MatrixXd::Zero(options.surfaces, options.sensors);
   previous_ = current_;
   // Cold start: no window yet to say whether the aircraft's own motion excites enough.

@@ -23,7 +23,7 @@ SwapGuard::Action SwapGuard::block(double level) {
     over_ = level > config_.growth * level_before_ ? over_ + 1 : 0;
     if (over_ >= config_.blocks)
       return Action::roll_back;
-    if (since > config_.settle_s + window_s_) {
+    if (since > config_.settle_s + config_.watch_s) {
       guarding_ = false;
       over_ = 0;
       reference_ = level;

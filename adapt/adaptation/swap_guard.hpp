@@ -1,8 +1,8 @@
 #pragma once
 // The guard after a swap, as pure logic over the flexible-response blocks: once the new set has
 // settled (the fade), `blocks` consecutive blocks above `growth` x the level before the swap ask
-// for a roll-back; one window after the swap the set is trusted and the guard watches for growth
-// with no swap to blame, which asks for a new cycle.
+// for a roll-back; `watch_s` after settling the set is trusted and the guard watches for growth
+// with no swap to blame (the aircraft changing), which asks for a new cycle.
 
 #include "adapt/adaptation/adaptation_config.hpp"
 
@@ -12,7 +12,7 @@ class SwapGuard {
  public:
   enum class Action { none, roll_back, new_cycle };
 
-  SwapGuard(const GuardConfig& config, double window_s) : config_(config), window_s_(window_s) {}
+  explicit SwapGuard(const GuardConfig& config) : config_(config) {}
 
   // A set was handed over; level: the last block before it.
   void swapped(double level);
@@ -24,7 +24,6 @@ class SwapGuard {
 
  private:
   GuardConfig config_;
-  double window_s_;
   bool guarding_ = false;
   int blocks_since_swap_ = 0;
   int over_ = 0;

@@ -5,6 +5,7 @@
 #include <span>
 
 #include "adapt/adaptation/report_json.hpp"
+#include "fcs/app/adaptation_status_sample.hpp"
 
 namespace midaas::fcs {
 
@@ -27,7 +28,7 @@ Result<std::unique_ptr<AdaptationLink>> AdaptationLink::create(const Options& op
                         std::string("cannot write the run log: ") + std::strerror(errno));
     }
   }
-  std::unique_ptr<AdaptationLink> link(new AdaptationLink(slot, sensors, f));
+  std::unique_ptr<AdaptationLink> link(new AdaptationLink(slot, sensors, f, options.station));
   link->config_ = config.value();
   link->excitation_ = std::make_unique<ExcitationSource>(fcs.excitation, fcs.loop.period_s);
   adaptation::ThreadOptions o;
@@ -45,8 +46,9 @@ Result<std::unique_ptr<AdaptationLink>> AdaptationLink::create(const Options& op
   return link;
 }
 
-AdaptationLink::AdaptationLink(GainSlot& slot, std::size_t sensors, std::FILE* log)
-    : slot_(slot), sensors_(sensors), log_(log) {}
+AdaptationLink::AdaptationLink(GainSlot& slot, std::size_t sensors, std::FILE* log,
+                               hal::StatusSink* station)
+    : slot_(slot), sensors_(sensors), log_(log), station_(station) {}
 
 AdaptationLink::~AdaptationLink() {
   thread_.reset();  // joins before the log closes
@@ -103,6 +105,8 @@ void AdaptationLink::cycle(const adaptation::CycleReport& r) {
     std::fprintf(log_, "%s\n", adaptation::to_json(r).dump().c_str());
     std::fflush(log_);
   }
+  last_cycle_ = r.cycle;
+  send(status_sample(r, now_ns_));
 }
 
 void AdaptationLink::rollback(const adaptation::GuardEvent& e) {
@@ -116,6 +120,14 @@ void AdaptationLink::rollback(const adaptation::GuardEvent& e) {
     std::fprintf(log_, "%s\n", adaptation::to_json(e).dump().c_str());
     std::fflush(log_);
   }
+  send(status_sample(e, last_cycle_, now_ns_));
+}
+
+void AdaptationLink::send(hal::AdaptationStatus status) {
+  if (station_ == nullptr)
+    return;
+  status.sequence = ++status_sequence_;
+  station_->publish(status);  // a refusal is counted by the sink; the flight goes on
 }
 
 }  // namespace midaas::fcs

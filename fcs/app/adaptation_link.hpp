@@ -4,7 +4,8 @@
 // the loop's excitation source and the thread. The telemetry drain hands each record to the
 // thread as a loop sample; the thread's sets go into the loop's gain slot (the loop adopts them
 // at a frame boundary and fades them in); its excitation level goes to the excitation source;
-// its reports go to the run log (JSON lines) and a one-line account on stdout.
+// its reports go to the run log (JSON lines), a one-line account on stdout and, when given, a
+// ground station's status topic.
 
 #include <cstdio>
 #include <filesystem>
@@ -15,6 +16,7 @@
 #include "fcs/app/telemetry_writer.hpp"
 #include "fcs/excitation/excitation_source.hpp"
 #include "fcs/loop/flight_loop.hpp"
+#include "hal/api/sample_link.hpp"
 #include "platform/core/result.hpp"
 
 namespace midaas::fcs {
@@ -29,6 +31,7 @@ class AdaptationLink final : public TelemetryConsumer,
     std::filesystem::path log;     // JSON-lines run log (empty: none)
     int cpu = -1;                  // core of the adaptation thread (-1: not pinned)
     std::uint64_t publish_after_samples = 0;  // lockstep cycle latency (ThreadOptions)
+    hal::StatusSink* station = nullptr;       // status for a ground station (may be null)
   };
   // slot must outlive the link. Errors name the file and field.
   static Result<std::unique_ptr<AdaptationLink>> create(const Options& options,
@@ -55,10 +58,14 @@ class AdaptationLink final : public TelemetryConsumer,
   void rollback(const adaptation::GuardEvent& event) override;
 
  private:
-  AdaptationLink(GainSlot& slot, std::size_t sensors, std::FILE* log);
+  AdaptationLink(GainSlot& slot, std::size_t sensors, std::FILE* log, hal::StatusSink* station);
+  void send(hal::AdaptationStatus status);
   GainSlot& slot_;
   std::size_t sensors_;
   std::FILE* log_;
+  hal::StatusSink* station_;
+  std::uint64_t status_sequence_ = 0;
+  std::uint64_t last_cycle_ = 0;
   adaptation::AdaptationConfig config_;
   std::unique_ptr<ExcitationSource> excitation_;
   GainSet staged_{};

@@ -6,7 +6,10 @@
 //
 //   midaas-fcs [--config fcs.json] [--gains G.mat] [--can vcan0] [--dds-domain 0]
 //              [--dds-loopback] [--duration S] [--telemetry run.csv] [--summary out.json]
-//              [--allow-non-rt] [--lockstep]
+//              [--allow-non-rt] [--lockstep] [--adapt adaptation.json [--adapt-log run.jsonl]
+//              [--adapt-cpu N]]
+// With --adapt the adaptation thread flies along and publishes its status on DDS
+// (topic midaas_adaptation_status; `midaas status` prints it).
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -164,9 +167,15 @@ int main(int argc, char** argv) {
       return fail(s.error().message);
   }
   // The adaptation thread: fed by the telemetry drain, publishing into the gain slot.
+  std::unique_ptr<midaas::hal::StatusSink> station;  // outlives the link that publishes to it
   std::unique_ptr<fcs::AdaptationLink> adaptation;
   if (!adapt_path.empty()) {
+    auto status = midaas::hal::dds::open_status_publisher(dds_cfg);
+    if (!status.ok())
+      return fail(status.error().message);
+    station = std::move(status).value();
     fcs::AdaptationLink::Options o;
+    o.station = station.get();
     o.config = adapt_path;
     o.log = adapt_log;
     o.cpu = adapt_cpu != -2 ? adapt_cpu : (c.loop.cpu == 0 ? 1 : (c.loop.cpu > 0 ? 0 : -1));

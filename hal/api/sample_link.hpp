@@ -4,6 +4,7 @@
 
 #include <cstdint>
 
+#include "hal/api/adaptation_status.hpp"
 #include "hal/api/pilot_command.hpp"
 #include "hal/api/sensor_sample.hpp"
 
@@ -41,5 +42,7 @@ using SensorSource = Source<SensorSample>;
 using SensorSink = Sink<SensorSample>;
 using PilotSource = Source<PilotCommand>;
 using PilotSink = Sink<PilotCommand>;
+using StatusSource = Source<AdaptationStatus>;
+using StatusSink = Sink<AdaptationStatus>;
 
 }  // namespace midaas::hal

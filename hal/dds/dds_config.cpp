@@ -16,11 +16,13 @@ Result<DdsLinkConfig> dds_link_config_from_json(const nlohmann::json& section,
         return make_error(where, "\"domain_id\" must be an integer in [0, 232]");
       }
       c.domain_id = v.get<std::uint32_t>();
-    } else if (key == "sensor_topic" || key == "pilot_topic") {
+    } else if (key == "sensor_topic" || key == "pilot_topic" || key == "status_topic") {
       if (!v.is_string() || v.get<std::string>().empty()) {
         return make_error(where, "\"" + key + "\" must be a non-empty string");
       }
-      (key == "sensor_topic" ? c.sensor_topic : c.pilot_topic) = v.get<std::string>();
+      (key == "sensor_topic" ? c.sensor_topic
+                             : (key == "pilot_topic" ? c.pilot_topic : c.status_topic)) =
+          v.get<std::string>();
     } else if (key == "loopback_only") {
       if (!v.is_boolean())
         return make_error(where, "\"loopback_only\" must be true or false");

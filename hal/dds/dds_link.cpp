@@ -36,13 +36,24 @@ Status ensure_domain(const DdsLinkConfig& c) {
   return {};
 }
 
-// Best effort, keep last 1, volatile: the newest sample is all the loop wants; a lost one is
-// superseded by the next within one period.
-dds_qos_t* link_qos() {
+// Samples: best effort, keep last 1, volatile: the newest sample is all the loop wants; a lost
+// one is superseded by the next within one period.
+dds_qos_t* newest_value_qos() {
   dds_qos_t* q = dds_create_qos();
   dds_qset_reliability(q, DDS_RELIABILITY_BEST_EFFORT, 0);
   dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
   dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
+  return q;
+}
+
+// Status: reliable, a few deep: every verdict is news to the ground station, and they come
+// seconds apart (never from the loop's thread). Transient-local so a station that joins late
+// still gets the last ones.
+dds_qos_t* status_qos() {
+  dds_qos_t* q = dds_create_qos();
+  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 16);
+  dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
   return q;
 }
 
@@ -54,6 +65,7 @@ struct Wire<SensorSample> {
   using Type = MidaasDds_SensorSample;
   static const dds_topic_descriptor_t* desc() { return &MidaasDds_SensorSample_desc; }
   static const std::string& topic(const DdsLinkConfig& c) { return c.sensor_topic; }
+  static dds_qos_t* qos() { return newest_value_qos(); }
 };
 
 template <>
@@ -61,6 +73,15 @@ struct Wire<PilotCommand> {
   using Type = MidaasDds_PilotCommand;
   static const dds_topic_descriptor_t* desc() { return &MidaasDds_PilotCommand_desc; }
   static const std::string& topic(const DdsLinkConfig& c) { return c.pilot_topic; }
+  static dds_qos_t* qos() { return newest_value_qos(); }
+};
+
+template <>
+struct Wire<AdaptationStatus> {
+  using Type = MidaasDds_AdaptationStatus;
+  static const dds_topic_descriptor_t* desc() { return &MidaasDds_AdaptationStatus_desc; }
+  static const std::string& topic(const DdsLinkConfig& c) { return c.status_topic; }
+  static dds_qos_t* qos() { return status_qos(); }
 };
 
 // Participant + topic shared by publisher and subscriber set-up; deleting the participant
@@ -206,7 +227,7 @@ Result<std::unique_ptr<Sink<Sample>>> open_publisher(const DdsLinkConfig& c) {
   auto topic = open_topic<Sample>(c, participant);
   if (!topic)
     return topic.error();
-  dds_qos_t* q = link_qos();
+  dds_qos_t* q = Wire<Sample>::qos();
   const dds_entity_t writer = dds_create_writer(participant, *topic, q, nullptr);
   dds_delete_qos(q);
   if (writer < 0) {
@@ -224,7 +245,7 @@ Result<std::unique_ptr<Source<Sample>>> open_subscriber(const DdsLinkConfig& c) 
   auto topic = open_topic<Sample>(c, participant);
   if (!topic)
     return topic.error();
-  dds_qos_t* q = link_qos();
+  dds_qos_t* q = Wire<Sample>::qos();
   const dds_entity_t reader = dds_create_reader(participant, *topic, q, nullptr);
   dds_delete_qos(q);
   auto fail = [&](const char* call, dds_return_t rc) {
@@ -275,6 +296,12 @@ Result<std::unique_ptr<PilotSink>> open_pilot_publisher(const DdsLinkConfig& c) 
 }
 Result<std::unique_ptr<PilotSource>> open_pilot_subscriber(const DdsLinkConfig& c) {
   return open_subscriber<PilotCommand>(c);
+}
+Result<std::unique_ptr<StatusSink>> open_status_publisher(const DdsLinkConfig& c) {
+  return open_publisher<AdaptationStatus>(c);
+}
+Result<std::unique_ptr<StatusSource>> open_status_subscriber(const DdsLinkConfig& c) {
+  return open_subscriber<AdaptationStatus>(c);
 }
 
 }  // namespace midaas::hal::dds

@@ -1,7 +1,8 @@
 #pragma once
 // Sensor (and pilot) samples over Cyclone DDS: best-effort, keep-last-1 topics from the .idl in
-// this folder. The subscriber's DDS listener thread copies each arriving sample into a wait-free
-// slot; the loop's latest() only reads that slot (never calls into DDS).
+// this folder; the adaptation status for a ground station on a reliable one. The subscriber's DDS
+// listener thread copies each arriving sample into a wait-free slot; the loop's latest() only reads
+// that slot (never calls into DDS).
 
 #include <cstdint>
 #include <memory>
@@ -18,6 +19,7 @@ struct DdsLinkConfig {
   std::uint32_t domain_id = 0;
   std::string sensor_topic = "midaas_sensors";
   std::string pilot_topic = "midaas_pilot";
+  std::string status_topic = "midaas_adaptation_status";
   // Cyclone DDS XML configuration for the domain; empty: CYCLONEDDS_URI / Cyclone's default.
   // loopback_config_xml() gives the loopback-only configuration tests use.
   std::string config_xml;
@@ -38,5 +40,7 @@ Result<std::unique_ptr<SensorSink>> open_sensor_publisher(const DdsLinkConfig& c
 Result<std::unique_ptr<SensorSource>> open_sensor_subscriber(const DdsLinkConfig& config);
 Result<std::unique_ptr<PilotSink>> open_pilot_publisher(const DdsLinkConfig& config);
 Result<std::unique_ptr<PilotSource>> open_pilot_subscriber(const DdsLinkConfig& config);
+Result<std::unique_ptr<StatusSink>> open_status_publisher(const DdsLinkConfig& config);
+Result<std::unique_ptr<StatusSource>> open_status_subscriber(const DdsLinkConfig& config);
 
 }  // namespace midaas::hal::dds

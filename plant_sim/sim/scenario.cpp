@@ -1,6 +1,7 @@
 #include "plant_sim/sim/scenario.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -115,6 +116,7 @@ Result<ScenarioEvent> parse_event(const JsonReader& r) {
                                           {"sensor_nan", T::sensor_nan},
                                           {"sensor_restore", T::sensor_restore},
                                           {"configuration", T::configuration},
+                                          {"condition", T::condition},
                                           {"damage", T::damage}};
   const auto it = types.find(type);
   if (it == types.end()) {
@@ -152,6 +154,22 @@ Result<ScenarioEvent> parse_event(const JsonReader& r) {
     case T::configuration: {
       PLANT_TRY(c, r.text("configuration"));
       e.configuration = c;
+      break;
+    }
+    case T::condition: {
+      // A named condition of the aircraft, or one of the event's own (a q-bar ramp).
+      if (r.has("condition")) {
+        PLANT_TRY(c, r.text("condition"));
+        e.condition.name = c;
+        break;
+      }
+      PLANT_TRY(h, r.number("altitude_m"));
+      PLANT_CHECK(check_range(r, "altitude_m", h, -500.0, 20000.0));
+      PLANT_TRY(m, r.number("mach"));
+      PLANT_CHECK(check_range(r, "mach", m, 0.05, 2.0));
+      char name[48];
+      std::snprintf(name, sizeof name, "%.0f m M %.3f", h, m);
+      e.condition = {name, std::string(name) + " (" + e.field + ")", h, m};
       break;
     }
     case T::damage: {
@@ -306,17 +324,25 @@ Result<ScenarioRunner> ScenarioRunner::create(const AircraftConfig& aircraft,
     return make_error(scenario.source, base.error().message);
   PLANT_TRY(sim, Simulator::create(*base, scenario.options));
   ScenarioRunner run(std::move(sim), scenario);
-  // Every model a configuration or damage event switches to is built now, not mid-run.
-  std::string current_cfg = base->configuration;
+  // Every model a configuration, condition or damage event switches to is built now, not
+  // mid-run; a condition of the scenario's own joins a copy of the aircraft's under its field.
+  AircraftConfig with_events = aircraft;
+  std::string current_cfg = base->configuration, current_cond = base->condition;
   DamageSpec current_damage = scenario.damage;
+  using T = ScenarioEvent::Type;
   for (const ScenarioEvent& e : scenario.events) {
     int model = -1, channel = -1;
-    if (e.type == ScenarioEvent::Type::configuration || e.type == ScenarioEvent::Type::damage) {
-      if (e.type == ScenarioEvent::Type::configuration)
+    if (e.type == T::configuration || e.type == T::condition || e.type == T::damage) {
+      if (e.type == T::configuration)
         current_cfg = e.configuration;
-      if (e.type == ScenarioEvent::Type::damage)
+      if (e.type == T::condition) {
+        current_cond = e.condition.name;
+        if (e.condition.mach > 0.0)
+          with_events.conditions.push_back(e.condition);
+      }
+      if (e.type == T::damage)
         current_damage = e.damage;
-      auto m = build_aircraft(aircraft, current_cfg, cond, current_damage);
+      auto m = build_aircraft(with_events, current_cfg, current_cond, current_damage);
       if (!m)
         return make_error(scenario.source + ": " + e.field, m.error().message);
       PLANT_TRY(index, run.sim_.add_model(*m));
@@ -397,6 +423,7 @@ void ScenarioRunner::apply(const ScenarioEvent& e) {
       each_channel(SensorFault::none, std::nullopt);
       break;
     case T::configuration:
+    case T::condition:
     case T::damage:
       (void)sim_.switch_model(event_model_[k]);
       break;

@@ -28,6 +28,7 @@ struct ScenarioEvent {
     sensor_nan,
     sensor_restore,
     configuration,
+    condition,
     damage
   } type = Type::freeze_surface;
   double time_s = 0;
@@ -36,6 +37,7 @@ struct ScenarioEvent {
   std::optional<double> value;  // frozen position / stuck value
   std::string channel;          // sensor name, or "all"
   std::string configuration;
+  FlightCondition condition;  // a named one of the aircraft's, or altitude and Mach of its own
   DamageSpec damage;
 };
 

@@ -41,6 +41,7 @@ TEST(AdaptationConfig, ShippedFileStatesTheDefaults) {
   EXPECT_EQ(c->guard.growth, d.guard.growth);
   EXPECT_EQ(c->guard.blocks, d.guard.blocks);
   EXPECT_EQ(c->guard.settle_s, d.guard.settle_s);
+  EXPECT_EQ(c->guard.watch_s, d.guard.watch_s);
   EXPECT_EQ(c->nominal_models.size(), 2u);
 }
 
@@ -53,6 +54,7 @@ TEST(AdaptationConfig, ErrorsNameTheFileAndKey) {
                         Case{R"({"nominal_models": ["a"], "window_s": -1})", "window_s"},
                         Case{R"({"nominal_models": ["a"], "windows": 3})", "windows"},
                         Case{R"({"nominal_models": ["a"], "guard": {"growth": 0.5}})", "growth"},
+                        Case{R"({"nominal_models": ["a"], "guard": {"watch": 5}})", "guard.watch"},
                         Case{R"({"nominal_models": ["a"], "identify": {"order": "x"}})", "order"},
                         Case{R"({"nominal_models": ["a"], "synthesis": {"rho": "x"}})", "rho"}}) {
     const auto p = write("bad.json", k.text);

@@ -1,5 +1,5 @@
 // The guard after a swap: quiet while the set settles, a roll-back after `blocks` grown blocks
-// (not after fewer, nor for growth below the threshold), trust after a window, and a new cycle
+// (not after fewer, nor for growth below the threshold), trust after its watch, and a new cycle
 // asked for when the response grows with no swap to blame.
 #include <gtest/gtest.h>
 
@@ -10,13 +10,14 @@ namespace {
 
 using Action = SwapGuard::Action;
 
-GuardConfig config() {
+GuardConfig config(double watch_s = 20.0) {
   GuardConfig c;  // 1 s blocks, growth 1.5, 2 blocks, settle 2 s
+  c.watch_s = watch_s;
   return c;
 }
 
 TEST(SwapGuard, RollsBackAfterConsecutiveGrownBlocksOnceSettled) {
-  SwapGuard g(config(), 20.0);
+  SwapGuard g(config());
   g.swapped(1.0);
   EXPECT_EQ(g.block(10.0), Action::none);  // settling: the fade
   EXPECT_EQ(g.block(10.0), Action::none);
@@ -28,16 +29,16 @@ TEST(SwapGuard, RollsBackAfterConsecutiveGrownBlocksOnceSettled) {
 }
 
 TEST(SwapGuard, GrowthBelowTheThresholdNeverRollsBack) {
-  SwapGuard g(config(), 20.0);
+  SwapGuard g(config());
   g.swapped(1.0);
   for (int k = 0; k < 10; ++k)
     EXPECT_EQ(g.block(1.49), Action::none);
 }
 
-TEST(SwapGuard, TrustsTheSetAfterAWindowThenAsksForACycleOnGrowth) {
-  SwapGuard g(config(), 5.0);
+TEST(SwapGuard, TrustsTheSetAfterItsWatchThenAsksForACycleOnGrowth) {
+  SwapGuard g(config(5.0));
   g.swapped(1.0);
-  for (int k = 0; k < 8; ++k)  // settle 2 s + window 5 s: trusted from the 8th block on
+  for (int k = 0; k < 8; ++k)  // settle 2 s + watch 5 s: trusted from the 8th block on
     EXPECT_EQ(g.block(1.0), Action::none);
   EXPECT_EQ(g.block(1.6), Action::none);
   EXPECT_EQ(g.block(1.6), Action::new_cycle);  // growth with no swap to blame
@@ -45,7 +46,7 @@ TEST(SwapGuard, TrustsTheSetAfterAWindowThenAsksForACycleOnGrowth) {
 }
 
 TEST(SwapGuard, ASetRolledBackToIsNotGuardedAgainstItself) {
-  SwapGuard g(config(), 20.0);
+  SwapGuard g(config());
   g.swapped(1.0);
   g.block(1.0);
   g.block(1.0);

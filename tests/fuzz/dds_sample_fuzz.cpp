@@ -41,11 +41,34 @@ std::string check_pilot(const MidaasDds_PilotCommand& w) {
   return "";
 }
 
+template <std::size_t N>
+bool terminated(const std::array<char, N>& text) {
+  return std::find(text.begin(), text.end(), '\0') != text.end();
+}
+
+std::string check_status(const MidaasDds_AdaptationStatus& w) {
+  using S = hal::AdaptationStatus;
+  S a;
+  if (!hal::dds::from_wire(w, a))
+    return "";
+  if (a.mode_count > S::kMaxModes || a.target_count > S::kMaxTargets ||
+      a.stage_count > S::kMaxStages || a.kind > S::Kind::rollback)
+    return "accepted a status whose counts exceed their capacity or whose kind is unknown";
+  if (!terminated(a.text) || !terminated(a.trigger) ||
+      !std::all_of(a.stage_name.begin(), a.stage_name.end(),
+                   [](const auto& n) { return terminated(n); }))
+    return "accepted a status with a text not NUL-terminated";
+  return "";
+}
+
 }  // namespace
 
 std::string fuzz_dds_sample(const std::uint8_t* data, std::size_t size) {
-  const std::string sensor = check_sensor(wire_from<MidaasDds_SensorSample>(data, size));
-  return sensor.empty() ? check_pilot(wire_from<MidaasDds_PilotCommand>(data, size)) : sensor;
+  std::string verdict = check_sensor(wire_from<MidaasDds_SensorSample>(data, size));
+  if (verdict.empty())
+    verdict = check_pilot(wire_from<MidaasDds_PilotCommand>(data, size));
+  return verdict.empty() ? check_status(wire_from<MidaasDds_AdaptationStatus>(data, size))
+                         : verdict;
 }
 
 }  // namespace midaas::test

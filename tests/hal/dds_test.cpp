@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <thread>
 #include <vector>
 
@@ -31,6 +32,7 @@ DdsLinkConfig private_config(const std::string& topic) {
   c.config_xml = loopback_config_xml();
   c.sensor_topic = topic + "_sensors";
   c.pilot_topic = topic + "_pilot";
+  c.status_topic = topic + "_status";
   return c;
 }
 
@@ -131,6 +133,44 @@ TEST(DdsLink, PilotCommandRoundTrip) {
   EXPECT_EQ(got.stick_roll, -0.5);
   EXPECT_EQ(got.pedal, 0.125);
   EXPECT_EQ(got.throttle, 0.75);
+}
+
+TEST(DdsLink, AdaptationStatusReachesAStationThatJoinsLate) {
+  const auto c = private_config("status");
+  auto pub = open_status_publisher(c);
+  ASSERT_TRUE(pub) << pub.error().message;
+  AdaptationStatus s;
+  s.sequence = 4;
+  s.kind = AdaptationStatus::Kind::adopt;
+  s.cycle = 2;
+  s.gain_version = 9;
+  s.mode_count = 3;
+  s.mode_hz = {5.58, 8.01, 9.79};
+  s.target_count = 1;
+  s.target_hz[0] = 8.01;
+  s.target_damping[0] = 0.0231;
+  s.target_status[0] = AdaptationStatus::TargetStatus::best_safe;
+  s.stage_count = 1;
+  std::snprintf(s.stage_name[0].data(), s.stage_name[0].size(), "ssid");
+  s.stage_seconds[0] = 0.146;
+  std::snprintf(s.text.data(), s.text.size(), "no check failed");
+  ASSERT_TRUE((*pub)->publish(s));  // once, before any station listens
+  // Transient-local: the station that joins afterwards is handed the status it missed.
+  auto sub = open_status_subscriber(c);
+  ASSERT_TRUE(sub) << sub.error().message;
+  AdaptationStatus got;
+  const std::int64_t end = mono_ns() + 5'000'000'000;
+  while (!(*sub)->latest(got) && mono_ns() < end)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ASSERT_EQ(got.sequence, 4u);
+  EXPECT_EQ(got.kind, AdaptationStatus::Kind::adopt);
+  EXPECT_EQ(got.gain_version, 9u);
+  EXPECT_EQ(got.mode_count, 3u);
+  EXPECT_EQ(got.mode_hz[2], 9.79);
+  EXPECT_EQ(got.target_status[0], AdaptationStatus::TargetStatus::best_safe);
+  EXPECT_EQ(got.target_damping[0], 0.0231);
+  EXPECT_STREQ(got.stage_name[0].data(), "ssid");
+  EXPECT_STREQ(got.text.data(), "no check failed");
 }
 
 TEST(DdsLink, BadConfigurationIsReportedNotFatal) {

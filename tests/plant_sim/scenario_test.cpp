@@ -1,5 +1,5 @@
 // Scenario files: the shipped examples parse and run; bad files give clear errors; timed events
-// happen at their time.
+// happen at their time; a condition event flies a named condition or one of its own (q-bar).
 #include <gtest/gtest.h>
 
 #include "plant_sim/aircraft/reference_aircraft.hpp"
@@ -75,6 +75,56 @@ TEST(PlantScenario, EventsHappenAtTheirTime) {
     EXPECT_EQ(sim.model().configuration, expected);
     EXPECT_EQ(sim.model().damage.wing, t < 8.0 - 1e-9 ? DamagedWing::none : DamagedWing::left);
   }
+}
+
+TEST(PlantScenario, ConditionEventsSwitchToNamedOrOwnFlightConditions) {
+  auto s = parse_scenario(
+      "{\"events\": [{\"time_s\": 0.1, \"type\": \"condition\", \"condition\": \"high-q\"},"
+      " {\"time_s\": 0.2, \"type\": \"condition\", \"altitude_m\": 0, \"mach\": 0.97}]}",
+      "run.json");
+  ASSERT_TRUE(s.ok()) << s.error().message;
+  auto r = ScenarioRunner::create(reference_aircraft_config(), *s);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  // The own condition is the aircraft's model at that altitude and Mach: the same poles as a
+  // config that names it.
+  AircraftConfig with = reference_aircraft_config();
+  with.conditions.push_back({"sea level M 0.97", "", 0.0, 0.97});
+  auto expected = build_aircraft(with, "", "sea level M 0.97");
+  ASSERT_TRUE(expected.ok()) << expected.error().message;
+  for (int k = 0; k < 75; ++k) {  // 0.3 s at 250 Hz
+    const double t = r->simulator().time();
+    r->step({});
+    const AircraftModel& m = r->simulator().model();
+    if (t < 0.1 - 1e-9) {
+      EXPECT_EQ(m.condition, "ref");
+    } else if (t < 0.2 - 1e-9) {
+      EXPECT_EQ(m.condition, "high-q");
+    } else {
+      EXPECT_EQ(m.condition, "0 m M 0.970");
+      ASSERT_EQ(m.modes.size(), expected->modes.size());
+      for (std::size_t i = 0; i < m.modes.size(); ++i)
+        EXPECT_NEAR(std::abs(m.modes[i].pole - expected->modes[i].pole), 0.0, 1e-9) << i;
+    }
+  }
+  // Beyond flutter: the store-pitch mode of the own condition is unstable (plant_sim docs).
+  bool unstable = false;
+  for (const auto& mode : expected->modes)
+    unstable = unstable || mode.pole.real() > 0.0;
+  EXPECT_TRUE(unstable);
+  EXPECT_NE(error_of("{\"events\": [{\"time_s\": 1, \"type\": \"condition\", \"mach\": 0.9}]}")
+                .find("events[0].altitude_m: missing"),
+            std::string::npos);
+  EXPECT_NE(error_of("{\"events\": [{\"time_s\": 1, \"type\": \"condition\", "
+                     "\"altitude_m\": 0, \"mach\": 3}]}")
+                .find("events[0].mach: must be in [0.05, 2]"),
+            std::string::npos);
+  auto unknown = parse_scenario(
+      "{\"events\": [{\"time_s\": 1, \"type\": \"condition\", \"condition\": \"orbit\"}]}",
+      "run.json");
+  ASSERT_TRUE(unknown.ok());
+  auto bad = ScenarioRunner::create(reference_aircraft_config(), *unknown);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().message.find("events[0]"), std::string::npos) << bad.error().message;
 }
 
 }  // namespace

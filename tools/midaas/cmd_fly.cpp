@@ -222,11 +222,13 @@ void run(const FlyOptions& o) {
   if (adaptation)
     adaptation->stop();
   const plant::node::FlightTruth truth = station->truth();
+  // Judged on the truth the flight ended in (configuration, condition and damage events switch it).
+  const plant::AircraftModel& flown = station->model();
 
   // Truth damping: the model's structural poles open loop, and in the loop as it runs (SAS and
   // G, discrete at the loop step), followed through the gain homotopy, not matched by distance.
   std::vector<std::complex<double>> open;
-  for (const auto& m : model.modes)
+  for (const auto& m : flown.modes)
     open.push_back(m.pole);
   Eigen::MatrixXd G_loop = Eigen::MatrixXd::Zero(fcs::kInputs, static_cast<Eigen::Index>(p));
   if (gains) {
@@ -234,7 +236,7 @@ void run(const FlyOptions& o) {
   }
   if (adaptation)
     G_loop = adaptation->flown_gains();
-  auto tracked = fcs::track_closed_loop_poles(model.continuous, cfg->sas, G_loop, period, open);
+  auto tracked = fcs::track_closed_loop_poles(flown.continuous, cfg->sas, G_loop, period, open);
   if (!tracked.ok())
     fail(tracked.error().message);
   const std::vector<std::complex<double>>& closed = tracked.value();
@@ -255,18 +257,18 @@ void run(const FlyOptions& o) {
   if (!design_hz.empty()) {
     for (double hz : design_hz) {
       std::size_t best = 0;
-      for (std::size_t i = 1; i < model.modes.size(); ++i) {
-        if (std::fabs(model.modes[i].hz - hz) < std::fabs(model.modes[best].hz - hz))
+      for (std::size_t i = 1; i < flown.modes.size(); ++i) {
+        if (std::fabs(flown.modes[i].hz - hz) < std::fabs(flown.modes[best].hz - hz))
           best = i;
       }
       problem.push_back(best);
     }
   } else {
-    std::vector<std::size_t> idx(model.modes.size());
+    std::vector<std::size_t> idx(flown.modes.size());
     for (std::size_t i = 0; i < idx.size(); ++i)
       idx[i] = i;
     std::sort(idx.begin(), idx.end(),
-              [&](auto a, auto b) { return model.modes[a].damping < model.modes[b].damping; });
+              [&](auto a, auto b) { return flown.modes[a].damping < flown.modes[b].damping; });
     for (std::size_t i = 0; i < idx.size() && i < 3; ++i)
       problem.push_back(idx[i]);
   }
@@ -274,18 +276,18 @@ void run(const FlyOptions& o) {
   // Stability, judged twice: the closed-loop eigenvalues of the truth model with the loop's
   // linear laws (SAS + G at the loop step), and the flight's physical peaks (body rates,
   // attitude, flexible accelerations, modal velocities) within the station's bounds.
-  auto eig = fcs::closed_loop_verdict(model.continuous, cfg->sas, G_loop, period);
+  auto eig = fcs::closed_loop_verdict(flown.continuous, cfg->sas, G_loop, period);
   if (!eig.ok())
     fail(eig.error().message);
   const bool stable = eig->stable && truth.stable;
   std::printf("flight: %s %s, %s, %.1f s at %.0f Hz, gains %s\n", o.aircraft.c_str(),
-              o.configuration.c_str(), model.condition.c_str(), o.seconds, 1.0 / period,
+              o.configuration.c_str(), flown.condition.c_str(), o.seconds, 1.0 / period,
               gains ? o.gains.c_str() : "none (SAS only)");
   std::printf("%-34s %6s %10s %12s %12s %12s\n", "problem mode", "Hz", "zeta open",
               gains ? "zeta SAS+G" : "zeta SAS", "eta_dot RMS", "accel RMS");
   for (std::size_t i : problem) {
-    std::printf("%-34s %6.2f %10.4f %12.4f %12.6g %12.6g\n", model.modes[i].label.c_str(),
-                model.modes[i].hz, damping_of(open[i]), damping_of(closed[i]),
+    std::printf("%-34s %6.2f %10.4f %12.4f %12.6g %12.6g\n", flown.modes[i].label.c_str(),
+                flown.modes[i].hz, damping_of(open[i]), damping_of(closed[i]),
                 truth.mode_velocity_rms[i], truth.mode_accel_rms[i]);
   }
   std::printf("flexible acceleration RMS (ax/ay/az, %zu ch)  %.6g m/s^2\n", p / 3,
@@ -294,9 +296,9 @@ void run(const FlyOptions& o) {
   const auto largest = static_cast<std::size_t>(
       std::max_element(truth.mode_accel_rms.begin(), truth.mode_accel_rms.end()) -
       truth.mode_accel_rms.begin());
-  if (largest < model.modes.size()) {
+  if (largest < flown.modes.size()) {
     std::printf("  largest share: %s %.2f Hz, accel RMS %.4g m/s^2\n",
-                model.modes[largest].label.c_str(), model.modes[largest].hz,
+                flown.modes[largest].label.c_str(), flown.modes[largest].hz,
                 truth.mode_accel_rms[largest]);
   }
   std::printf("rigid-body tracking error RMS %s %.6g %s\n",
@@ -329,7 +331,7 @@ void run(const FlyOptions& o) {
   // The adopted set on the truth the flight ended in (a stores release switches it).
   nlohmann::json adapted;
   if (adaptation) {
-    auto a = adaptation->judge_on_truth(station->model(), cfg->sas, period);
+    auto a = adaptation->judge_on_truth(flown, cfg->sas, period);
     if (!a.ok())
       fail(a.error().message);
     adapted = std::move(a).value();
@@ -356,8 +358,8 @@ void run(const FlyOptions& o) {
     nlohmann::json modes = nlohmann::json::array();
     // The flight's truth for mode i; the problem modes also carry their damping.
     auto mode_json = [&](std::size_t i) {
-      return nlohmann::json{{"label", model.modes[i].label},
-                            {"hz", model.modes[i].hz},
+      return nlohmann::json{{"label", flown.modes[i].label},
+                            {"hz", flown.modes[i].hz},
                             {"eta_dot_rms", truth.mode_velocity_rms[i]},
                             {"accel_rms", truth.mode_accel_rms[i]}};
     };
@@ -369,7 +371,7 @@ void run(const FlyOptions& o) {
     }
     j["modes"] = modes;
     nlohmann::json all = nlohmann::json::array();
-    for (std::size_t i = 0; i < model.modes.size(); ++i)
+    for (std::size_t i = 0; i < flown.modes.size(); ++i)
       all.push_back(mode_json(i));
     j["all_modes"] = all;
     nlohmann::json flags = nlohmann::json::array();
