@@ -37,7 +37,7 @@ flights = plan["flights"].split()
 seconds = plan["seconds"]
 plant = {n: load(f"{n}.plant.json") for n in flights}
 fcs = {n: load(f"{n}.fcs.json") for n in flights}
-for n in ["sas", "midaas", "frozen", "unplug", "busoff"]:
+for n in ["sas", "midaas", "frozen", "unplug", "busoff", "adapt"]:
     plant.setdefault(n, None)
     fcs.setdefault(n, None)
 print(f"HIL flights ({plan.get('clock', 'realtime')} clock, {seconds} s each, gains "
@@ -55,8 +55,9 @@ for n in flights:
         check(f"{n}: closed loop stable", plant[n]["stable"],
               f"{plant[n]['verdict'] or 'peaks within bounds'}, body rate {plant[n]['max_body_rate']:.3g} rad/s, flex accel {plant[n]['max_flex_accel']:.3g} m/s^2, {steps} fcs steps, "
               f"{fcs[n]['missed_periods']} missed periods")
-        check(f"{n}: the loop kept flying", steps >= 0.95 * seconds * 250,
-              f"{steps} steps of {seconds * 250}, plant {plant[n]['frames']} frames, "
+        secs = plan.get("adapt_seconds", seconds) if n == "adapt" else seconds
+        check(f"{n}: the loop kept flying", steps >= 0.95 * secs * 250,
+              f"{steps} steps of {secs * 250}, plant {plant[n]['frames']} frames, "
               f"{plant[n]['commands']} commands")
 
 if plant["sas"] and plant["midaas"]:
@@ -81,6 +82,35 @@ if plant["sas"] and plant["midaas"]:
           f"tracking RMS {ts:.4g} -> {tm:.4g} rad/s ({100 * (tm - ts) / ts:+.2f} %)")
     check("gain set adopted", fcs["midaas"]["gain_version"] == 1 and fcs["sas"]["gain_version"] == 0,
           f"versions {fcs['sas']['gain_version']} / {fcs['midaas']['gain_version']}")
+
+
+# --- the adaptation flight: the flight computer adopts its own set; a ground station hears it -
+if fcs["adapt"]:
+    try:
+        with open(f"{work}/adapt.jsonl") as f:
+            cycles = [e for e in map(json.loads, f) if e["event"] == "cycle"]
+    except (OSError, ValueError) as e:
+        cycles = []
+        check("adapt: run log readable", False, str(e))
+    adopted = [c for c in cycles if c["outcome"] == "adopt"]
+    check("adapt: a set adopted from the first window; the loop flies the last one adopted",
+          bool(adopted) and adopted[0]["window_end_s"] <= 20.5
+          and fcs["adapt"]["gain_version"] == adopted[-1]["version"],
+          "; ".join(f"cycle {c['cycle']} {c['outcome']} (window to {c['window_end_s']:.1f} s, set "
+                    f"{c['version']})" for c in cycles) + f"; loop flies set "
+          f"{fcs['adapt']['gain_version']}")
+    try:
+        with open(f"{work}/adapt.status.log") as f:
+            heard = f.read()
+        with open(f"{work}/adapt.status.exit.json") as f:
+            status_rc = json.load(f)["status"]
+    except (OSError, ValueError) as e:
+        heard, status_rc = str(e), -1
+    first = re.search(r"status 1: (\w+) cycle 1 .*? set (\d+)", heard)
+    check("adapt: the ground station heard cycle 1's verdict on DDS, as the run log has it",
+          status_rc == 0 and first is not None and cycles
+          and first.group(1) == cycles[0]["outcome"] and int(first.group(2)) == cycles[0]["version"],
+          heard.strip()[:300] or "nothing heard")
 
 
 # --- the candump capture decodes with the .dbc -------------------------------------------------

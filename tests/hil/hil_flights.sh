@@ -4,7 +4,11 @@
 # 250 Hz. Writes each flight's summaries, telemetry and a candump capture into OUT.
 #   hil_flights.sh BIN_DIR OUT_DIR GAINS.mat|none [SECONDS] [FLIGHT...]
 # With gains "none" (no valid MIDAAS gain file yet) the MIDAAS flight is left out and the fault
-# flights fly SAS only. FLIGHT: sas midaas frozen unplug busoff (default: all that apply).
+# flights fly SAS only. FLIGHT: sas midaas frozen unplug busoff adapt (default: all that apply;
+# adapt when OUT_DIR/adapt/adaptation.json exists: the flight computer's adaptation thread from
+# SAS only, MIDAAS_HIL_ADAPT_SECONDS (default 40: one window, then the cycle, which the guest
+# computes in ~7 s of wall time while the lockstep flight runs on), its DDS status heard
+# by `midaas status` as a ground station would).
 # MIDAAS_HIL_CLOCK=lockstep (default): the plant steps when the command for its frame is on the
 #   bus: 250 Hz of simulated time, whatever the guest's speed (in the UML guest a syscall costs
 #   ~0.2 ms on a loaded host, ~20 per frame between the two processes);
@@ -20,10 +24,10 @@ clock=${MIDAAS_HIL_CLOCK:-lockstep}
 ncpu=$(nproc)
 rt_plant="" rt_fcs="" fcs_rt_flags="--allow-non-rt --cpu -1"
 if [ "$clock" = lockstep ]; then
-  plant_clock="--mode lockstep --pilot-every 5" fcs_clock="--lockstep" plant_secs=$secs
+  plant_clock="--mode lockstep --pilot-every 5" fcs_clock="--lockstep" plant_extra=0
 else
   # The plant runs 3 s longer than the flight computer (its start in the guest takes seconds).
-  plant_clock="--mode realtime --pilot-every 5" fcs_clock="" plant_secs=$((secs + 3))
+  plant_clock="--mode realtime --pilot-every 5" fcs_clock="" plant_extra=3
   # The plant and the flight computer's DDS threads under SCHED_FIFO below the loop thread
   # (loop.priority 80); the loop is unpinned on a single CPU.
   if [ "${MIDAAS_HIL_RT:-1}" = 1 ] && chrt -f 1 true 2>/dev/null; then
@@ -32,10 +36,18 @@ else
   fi
 fi
 
-# One flight: NAME, extra plant flags, extra fcs flags, and an optional injector run mid-flight.
+# One flight: NAME, extra plant flags, extra fcs flags, an optional injector run mid-flight, and
+# its length (default: SECONDS).
 fly() {
-  local name=$1 plant_flags=$2 fcs_flags=$3 inject=${4:-}
+  local name=$1 plant_flags=$2 fcs_flags=$3 inject=${4:-} secs=${5:-$secs}
   local dom=$(((RANDOM % 100) + 1))
+  local status_pid=
+  if [ "$name" = adapt ]; then
+    # The ground station listens from before the start (the topic is transient-local anyway).
+    "$bin/midaas" status --dds-loopback --dds-domain $dom --count 1 --seconds 600 \
+      >"$out/adapt.status.log" 2>&1 &
+    status_pid=$!
+  fi
   local dump_pid=
   if [ "$name" = "$capture_in" ]; then
     # ~4 s of the bus: candump costs two syscalls a frame (~0.2 ms each in a loaded guest), so
@@ -52,7 +64,7 @@ fly() {
       sleep 0.1
     done
   fi
-  $rt_plant "$bin/midaas-plant" $plant_clock --duration $plant_secs --dds-loopback \
+  $rt_plant "$bin/midaas-plant" $plant_clock --duration $((secs + plant_extra)) --dds-loopback \
     --dds-domain $dom --can vcan0 --summary "$out/$name.plant.json" $plant_flags \
     >"$out/$name.plant.log" 2>&1 &
   local plant_pid=$!
@@ -64,6 +76,17 @@ fly() {
   local fcs_rc=0 plant_rc=0
   wait $fcs_pid || fcs_rc=$?
   wait $plant_pid || plant_rc=$?
+  if [ -n "$status_pid" ]; then
+    # The verdict was published before the flight computer exited: 10 s to hear it.
+    for _ in $(seq 100); do
+      kill -0 $status_pid 2>/dev/null || break
+      sleep 0.1
+    done
+    kill $status_pid 2>/dev/null
+    local status_rc=0
+    wait $status_pid || status_rc=$?
+    printf '{"status": %d}\n' "$status_rc" >"$out/adapt.status.exit.json"
+  fi
   # check_hil.py asserts both are 0.
   printf '{"fcs": %d, "plant": %d}\n' "$fcs_rc" "$plant_rc" >"$out/$name.exit.json"
   [ -n "$dump_pid" ] && kill "$dump_pid" 2>/dev/null
@@ -80,11 +103,16 @@ else
   g="--gains $gains"
   [ ${#flights[@]} -gt 0 ] || flights=(sas midaas frozen unplug busoff)
 fi
+adapt_config=$out/adapt/adaptation.json
+adapt_secs=${MIDAAS_HIL_ADAPT_SECONDS:-40}
+if [ -f "$adapt_config" ] && [ "$#" -eq 0 ]; then
+  flights+=(adapt)
+fi
 # The capture rides on the unplug flight (the outage comes at 5 s), else on the first flight.
 capture_in=${flights[0]}
 for f in "${flights[@]}"; do [ "$f" = unplug ] && capture_in=unplug; done
-printf '{"seconds": %s, "gains": "%s", "clock": "%s", "flights": "%s", "capture": "%s"}\n' \
-  "$secs" "$gains" "$clock" "${flights[*]}" "$capture_in" >"$out/flights.json"
+printf '{"seconds": %s, "adapt_seconds": %s, "gains": "%s", "clock": "%s", "flights": "%s", "capture": "%s"}\n' \
+  "$secs" "$adapt_secs" "$gains" "$clock" "${flights[*]}" "$capture_in" >"$out/flights.json"
 for f in "${flights[@]}"; do
   case $f in
     sas) fly sas "" "--sas-only" ;;
@@ -92,6 +120,10 @@ for f in "${flights[@]}"; do
     frozen) fly frozen "--freeze aileron:5.0 --scenario $scenarios/tracking_task_surface_exercise.json" "$g" ;;
     unplug) fly unplug "--unplug rudder:5.0" "$g" ;;
     busoff) fly busoff "" "$g" "python3 $here/can_inject.py vcan0 250 5.0 2.0" ;;
+    adapt)
+      fly adapt "" "--adapt $adapt_config --adapt-log $out/adapt.jsonl --adapt-cpu -1" \
+        "" "$adapt_secs"
+      ;;
     *)
       echo "unknown flight $f"
       exit 2

@@ -5,7 +5,9 @@
 #    MIDAAS_HIL_SECONDS (default 8) per flight, MIDAAS_HIL_CLOCK lockstep|realtime;
 # 2. the flights of hil_flights.sh over vcan0 + DDS on lo: inside the UML guest (tools/uml-run),
 #    or natively where `ip link add type vcan` works (exit 77 = skipped otherwise);
-# 3. check_hil.py asserts on the summaries, telemetry and the candump capture.
+#    and the adaptation flight (the flight computer's own adaptation thread from SAS only, its
+#    status on DDS heard by `midaas status`);
+# 3. check_hil.py asserts on the summaries, telemetry, run log, status and the candump capture.
 set -euo pipefail
 mode=$1 bin=$2 work=$3
 here=$(cd "$(dirname "$0")" && pwd)
@@ -22,6 +24,15 @@ if [ "$mode" = native ]; then
   fi
 fi
 "$bin/midaas" model export --aircraft fa18c --config full-stores --out "$work/model.mat" >/dev/null
+# The adaptation flight's nominal library: full stores at 25,000 ft M 0.6 and 5,000 ft M 0.85
+# (the truth, 10,000 ft M 0.7, lies between them and is not in it).
+mkdir -p "$work/adapt"
+for condition in low-q high-q; do
+  "$bin/midaas" model export --aircraft fa18c --config full-stores --condition $condition \
+    --out "$work/adapt/full-stores-$condition.mat" >/dev/null
+done
+echo '{"nominal_models": ["full-stores-low-q.mat", "full-stores-high-q.mat"]}' \
+  >"$work/adapt/adaptation.json"
 # The default set (exit 0: goals met, 5: a safe set short of a goal). No safe set: the SAS-only
 # flights still run and the MIDAAS comparison is reported as not checked.
 gains=$work/G.mat
@@ -34,7 +45,9 @@ if { [ "$rc" -ne 0 ] && [ "$rc" -ne 5 ]; } || [ ! -f "$gains" ]; then
 fi
 secs=${MIDAAS_HIL_SECONDS:-8}
 if [ "$mode" = uml ]; then
-  "$root/tools/uml-run" --timeout 280 -- "$here/hil_flights.sh" "$bin" "$work" "$gains" "$secs"
+  # 768M: with the adaptation thread midaas-fcs locks ~270 MB (mlockall: every thread stack,
+  # OpenBLAS buffer and cycle workspace resident); the default 384M guest kills it.
+  "$root/tools/uml-run" --mem 768M --timeout 300 -- "$here/hil_flights.sh" "$bin" "$work" "$gains" "$secs"
 else
   "$here/hil_flights.sh" "$bin" "$work" "$gains" "$secs"
 fi
