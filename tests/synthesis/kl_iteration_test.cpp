@@ -16,6 +16,8 @@
 #include "adapt/synthesis/design/synthesize.hpp"
 #include "adapt/synthesis/lqr/output_feedback_lqr.hpp"
 #include "adapt/synthesis/model/canonical_basis.hpp"
+#include "adapt/synthesis/model/closed_loop.hpp"
+#include "adapt/synthesis/model/eigenbasis.hpp"
 #include "synthetic_models.hpp"
 
 namespace midaas::synthesis {
@@ -202,6 +204,51 @@ TEST(KLIteration, InexactPassesReturnTheExactLqrOfTheReturnedBlend) {
     ASSERT_TRUE(exact.ok() && exact->converged);
     EXPECT_LT(relative(exact->K, d->K), c.options.kl_tolerance)
         << "rho " << rho << ": " << relative(exact->K, d->K);
+  }
+}
+
+// Accelerometers with feed-through (D != 0: the rows of A and B, so they feel the surface
+// commands at once), 16 sensors, the 8 Hz mode at zeta 0.032: the fit's K/L iteration at rho 1e-5
+// overshoots (a limit cycle, no fixed point within reach) and the automatic search used to stop
+// there with the converged rho 1e-4 design (zeta 0.0509; the modal filter 0.0535).
+TEST(KLIteration, AStalledIterationStillGivesTheBestDesignOfItsBlendFamily) {
+  test::SyntheticSpec spec;
+  spec.sensors = 16;
+  spec.modes[1].zeta = 0.032;
+  const lti::StateSpace sys = test::make_aeroelastic_model(spec);
+  ASSERT_GT(sys.D.norm(), 0.0);
+  SynthesisOptions o;
+  o.targets.frequencies_hz = {8.0};
+  o.blend_rule = BlendRule::fit;
+  SynthesisOptions fixed = o;
+  fixed.rho = 1e-5;
+  auto stalled = synthesize(sys, fixed);
+  ASSERT_FALSE(stalled.ok());
+  EXPECT_NE(stalled.error().message.find("K/L iteration would not converge in 60 passes"),
+            std::string::npos)
+      << stalled.error().message;
+  for (BlendRule rule : {BlendRule::fit, BlendRule::automatic}) {
+    o.blend_rule = rule;
+    auto g = synthesize(sys, o);
+    ASSERT_TRUE(g.ok()) << g.error().message;
+    ASSERT_EQ(g->modes.size(), 1u);
+    const ModeDesign& d = g->modes[0].design;
+    EXPECT_FALSE(d.kl_converged);
+    EXPECT_FALSE(d.goal_met);
+    EXPECT_NE(d.shortfall.find("where the K/L iteration stalled"), std::string::npos)
+        << d.shortfall;
+    EXPECT_LE(d.K.norm(), o.max_mode_gain);
+    const double zeta = damping_of(d.pole_closed);
+    EXPECT_GT(zeta, 0.09) << d.shortfall;
+    // The design is what the loop does: the closed loop of G is stable and its pole nearest the
+    // design's has that damping.
+    auto closed = close_loop(sys, g->G);
+    ASSERT_TRUE(closed.ok()) << closed.error().message;
+    const Eigen::VectorXcd poles = eigenvalues_of(closed->A).value();
+    EXPECT_LT(poles.real().maxCoeff(), 0.0);
+    Eigen::Index k = 0;
+    (poles.array() - d.pole_closed).abs().minCoeff(&k);
+    EXPECT_NEAR(damping_of(poles(k)), zeta, 1e-6);
   }
 }
 

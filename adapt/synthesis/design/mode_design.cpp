@@ -32,6 +32,8 @@ constexpr double kMinExtrapolatedRate = 0.1;
 constexpr double kMaxExtrapolatedRate = 0.9;
 // LQR step tolerance of a K/L pass relative to the previous pass's change of K.
 constexpr double kInexactFraction = 1e-4;
+// Blend phases tried (over a half turn) where the K/L iteration cannot converge.
+constexpr int kPhaseScanPoints = 16;
 
 // Passes still needed to bring the latest pass-to-pass change below tol at the rate of the last
 // window (largest change in it against the window before): infinite when it does not contract, 0
@@ -63,6 +65,7 @@ struct Iterate {
   int kl_iterations = 0;
   int kl_extrapolations = 0;
   bool sign_cycle = false;
+  bool kl_converged = true;  // false: the most damping LQR design of a stalled iteration
 };
 
 // Everything of one mode that does not change with K or rho.
@@ -101,6 +104,11 @@ class ModeProblem {
     if (!(std::abs(yb) > 0.0)) {
       return make_error("mode " + hz(pole()), "input blend K does not excite the mode (y B K = 0)");
     }
+    return blend_of(yb, K);
+  }
+
+  // The blend for the modal input y B K = yb (K only for alpha_rule exact_dc).
+  Result<Blend> blend_of(cd yb, const Eigen::VectorXd& K) const {
     cd alpha = alpha_zero_at_origin(pole(), yb);
     const Eigen::MatrixXd& W = split_.W;
     if (options_.alpha_rule == AlphaRule::exact_dc) {
@@ -133,9 +141,58 @@ class ModeProblem {
     return track_rank_one_pole(eb.lambda, f.cwiseProduct(g), k_, options_.pole_tracking_steps);
   }
 
-  // K <-> L to convergence (up to sign) at a fixed rho, from K_start.
+  // Where the K/L iteration cannot converge, the most damping design within max_mode_gain of the
+  // blend family it moves in: each pass's LQR K with the blend it was solved for, and (alpha
+  // zero_at_origin: the blend depends on K through the phase of y B K only) the LQR K of the
+  // blend of each of kPhaseScanPoints phases over a half turn from the last K's (each scan point
+  // warm-started from the one before). Every candidate is an LQR optimum of its own blend, so
+  // its reduced closed loop is stable. Unset when none is within the bound.
+  std::optional<Iterate> best_stalled_design(
+      double rho, const Eigen::VectorXd& K_last,
+      const std::vector<std::pair<Eigen::VectorXd, Blend>>& passes, int& lqr_iterations,
+      int& lqr_solves) const {
+    std::optional<Iterate> best;
+    auto consider = [&](const Eigen::VectorXd& K, const Blend& b) {
+      if (!(K.norm() <= options_.max_mode_gain))
+        return;
+      auto p = closed_pole(K, b);
+      if (!p.ok() || (best && !(damping_of(p.value()) > best->damping)))
+        return;
+      best.emplace();
+      best->K = K;
+      best->blend = b;
+      best->pole = p.value();
+      best->damping = damping_of(best->pole);
+      best->kl_converged = false;
+    };
+    for (const auto& [K, b] : passes)
+      consider(K, b);
+    if (options_.alpha_rule != AlphaRule::zero_at_origin)
+      return best;
+    const double phi0 = std::arg((yB_ * K_last.cast<cd>()).value());
+    Eigen::VectorXd warm = K_last;
+    for (int i = 1; i < kPhaseScanPoints; ++i) {
+      auto b = blend_of(std::polar(1.0, phi0 + i * std::numbers::pi / kPhaseScanPoints), warm);
+      if (!b.ok())
+        continue;
+      auto sol = lqr_.solve(b->c, rho, warm);
+      if (!sol.ok())
+        continue;
+      lqr_iterations += sol->iterations;
+      ++lqr_solves;
+      if (!sol->converged)
+        continue;
+      warm = sol->K;
+      consider(sol->K, b.value());
+    }
+    return best;
+  }
+
+  // K <-> L to convergence (up to sign) at a fixed rho, from K_start. When it cannot converge,
+  // `stalled` (if given) receives best_stalled_design.
   Result<Iterate> iterate(double rho, const Eigen::VectorXd& K_start, bool K_start_is_lqr,
-                          int& lqr_iterations, int& lqr_solves) const {
+                          int& lqr_iterations, int& lqr_solves,
+                          std::optional<Iterate>* stalled = nullptr) const {
     Iterate it;
     it.K = K_start;
     auto blend = blend_for(it.K);
@@ -146,6 +203,15 @@ class ModeProblem {
     const double tol = options_.kl_tolerance;
     std::vector<double> change;   // relative change of K per pass (up to sign)
     Eigen::VectorXd step_before;  // the previous pass's K step (empty: none to extrapolate with)
+    std::vector<std::pair<Eigen::VectorXd, Blend>> passes;  // each LQR K, the blend it solved
+    auto give_up = [&](const std::string& why) -> Result<Iterate> {
+      if (stalled) {
+        *stalled = best_stalled_design(rho, it.K, passes, lqr_iterations, lqr_solves);
+        if (*stalled)
+          (*stalled)->kl_iterations = it.kl_iterations;
+      }
+      return make_error("mode " + hz(pole()), why);
+    };
     for (it.kl_iterations = 1; it.kl_iterations <= options_.kl_max_iterations; ++it.kl_iterations) {
       // Inexact passes: each LQR only as accurate as a fraction of the last K/L change (never
       // looser than needed to resolve kl_tolerance, never tighter than the LQR option). The
@@ -171,6 +237,8 @@ class ModeProblem {
       if (!next.ok())
         return next.error();
       const Eigen::VectorXd& Kn = sol->K;
+      if (stalled)
+        passes.emplace_back(Kn, it.blend);
       const double scale = std::max(Kn.norm(), std::numeric_limits<double>::min());
       const bool same = (Kn - it.K).norm() <= tol * scale &&
                         (next->L - it.blend.L).norm() <= tol * it.blend.L.norm();
@@ -201,7 +269,7 @@ class ModeProblem {
             << " passes (change " << change.back() << " after " << it.kl_iterations << " passes, "
             << (std::isinf(to_go) ? "not contracting" : "contracting too slowly")
             << " over the last " << kContractionWindow << ")";
-        return make_error("mode " + hz(pole()), msg.str());
+        return give_up(msg.str());
       }
       // Steady linear convergence (two aligned K/L steps, the second r times the first): jump to
       // the limit K + r / (1 - r) step. The next pass tests the jump like any K, so the answer is
@@ -227,7 +295,7 @@ class ModeProblem {
     }
     std::ostringstream msg;
     msg << "K/L iteration did not converge in " << options_.kl_max_iterations << " passes";
-    return make_error("mode " + hz(pole()), msg.str());
+    return give_up(msg.str());
   }
 
  private:
@@ -385,7 +453,14 @@ Result<ModeDesign> design_with(const ModeSetup& setup, BlendRule rule, const lti
     std::optional<Iterate> reachable;
     double reachable_rho = 0.0;
     auto run = [&](double rho) -> Result<Iterate> {
-      auto it = mode.iterate(rho, K_warm, warm_is_lqr, lqr_iterations, lqr_solves);
+      std::optional<Iterate> stalled;
+      auto it = mode.iterate(rho, K_warm, warm_is_lqr, lqr_iterations, lqr_solves, &stalled);
+      // A stalled K/L iteration's best design (within the gain bound) still competes for the
+      // best reachable damping; it is no bracket sample (not a fixed point of the family).
+      if (!it.ok() && stalled && (!reachable || stalled->damping > reachable->damping)) {
+        reachable = std::move(stalled);
+        reachable_rho = rho;
+      }
       if (it.ok()) {
         K_warm = it->K;
         warm_is_lqr = true;
@@ -413,6 +488,13 @@ Result<ModeDesign> design_with(const ModeSetup& setup, BlendRule rule, const lti
         return make_error(where, why);
       out.goal_met = false;
       out.shortfall = why;
+      if (!reachable->kl_converged) {
+        std::ostringstream msg;
+        msg.precision(4);
+        msg << "; the design (zeta " << reachable->damping << ") is the best LQR design of the "
+            << "blend family at rho " << reachable_rho << ", where the K/L iteration stalled";
+        out.shortfall += msg.str();
+      }
       out.rho = reachable_rho;
       return finish(*reachable);
     };
@@ -518,6 +600,7 @@ Result<ModeDesign> finish_design(ModeDesign out, const Iterate& best, const Mode
   out.kl_iterations = best.kl_iterations;
   out.kl_extrapolations = best.kl_extrapolations;
   out.sign_cycle = best.sign_cycle;
+  out.kl_converged = best.kl_converged;
   out.lqr_iterations = lqr_iterations;
   out.lqr_solves = lqr_solves;
   // Follow the other poles through this closure (rank one in the eigenbasis).

@@ -29,6 +29,9 @@ struct ModeDesign {
   int lqr_iterations = 0;     // summed over every LQR solve of this mode
   int lqr_solves = 0;
   bool sign_cycle = false;  // K and L flipped sign every pass (K L fixed): poorly isolated
+  // False (rho automatic, goal out of reach): the K/L iteration stalled at this rho and K, L are
+  // the most damping LQR design of its blend family there (`shortfall` says so).
+  bool kl_converged = true;
   LyapunovPath lyapunov_path = LyapunovPath::eigenbasis;
   double eigenvector_condition = 0.0;
   std::vector<std::complex<double>> tracked_closed;  // `track` poles after closing this loop
