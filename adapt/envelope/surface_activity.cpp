@@ -6,7 +6,7 @@
 #include "adapt/envelope/validation.hpp"
 #include "adapt/lti/lyapunov.hpp"
 #include "adapt/synthesis/model/closed_loop.hpp"
-#include "adapt/synthesis/model/eigenbasis.hpp"
+#include "adapt/synthesis/model/rigid_body.hpp"
 
 namespace midaas::envelope {
 
@@ -68,16 +68,15 @@ Result<std::vector<synthesis::SurfaceActivityFigure>> SurfaceActivity::evaluate(
   const Eigen::MatrixXd Br = Wa.transpose() * cl->B.rightCols(r + p);
   Eigen::VectorXd intensity(r + p);
   intensity << Eigen::VectorXd::Ones(r), noise_;
-  auto poles = synthesis::eigenvalues_of(Ar);
-  if (!poles)
-    return make_error("surface activity", poles.error().message);
-  if (synthesis::spectral_abscissa(*poles) >= 0.0) {
+  auto covariance =
+      lti::solve_stable_continuous_lyapunov(Ar, Br * intensity.asDiagonal() * Br.transpose());
+  if (!covariance)
+    return make_error("surface activity", covariance.error().message);
+  if (!*covariance) {
     return make_error("surface activity",
                       "the non-rigid closed loop is not stable: the RMS is unbounded");
   }
-  auto P = lti::solve_continuous_lyapunov(Ar, Br * intensity.asDiagonal() * Br.transpose());
-  if (!P)
-    return make_error("surface activity", P.error().message);
+  const std::optional<Eigen::MatrixXd>& P = *covariance;
   std::vector<synthesis::SurfaceActivityFigure> out;
   for (Eigen::Index k = 0; k < m; ++k) {
     if (activity_.actuator_states(k, 0) < 0)

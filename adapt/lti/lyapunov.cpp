@@ -2,6 +2,7 @@
 
 #include <lapacke.h>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <sstream>
@@ -180,8 +181,11 @@ Result<Eigen::MatrixXd> stein_quasi_triangular(const Eigen::MatrixXd& T, const E
 
 enum class Kind { continuous, discrete };
 
+// stable (optional): set to whether A is stable (continuous: Hurwitz, discrete: inside the unit
+// circle), read from the Schur form; an unstable A then returns an empty X without solving.
 Result<Eigen::MatrixXd> solve_lyapunov(Kind kind, const Eigen::MatrixXd& A,
-                                       const Eigen::MatrixXd& Q, const LyapunovOptions& options) {
+                                       const Eigen::MatrixXd& Q, const LyapunovOptions& options,
+                                       bool* stable = nullptr) {
   const bool discrete = kind == Kind::discrete;
   const char* where = discrete ? "solve_discrete_lyapunov" : "solve_continuous_lyapunov";
   if (Status s = check_inputs(A, Q, where, options.symmetry_tolerance); !s)
@@ -199,6 +203,13 @@ Result<Eigen::MatrixXd> solve_lyapunov(Kind kind, const Eigen::MatrixXd& A,
   if (!schur)
     return schur.error();
   const Schur& s = *schur;
+  if (stable) {
+    *stable = std::all_of(s.eigenvalues.begin(), s.eigenvalues.end(), [&](std::complex<double> l) {
+      return discrete ? std::abs(l) < 1.0 : l.real() < 0.0;
+    });
+    if (!*stable)
+      return Eigen::MatrixXd(0, 0);
+  }
   if (Status sep = check_separation(s.eigenvalues, discrete, options.singularity_tolerance, where);
       !sep) {
     return sep.error();
@@ -260,6 +271,17 @@ Result<Eigen::MatrixXd> solve_discrete_lyapunov(const Eigen::MatrixXd& A, const 
 Result<Eigen::MatrixXd> solve_continuous_lyapunov(const Eigen::MatrixXd& A,
                                                   const Eigen::MatrixXd& Q) {
   return solve_lyapunov(Kind::continuous, A, Q, LyapunovOptions{});
+}
+
+Result<std::optional<Eigen::MatrixXd>> solve_stable_continuous_lyapunov(const Eigen::MatrixXd& A,
+                                                                        const Eigen::MatrixXd& Q) {
+  bool stable = false;
+  auto X = solve_lyapunov(Kind::continuous, A, Q, LyapunovOptions{}, &stable);
+  if (!X)
+    return X.error();
+  if (!stable)
+    return std::optional<Eigen::MatrixXd>{};
+  return std::optional<Eigen::MatrixXd>{std::move(X).value()};
 }
 
 Result<Eigen::MatrixXd> solve_discrete_lyapunov(const Eigen::MatrixXd& A,

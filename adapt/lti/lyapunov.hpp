@@ -3,6 +3,7 @@
 // dtrsyl). Never by Kronecker products.
 
 #include <Eigen/Dense>
+#include <optional>
 
 #include "platform/core/result.hpp"
 
@@ -26,6 +27,11 @@ struct LyapunovOptions {
 // lambda_i + lambda_j ~ 0 (no unique solution) or the residual check fails.
 Result<Eigen::MatrixXd> solve_continuous_lyapunov(const Eigen::MatrixXd& A,
                                                   const Eigen::MatrixXd& Q);
+
+// The same for a covariance: unset when A is not Hurwitz (read from the Schur form the solve
+// computes anyway, so no separate eigenvalue problem), else X.
+Result<std::optional<Eigen::MatrixXd>> solve_stable_continuous_lyapunov(const Eigen::MatrixXd& A,
+                                                                        const Eigen::MatrixXd& Q);
 
 // Discrete (Stein): A X A^T - X + Q = 0. Fails when lambda_i lambda_j ~ 1.
 Result<Eigen::MatrixXd> solve_discrete_lyapunov(const Eigen::MatrixXd& A, const Eigen::MatrixXd& Q);

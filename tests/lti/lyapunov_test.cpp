@@ -9,6 +9,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "tests/support/shared_data.hpp"
@@ -153,14 +154,19 @@ Eigen::MatrixXd aeroelastic_like(Eigen::Index n, std::mt19937_64& rng) {
   return T * modal * T.inverse();
 }
 
+// A random Hurwitz 106 x 106 A (spectrum in a disc around -1.5) and a rank-6 Q >= 0.
+std::pair<Eigen::MatrixXd, Eigen::MatrixXd> random_stable_problem(std::mt19937_64& rng) {
+  const Eigen::Index n = 106;
+  const Eigen::MatrixXd A =
+      random_matrix(n, n, rng) / std::sqrt(double(n)) - 1.5 * Eigen::MatrixXd::Identity(n, n);
+  const Eigen::MatrixXd G = random_matrix(n, 6, rng);
+  return {A, G * G.transpose()};
+}
+
 TEST(LyapunovRandom, Continuous106StatesRelativeResidual) {
   for (const std::uint64_t seed : {1u, 2u, 3u}) {
     std::mt19937_64 rng(seed);
-    const Eigen::Index n = 106;
-    const Eigen::MatrixXd A =
-        random_matrix(n, n, rng) / std::sqrt(double(n)) - 1.5 * Eigen::MatrixXd::Identity(n, n);
-    const Eigen::MatrixXd G = random_matrix(n, 6, rng);
-    const Eigen::MatrixXd Q = G * G.transpose();
+    const auto [A, Q] = random_stable_problem(rng);
     auto X = solve_continuous_lyapunov(A, Q);
     ASSERT_TRUE(X.ok()) << X.error().message;
     EXPECT_LT(continuous_lyapunov_residual(A, *X, Q), 1e-10) << "seed " << seed;
@@ -240,6 +246,26 @@ TEST(Lyapunov, MatchesKroneckerOracleOnMixedBlocks) {
   ASSERT_TRUE(Xd.ok()) << Xd.error().message;
   EXPECT_LT((Xc->reshaped() - xc).norm(), 1e-12 * xc.norm());
   EXPECT_LT((Xd->reshaped() - xd).norm(), 1e-12 * xd.norm());
+}
+
+// The covariance solve reads stability from its own Schur form: the same X as the plain solve for
+// a Hurwitz A, none for an unstable one (here without a unique solution either: 2 + (-2) = 0) or
+// one with an integrator.
+TEST(Lyapunov, StableSolveIsThePlainSolveAndRefusesUnstableMatrices) {
+  std::mt19937_64 rng(5);
+  const auto [A, Q] = random_stable_problem(rng);
+  auto plain = solve_continuous_lyapunov(A, Q);
+  auto stable = solve_stable_continuous_lyapunov(A, Q);
+  ASSERT_TRUE(plain.ok() && stable.ok());
+  ASSERT_TRUE(stable->has_value());
+  EXPECT_EQ(**stable, *plain);
+  Eigen::MatrixXd U(2, 2);
+  U << 0, 1, 0, -1;  // integrator: lambda = 0
+  for (const Eigen::MatrixXd& M : {Eigen::MatrixXd(Eigen::Vector2d(2.0, -2.0).asDiagonal()), U}) {
+    auto none = solve_stable_continuous_lyapunov(M, Eigen::MatrixXd::Identity(2, 2));
+    ASSERT_TRUE(none.ok()) << none.error().message;
+    EXPECT_FALSE(none->has_value());
+  }
 }
 
 TEST(Lyapunov, IntegratorHasNoUniqueContinuousSolution) {

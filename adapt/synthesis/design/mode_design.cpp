@@ -335,6 +335,8 @@ std::pair<Eigen::Index, double> nearest_pole(const Eigenbasis& eb, cd p) {
   return {best, best_d};
 }
 
+}  // namespace
+
 // What both blend rules design on: the reduced plant's solver, the target's index, the blend
 // constraints (so blend_rule auto builds them once for the fit and the modal filter).
 struct ModeSetup {
@@ -342,7 +344,10 @@ struct ModeSetup {
   OutputFeedbackLqr lqr;
   Eigen::Index k = 0;
   OutputBlend blend;
+  std::string where;  // "mode <target> Hz"
 };
+
+namespace {
 
 Result<ModeSetup> set_up_mode(const lti::StateSpace& sys, const std::vector<Eigen::Index>& inputs,
                               const RigidBodySplit& split, cd target,
@@ -370,7 +375,7 @@ Result<ModeSetup> set_up_mode(const lti::StateSpace& sys, const std::vector<Eige
                                    options.blend_noise_rms, options.blend_fit_tolerance);
   if (!blend.ok())
     return make_error(where, blend.error().message);
-  return ModeSetup{std::move(Br), std::move(lqr.value()), k, std::move(blend.value())};
+  return ModeSetup{std::move(Br), std::move(lqr.value()), k, std::move(blend.value()), where};
 }
 
 Result<ModeDesign> finish_design(ModeDesign out, const Iterate& best, const ModeProblem& mode,
@@ -622,14 +627,34 @@ Result<ModeDesign> finish_design(ModeDesign out, const Iterate& best, const Mode
 
 }  // namespace
 
+Result<PreparedMode> PreparedMode::create(const lti::StateSpace& sys,
+                                          const std::vector<Eigen::Index>& inputs,
+                                          const RigidBodySplit& split, std::complex<double> target,
+                                          const SynthesisOptions& options) {
+  auto setup = set_up_mode(sys, inputs, split, target, options, "mode " + hz(target));
+  if (!setup.ok())
+    return setup.error();
+  PreparedMode out;
+  out.setup_ = std::make_shared<const ModeSetup>(std::move(setup.value()));
+  return out;
+}
+
 Result<ModeDesign> design_mode(const lti::StateSpace& sys, const std::vector<Eigen::Index>& inputs,
                                const RigidBodySplit& split, std::complex<double> target,
                                const std::vector<std::complex<double>>& track,
                                const SynthesisOptions& options) {
-  const std::string where = "mode " + hz(target);
-  auto setup = set_up_mode(sys, inputs, split, target, options, where);
-  if (!setup.ok())
-    return setup.error();
+  auto prepared = PreparedMode::create(sys, inputs, split, target, options);
+  if (!prepared.ok())
+    return prepared.error();
+  return design_mode(prepared.value(), sys, split, track, options);
+}
+
+Result<ModeDesign> design_mode(const PreparedMode& prepared, const lti::StateSpace& sys,
+                               const RigidBodySplit& split,
+                               const std::vector<std::complex<double>>& track,
+                               const SynthesisOptions& options) {
+  const ModeSetup* setup = prepared.setup_.get();
+  const std::string& where = setup->where;
   if (options.blend_rule != BlendRule::automatic)
     return design_with(*setup, options.blend_rule, sys, split, track, options, where);
   auto fitted = design_with(*setup, BlendRule::fit, sys, split, track, options, where);

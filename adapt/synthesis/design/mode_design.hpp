@@ -4,6 +4,7 @@
 
 #include <Eigen/Dense>
 #include <complex>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -43,12 +44,38 @@ struct ModeDesign {
 
 double damping_of(std::complex<double> pole);
 
+// What every design of one target on one loop shares, whatever rho or blend rule: the reduced
+// plant's LQR with its eigenbasis, the target's index, the blend constraints. Built once, it
+// serves each rho the search for the best safe damping probes (the same computation each time,
+// so the designs are bit for bit those of design_mode below). The options it was created with
+// must agree with the design's on lqr, rank_tolerance and the blend fit's noise and tolerance.
+struct ModeSetup;
+class PreparedMode {
+ public:
+  static Result<PreparedMode> create(const lti::StateSpace& sys,
+                                     const std::vector<Eigen::Index>& inputs,
+                                     const RigidBodySplit& split, std::complex<double> target,
+                                     const SynthesisOptions& options);
+
+ private:
+  friend Result<ModeDesign> design_mode(const PreparedMode&, const lti::StateSpace&,
+                                        const RigidBodySplit&,
+                                        const std::vector<std::complex<double>>&,
+                                        const SynthesisOptions&);
+  std::shared_ptr<const ModeSetup> setup_;
+};
+
 // sys: the current (nested) closed loop with ALL model inputs; inputs: the columns of B the
 // design may use (K is over these, in this order). The blend enforces L D = 0 over every column
 // of D (declared disturbances are columns too, see synthesize). target: estimate of the target pole
 // (Im > 0). track: other poles to follow.
 Result<ModeDesign> design_mode(const lti::StateSpace& sys, const std::vector<Eigen::Index>& inputs,
                                const RigidBodySplit& split, std::complex<double> target,
+                               const std::vector<std::complex<double>>& track,
+                               const SynthesisOptions& options);
+// The same on a set-up made by PreparedMode::create for that sys, inputs, split and target.
+Result<ModeDesign> design_mode(const PreparedMode& prepared, const lti::StateSpace& sys,
+                               const RigidBodySplit& split,
                                const std::vector<std::complex<double>>& track,
                                const SynthesisOptions& options);
 

@@ -108,7 +108,13 @@ class TargetSearch {
       o.rho = rho;
     if (blend)
       o.blend_rule = *blend;
-    auto design = design_mode(current_, p_.inputs, p_.split, tracked_[i_], track_, o);
+    if (!prepared_) {
+      auto prepared = PreparedMode::create(current_, p_.inputs, p_.split, tracked_[i_], options_);
+      if (!prepared.ok())
+        return prepared.error();
+      prepared_ = std::move(prepared.value());
+    }
+    auto design = design_mode(*prepared_, current_, p_.split, track_, o);
     if (!design.ok())
       return design.error();
     JudgedDesign out{std::move(design.value()), {}};
@@ -143,6 +149,8 @@ class TargetSearch {
   const SynthesisOptions& options_;
   const std::vector<bool>& left_out_;
   std::vector<cd> track_;
+  // The target's set-up on this loop, shared by every rho the search probes.
+  mutable std::optional<PreparedMode> prepared_;
 };
 
 // Target i's design with the most damping up to the goal that the judge calls safe: the goal's
