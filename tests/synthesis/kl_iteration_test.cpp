@@ -210,7 +210,8 @@ TEST(KLIteration, InexactPassesReturnTheExactLqrOfTheReturnedBlend) {
 // Accelerometers with feed-through (D != 0: the rows of A and B, so they feel the surface
 // commands at once), 16 sensors, the 8 Hz mode at zeta 0.032: the fit's K/L iteration at rho 1e-5
 // overshoots (a limit cycle, no fixed point within reach) and the automatic search used to stop
-// there with the converged rho 1e-4 design (zeta 0.0509; the modal filter 0.0535).
+// there with the converged rho 1e-4 design (zeta 0.0509; the modal filter 0.0535). Seed 18's
+// modal filter reaches the goal only through a stalled iteration.
 TEST(KLIteration, AStalledIterationStillGivesTheBestDesignOfItsBlendFamily) {
   test::SyntheticSpec spec;
   spec.sensors = 16;
@@ -250,6 +251,17 @@ TEST(KLIteration, AStalledIterationStillGivesTheBestDesignOfItsBlendFamily) {
     (poles.array() - d.pole_closed).abs().minCoeff(&k);
     EXPECT_NEAR(damping_of(poles(k)), zeta, 1e-6);
   }
+  // Seed 18: the modal filter stalls below rho 1e-5 and converged designs stop at zeta 0.0514;
+  // a stalled design reaches the goal, and the least-gain one that does is the goal's design.
+  spec.seed = 18;
+  o.blend_rule = BlendRule::automatic;
+  auto reached = synthesize(test::make_aeroelastic_model(spec), o);
+  ASSERT_TRUE(reached.ok()) << reached.error().message;
+  const ModeDesign& d = reached->modes.at(0).design;
+  EXPECT_TRUE(d.goal_met) << d.shortfall;
+  EXPECT_FALSE(d.kl_converged);
+  EXPECT_GE(damping_of(d.pole_closed), o.target_damping);  // measured 0.2155 at rho 1e-6
+  EXPECT_LE(d.K.norm(), o.max_mode_gain);
 }
 
 }  // namespace

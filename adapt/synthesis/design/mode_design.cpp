@@ -141,14 +141,15 @@ class ModeProblem {
     return track_rank_one_pole(eb.lambda, f.cwiseProduct(g), k_, options_.pole_tracking_steps);
   }
 
-  // Where the K/L iteration cannot converge, the most damping design within max_mode_gain of the
-  // blend family it moves in: each pass's LQR K with the blend it was solved for, and (alpha
+  // Where the K/L iteration cannot converge, the least-gain design reaching `goal` (else the most
+  // damping one) within max_mode_gain of the blend family it moves in: each pass's LQR K with the
+  // blend it was solved for, and (alpha
   // zero_at_origin: the blend depends on K through the phase of y B K only) the LQR K of the
   // blend of each of kPhaseScanPoints phases over a half turn from the last K's (each scan point
   // warm-started from the one before). Every candidate is an LQR optimum of its own blend, so
   // its reduced closed loop is stable. Unset when none is within the bound.
   std::optional<Iterate> best_stalled_design(
-      double rho, const Eigen::VectorXd& K_last,
+      double rho, double goal, const Eigen::VectorXd& K_last,
       const std::vector<std::pair<Eigen::VectorXd, Blend>>& passes, int& lqr_iterations,
       int& lqr_solves) const {
     std::optional<Iterate> best;
@@ -156,7 +157,11 @@ class ModeProblem {
       if (!(K.norm() <= options_.max_mode_gain))
         return;
       auto p = closed_pole(K, b);
-      if (!p.ok() || (best && !(damping_of(p.value()) > best->damping)))
+      if (!p.ok())
+        return;
+      const double zeta = damping_of(p.value());
+      if (best && (best->damping >= goal ? !(zeta >= goal && K.norm() < best->K.norm())
+                                         : !(zeta > best->damping)))
         return;
       best.emplace();
       best->K = K;
@@ -189,7 +194,7 @@ class ModeProblem {
   }
 
   // K <-> L to convergence (up to sign) at a fixed rho, from K_start. When it cannot converge,
-  // `stalled` (if given) receives best_stalled_design.
+  // `stalled` (if given) receives best_stalled_design for the goal target_damping + margin.
   Result<Iterate> iterate(double rho, const Eigen::VectorXd& K_start, bool K_start_is_lqr,
                           int& lqr_iterations, int& lqr_solves,
                           std::optional<Iterate>* stalled = nullptr) const {
@@ -206,7 +211,8 @@ class ModeProblem {
     std::vector<std::pair<Eigen::VectorXd, Blend>> passes;  // each LQR K, the blend it solved
     auto give_up = [&](const std::string& why) -> Result<Iterate> {
       if (stalled) {
-        *stalled = best_stalled_design(rho, it.K, passes, lqr_iterations, lqr_solves);
+        *stalled = best_stalled_design(rho, options_.target_damping + options_.damping_margin, it.K,
+                                       passes, lqr_iterations, lqr_solves);
         if (*stalled)
           (*stalled)->kl_iterations = it.kl_iterations;
       }
@@ -457,12 +463,21 @@ Result<ModeDesign> design_with(const ModeSetup& setup, BlendRule rule, const lti
     // the goal is out of reach (a goal, not a requirement; ALGORITHM.md section 8).
     std::optional<Iterate> reachable;
     double reachable_rho = 0.0;
+    // A stalled K/L iteration's design that reaches the goal: the least-gain one over the rho
+    // tried, the goal's design when no fixed point reaches it.
+    std::optional<Iterate> stalled_at_goal;
+    double stalled_at_goal_rho = 0.0;
     auto run = [&](double rho) -> Result<Iterate> {
       std::optional<Iterate> stalled;
       auto it = mode.iterate(rho, K_warm, warm_is_lqr, lqr_iterations, lqr_solves, &stalled);
       // A stalled K/L iteration's best design (within the gain bound) still competes for the
       // best reachable damping; it is no bracket sample (not a fixed point of the family).
-      if (!it.ok() && stalled && (!reachable || stalled->damping > reachable->damping)) {
+      if (!it.ok() && stalled && stalled->damping >= goal) {
+        if (!stalled_at_goal || stalled->K.norm() < stalled_at_goal->K.norm()) {
+          stalled_at_goal = std::move(stalled);
+          stalled_at_goal_rho = rho;
+        }
+      } else if (!it.ok() && stalled && (!reachable || stalled->damping > reachable->damping)) {
         reachable = std::move(stalled);
         reachable_rho = rho;
       }
@@ -488,6 +503,10 @@ Result<ModeDesign> design_with(const ModeSetup& setup, BlendRule rule, const lti
         const double mid = std::sqrt(within * beyond);
         auto at = run(mid);
         (at.ok() && at->K.norm() <= options.max_mode_gain ? within : beyond) = mid;
+      }
+      if (stalled_at_goal) {
+        out.rho = stalled_at_goal_rho;
+        return finish(*stalled_at_goal);
       }
       if (!reachable || !(reachable->damping > damping_of(mode.pole())))
         return make_error(where, why);
