@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "adapt/envelope/candidate_envelope.hpp"
+#include "adapt/envelope/safe_design.hpp"
 #include "adapt/envelope/validation.hpp"
 #include "adapt/synthesis/design/synthesize.hpp"
 #include "tests/synthesis/synthetic_models.hpp"
@@ -105,6 +106,33 @@ TEST(PartialSet, AFlutterModeIsStabilisedInsideTheEnvelope) {
   const Verdict v = validate(sys, *g, o);
   EXPECT_TRUE(v.valid) << v.failures();
   EXPECT_LT(v.closed_loop_abscissa, 0.0);
+}
+
+// The D != 0 model whose 8 Hz K/L iteration stalls (tests/synthesis/kl_iteration_test.cpp) with
+// 5.6 Hz beside it, designed as `midaas synth` does: a valid set is written. Measured: 5.6 Hz best
+// safe at zeta 0.066 (aileron gain margin binds), 8 Hz left out: its stalled design (zeta 0.092)
+// and the converged ones above it leave the aileron loop below 6 dB (5.2 dB at the last probe),
+// as before the stalled-design fallback (0.0535 modal filter, -0.27 dB).
+TEST(PartialSet, AModeWhoseKLIterationStallsLeavesAValidSet) {
+  test::SyntheticSpec spec;
+  spec.sensors = 16;
+  spec.modes[1].zeta = 0.032;
+  const lti::StateSpace sys = test::make_aeroelastic_model(spec);
+  SynthesisOptions o;
+  o.targets.frequencies_hz = {5.6, 8.0};
+  auto d = design_inside_envelope(sys, {}, {}, {}, {}, o);
+  ASSERT_TRUE(d.ok()) << d.error().message;
+  EXPECT_TRUE(d->verdict.valid) << d->verdict.failures();
+  const synthesis::GainSet& g = d->gains;
+  ASSERT_EQ(g.modes.size() + g.left_out.size(), 2u);
+  ASSERT_FALSE(g.modes.empty());
+  EXPECT_NEAR(g.modes[0].target.frequency_hz, 5.6, 0.2);
+  EXPECT_GT(synthesis::damping_of(g.modes[0].design.pole_closed),
+            g.modes[0].target.damping + o.min_damping_gain);
+  for (const auto& l : g.left_out) {
+    EXPECT_NEAR(l.target.frequency_hz, 8.0, 0.3);
+    EXPECT_NE(l.reason.find("no damping gain inside the envelope"), std::string::npos) << l.reason;
+  }
 }
 
 // The judge with a nominal model: a model whose actuators act the other way refuses a candidate
