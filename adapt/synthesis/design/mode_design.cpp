@@ -65,7 +65,7 @@ struct Iterate {
   int kl_iterations = 0;
   int kl_extrapolations = 0;
   bool sign_cycle = false;
-  bool kl_converged = true;  // false: the most damping LQR design of a stalled iteration
+  bool kl_converged = true;  // false: a stalled iteration's design (best_stalled_design)
 };
 
 // Everything of one mode that does not change with K or rho.
@@ -143,11 +143,11 @@ class ModeProblem {
 
   // Where the K/L iteration cannot converge, the least-gain design reaching `goal` (else the most
   // damping one) within max_mode_gain of the blend family it moves in: each pass's LQR K with the
-  // blend it was solved for, and (alpha
-  // zero_at_origin: the blend depends on K through the phase of y B K only) the LQR K of the
-  // blend of each of kPhaseScanPoints phases over a half turn from the last K's (each scan point
-  // warm-started from the one before). Every candidate is an LQR optimum of its own blend, so
-  // its reduced closed loop is stable. Unset when none is within the bound.
+  // blend it was solved for, and (alpha zero_at_origin: the blend depends on K through the phase
+  // of y B K only) the LQR K of the blend of each of kPhaseScanPoints phases over a half turn from
+  // the last K's (each scan point warm-started from the one before). Every candidate is an LQR
+  // optimum of its own blend, so its reduced closed loop is stable. Unset when none is within the
+  // bound.
   std::optional<Iterate> best_stalled_design(
       double rho, double goal, const Eigen::VectorXd& K_last,
       const std::vector<std::pair<Eigen::VectorXd, Blend>>& passes, int& lqr_iterations,
