@@ -63,6 +63,7 @@ json gain_set_to_json(const GainSet& gains, const Verdict& verdict) {
     e["rho_automatic"] = m.design.rho_automatic;
     e["kl_iterations"] = m.design.kl_iterations;
     e["sign_cycle"] = m.design.sign_cycle;
+    e["kl_converged"] = m.design.kl_converged;  // false: a stalled K/L iteration's design
     e["status"] = goal_status_name(m.status);
     // The damping the verdict found with the whole set (null when it did not track the mode).
     json closed = nullptr;
