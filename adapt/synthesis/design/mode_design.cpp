@@ -32,6 +32,8 @@ constexpr double kMinExtrapolatedRate = 0.1;
 constexpr double kMaxExtrapolatedRate = 0.9;
 // LQR step tolerance of a K/L pass relative to the previous pass's change of K.
 constexpr double kInexactFraction = 1e-4;
+// Blend phases tried (over a half turn) where the K/L iteration cannot converge.
+constexpr int kPhaseScanPoints = 16;
 
 // Passes still needed to bring the latest pass-to-pass change below tol at the rate of the last
 // window (largest change in it against the window before): infinite when it does not contract, 0
@@ -63,6 +65,7 @@ struct Iterate {
   int kl_iterations = 0;
   int kl_extrapolations = 0;
   bool sign_cycle = false;
+  bool kl_converged = true;  // false: a stalled iteration's design (best_stalled_design)
 };
 
 // Everything of one mode that does not change with K or rho.
@@ -101,6 +104,11 @@ class ModeProblem {
     if (!(std::abs(yb) > 0.0)) {
       return make_error("mode " + hz(pole()), "input blend K does not excite the mode (y B K = 0)");
     }
+    return blend_of(yb, K);
+  }
+
+  // The blend for the modal input y B K = yb (K only for alpha_rule exact_dc).
+  Result<Blend> blend_of(cd yb, const Eigen::VectorXd& K) const {
     cd alpha = alpha_zero_at_origin(pole(), yb);
     const Eigen::MatrixXd& W = split_.W;
     if (options_.alpha_rule == AlphaRule::exact_dc) {
@@ -133,9 +141,63 @@ class ModeProblem {
     return track_rank_one_pole(eb.lambda, f.cwiseProduct(g), k_, options_.pole_tracking_steps);
   }
 
-  // K <-> L to convergence (up to sign) at a fixed rho, from K_start.
+  // Where the K/L iteration cannot converge, the least-gain design reaching `goal` (else the most
+  // damping one) within max_mode_gain of the blend family it moves in: each pass's LQR K with the
+  // blend it was solved for, and (alpha zero_at_origin: the blend depends on K through the phase
+  // of y B K only) the LQR K of the blend of each of kPhaseScanPoints phases over a half turn from
+  // the last K's (each scan point warm-started from the one before). Every candidate is an LQR
+  // optimum of its own blend, so its reduced closed loop is stable. Unset when none is within the
+  // bound.
+  std::optional<Iterate> best_stalled_design(
+      double rho, double goal, const Eigen::VectorXd& K_last,
+      const std::vector<std::pair<Eigen::VectorXd, Blend>>& passes, int& lqr_iterations,
+      int& lqr_solves) const {
+    std::optional<Iterate> best;
+    auto consider = [&](const Eigen::VectorXd& K, const Blend& b) {
+      if (!(K.norm() <= options_.max_mode_gain))
+        return;
+      auto p = closed_pole(K, b);
+      if (!p.ok())
+        return;
+      const double zeta = damping_of(p.value());
+      if (best && (best->damping >= goal ? !(zeta >= goal && K.norm() < best->K.norm())
+                                         : !(zeta > best->damping)))
+        return;
+      best.emplace();
+      best->K = K;
+      best->blend = b;
+      best->pole = p.value();
+      best->damping = damping_of(best->pole);
+      best->kl_converged = false;
+    };
+    for (const auto& [K, b] : passes)
+      consider(K, b);
+    if (options_.alpha_rule != AlphaRule::zero_at_origin)
+      return best;
+    const double phi0 = std::arg((yB_ * K_last.cast<cd>()).value());
+    Eigen::VectorXd warm = K_last;
+    for (int i = 1; i < kPhaseScanPoints; ++i) {
+      auto b = blend_of(std::polar(1.0, phi0 + i * std::numbers::pi / kPhaseScanPoints), warm);
+      if (!b.ok())
+        continue;
+      auto sol = lqr_.solve(b->c, rho, warm);
+      if (!sol.ok())
+        continue;
+      lqr_iterations += sol->iterations;
+      ++lqr_solves;
+      if (!sol->converged)
+        continue;
+      warm = sol->K;
+      consider(sol->K, b.value());
+    }
+    return best;
+  }
+
+  // K <-> L to convergence (up to sign) at a fixed rho, from K_start. When it cannot converge,
+  // `stalled` (if given) receives best_stalled_design for the goal target_damping + margin.
   Result<Iterate> iterate(double rho, const Eigen::VectorXd& K_start, bool K_start_is_lqr,
-                          int& lqr_iterations, int& lqr_solves) const {
+                          int& lqr_iterations, int& lqr_solves,
+                          std::optional<Iterate>* stalled = nullptr) const {
     Iterate it;
     it.K = K_start;
     auto blend = blend_for(it.K);
@@ -146,6 +208,16 @@ class ModeProblem {
     const double tol = options_.kl_tolerance;
     std::vector<double> change;   // relative change of K per pass (up to sign)
     Eigen::VectorXd step_before;  // the previous pass's K step (empty: none to extrapolate with)
+    std::vector<std::pair<Eigen::VectorXd, Blend>> passes;  // each LQR K, the blend it solved
+    auto give_up = [&](const std::string& why) -> Result<Iterate> {
+      if (stalled) {
+        *stalled = best_stalled_design(rho, options_.target_damping + options_.damping_margin, it.K,
+                                       passes, lqr_iterations, lqr_solves);
+        if (*stalled)
+          (*stalled)->kl_iterations = it.kl_iterations;
+      }
+      return make_error("mode " + hz(pole()), why);
+    };
     for (it.kl_iterations = 1; it.kl_iterations <= options_.kl_max_iterations; ++it.kl_iterations) {
       // Inexact passes: each LQR only as accurate as a fraction of the last K/L change (never
       // looser than needed to resolve kl_tolerance, never tighter than the LQR option). The
@@ -171,6 +243,8 @@ class ModeProblem {
       if (!next.ok())
         return next.error();
       const Eigen::VectorXd& Kn = sol->K;
+      if (stalled)
+        passes.emplace_back(Kn, it.blend);
       const double scale = std::max(Kn.norm(), std::numeric_limits<double>::min());
       const bool same = (Kn - it.K).norm() <= tol * scale &&
                         (next->L - it.blend.L).norm() <= tol * it.blend.L.norm();
@@ -201,7 +275,7 @@ class ModeProblem {
             << " passes (change " << change.back() << " after " << it.kl_iterations << " passes, "
             << (std::isinf(to_go) ? "not contracting" : "contracting too slowly")
             << " over the last " << kContractionWindow << ")";
-        return make_error("mode " + hz(pole()), msg.str());
+        return give_up(msg.str());
       }
       // Steady linear convergence (two aligned K/L steps, the second r times the first): jump to
       // the limit K + r / (1 - r) step. The next pass tests the jump like any K, so the answer is
@@ -227,7 +301,7 @@ class ModeProblem {
     }
     std::ostringstream msg;
     msg << "K/L iteration did not converge in " << options_.kl_max_iterations << " passes";
-    return make_error("mode " + hz(pole()), msg.str());
+    return give_up(msg.str());
   }
 
  private:
@@ -267,6 +341,8 @@ std::pair<Eigen::Index, double> nearest_pole(const Eigenbasis& eb, cd p) {
   return {best, best_d};
 }
 
+}  // namespace
+
 // What both blend rules design on: the reduced plant's solver, the target's index, the blend
 // constraints (so blend_rule auto builds them once for the fit and the modal filter).
 struct ModeSetup {
@@ -274,7 +350,10 @@ struct ModeSetup {
   OutputFeedbackLqr lqr;
   Eigen::Index k = 0;
   OutputBlend blend;
+  std::string where;  // "mode <target> Hz"
 };
+
+namespace {
 
 Result<ModeSetup> set_up_mode(const lti::StateSpace& sys, const std::vector<Eigen::Index>& inputs,
                               const RigidBodySplit& split, cd target,
@@ -302,7 +381,7 @@ Result<ModeSetup> set_up_mode(const lti::StateSpace& sys, const std::vector<Eige
                                    options.blend_noise_rms, options.blend_fit_tolerance);
   if (!blend.ok())
     return make_error(where, blend.error().message);
-  return ModeSetup{std::move(Br), std::move(lqr.value()), k, std::move(blend.value())};
+  return ModeSetup{std::move(Br), std::move(lqr.value()), k, std::move(blend.value()), where};
 }
 
 Result<ModeDesign> finish_design(ModeDesign out, const Iterate& best, const ModeProblem& mode,
@@ -384,8 +463,24 @@ Result<ModeDesign> design_with(const ModeSetup& setup, BlendRule rule, const lti
     // the goal is out of reach (a goal, not a requirement; ALGORITHM.md section 8).
     std::optional<Iterate> reachable;
     double reachable_rho = 0.0;
+    // A stalled K/L iteration's design that reaches the goal: the least-gain one over the rho
+    // tried, the goal's design when no fixed point reaches it.
+    std::optional<Iterate> stalled_at_goal;
+    double stalled_at_goal_rho = 0.0;
     auto run = [&](double rho) -> Result<Iterate> {
-      auto it = mode.iterate(rho, K_warm, warm_is_lqr, lqr_iterations, lqr_solves);
+      std::optional<Iterate> stalled;
+      auto it = mode.iterate(rho, K_warm, warm_is_lqr, lqr_iterations, lqr_solves, &stalled);
+      // A stalled K/L iteration's best design (within the gain bound) still competes for the
+      // best reachable damping; it is no bracket sample (not a fixed point of the family).
+      if (!it.ok() && stalled && stalled->damping >= goal) {
+        if (!stalled_at_goal || stalled->K.norm() < stalled_at_goal->K.norm()) {
+          stalled_at_goal = std::move(stalled);
+          stalled_at_goal_rho = rho;
+        }
+      } else if (!it.ok() && stalled && (!reachable || stalled->damping > reachable->damping)) {
+        reachable = std::move(stalled);
+        reachable_rho = rho;
+      }
       if (it.ok()) {
         K_warm = it->K;
         warm_is_lqr = true;
@@ -409,10 +504,21 @@ Result<ModeDesign> design_with(const ModeSetup& setup, BlendRule rule, const lti
         auto at = run(mid);
         (at.ok() && at->K.norm() <= options.max_mode_gain ? within : beyond) = mid;
       }
+      if (stalled_at_goal) {
+        out.rho = stalled_at_goal_rho;
+        return finish(*stalled_at_goal);
+      }
       if (!reachable || !(reachable->damping > damping_of(mode.pole())))
         return make_error(where, why);
       out.goal_met = false;
       out.shortfall = why;
+      if (!reachable->kl_converged) {
+        std::ostringstream msg;
+        msg.precision(4);
+        msg << "; the design (zeta " << reachable->damping << ") is the best LQR design of the "
+            << "blend family at rho " << reachable_rho << ", where the K/L iteration stalled";
+        out.shortfall += msg.str();
+      }
       out.rho = reachable_rho;
       return finish(*reachable);
     };
@@ -518,6 +624,7 @@ Result<ModeDesign> finish_design(ModeDesign out, const Iterate& best, const Mode
   out.kl_iterations = best.kl_iterations;
   out.kl_extrapolations = best.kl_extrapolations;
   out.sign_cycle = best.sign_cycle;
+  out.kl_converged = best.kl_converged;
   out.lqr_iterations = lqr_iterations;
   out.lqr_solves = lqr_solves;
   // Follow the other poles through this closure (rank one in the eigenbasis).
@@ -539,14 +646,34 @@ Result<ModeDesign> finish_design(ModeDesign out, const Iterate& best, const Mode
 
 }  // namespace
 
+Result<PreparedMode> PreparedMode::create(const lti::StateSpace& sys,
+                                          const std::vector<Eigen::Index>& inputs,
+                                          const RigidBodySplit& split, std::complex<double> target,
+                                          const SynthesisOptions& options) {
+  auto setup = set_up_mode(sys, inputs, split, target, options, "mode " + hz(target));
+  if (!setup.ok())
+    return setup.error();
+  PreparedMode out;
+  out.setup_ = std::make_shared<const ModeSetup>(std::move(setup.value()));
+  return out;
+}
+
 Result<ModeDesign> design_mode(const lti::StateSpace& sys, const std::vector<Eigen::Index>& inputs,
                                const RigidBodySplit& split, std::complex<double> target,
                                const std::vector<std::complex<double>>& track,
                                const SynthesisOptions& options) {
-  const std::string where = "mode " + hz(target);
-  auto setup = set_up_mode(sys, inputs, split, target, options, where);
-  if (!setup.ok())
-    return setup.error();
+  auto prepared = PreparedMode::create(sys, inputs, split, target, options);
+  if (!prepared.ok())
+    return prepared.error();
+  return design_mode(prepared.value(), sys, split, track, options);
+}
+
+Result<ModeDesign> design_mode(const PreparedMode& prepared, const lti::StateSpace& sys,
+                               const RigidBodySplit& split,
+                               const std::vector<std::complex<double>>& track,
+                               const SynthesisOptions& options) {
+  const ModeSetup* setup = prepared.setup_.get();
+  const std::string& where = setup->where;
   if (options.blend_rule != BlendRule::automatic)
     return design_with(*setup, options.blend_rule, sys, split, track, options, where);
   auto fitted = design_with(*setup, BlendRule::fit, sys, split, track, options, where);
