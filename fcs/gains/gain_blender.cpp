@@ -1,6 +1,21 @@
 #include "fcs/gains/gain_blender.hpp"
 
+#include <cmath>
+
 namespace midaas::fcs {
+namespace {
+
+bool finite_in_use(const GainSet& g, std::size_t sensors) {
+  for (std::size_t i = 0; i < kInputs; ++i) {
+    for (std::size_t j = 0; j < sensors; ++j) {
+      if (!std::isfinite(g.at(i, j)))
+        return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
 
 void GainBlender::configure(double fade_time_s, double dt_s, std::size_t sensors) {
   sensors_ = sensors;
@@ -37,6 +52,8 @@ GainRejection GainBlender::offer(const GainSet& candidate) {
     why = GainRejection::kInvalid;
   } else if (candidate.inputs != kInputs || candidate.sensors != sensors_) {
     why = GainRejection::kShapeMismatch;
+  } else if (!finite_in_use(candidate, sensors_)) {
+    why = GainRejection::kNotFinite;
   }
   last_version_ = candidate.version;
   if (why != GainRejection::kNone) {

@@ -20,6 +20,7 @@ enum class GainRejection : std::uint8_t {
   kNotNewer,       // same or older version than the one in force: ignored
   kInvalid,        // valid flag clear
   kShapeMismatch,  // rows/columns do not match the loop's inputs/sensors
+  kNotFinite,      // a gain in use is NaN or infinite: it would poison every command
   kFaultLatched,   // a fault holds SAS-only until clear_fault()
 };
 

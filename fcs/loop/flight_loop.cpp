@@ -167,7 +167,9 @@ void FlightLoop::step(const platform::PeriodicTimer::Tick& tick) {
   r.gain_mode = static_cast<std::uint8_t>(blender_.mode());
   r.bus_state = static_cast<std::uint8_t>(ports_.actuators->stats().state);
   r.send_result = static_cast<std::uint8_t>(sent);
+  r.bus_dropped = ports_.actuators->stats().dropped();
   r.gain_version = blender_.version();
+  r.gains_rejected = blender_.rejected();
   r.gain_fade = blender_.fade_fraction();
   r.stick = {stick.roll, stick.pitch, stick.yaw};
   r.shaped_pilot = sas_out_.shaped_pilot;

@@ -22,10 +22,12 @@ struct TelemetryRecord {
   std::int64_t sensor_age_ns = 0;
   std::uint16_t sensor_count = 0;
   std::uint16_t sensors_flagged = 0;
-  std::uint8_t gain_mode = 0;    // GainMode
-  std::uint8_t bus_state = 0;    // hal::BusState
-  std::uint8_t send_result = 0;  // hal::SendResult of this step's command
+  std::uint8_t gain_mode = 0;     // GainMode
+  std::uint8_t bus_state = 0;     // hal::BusState
+  std::uint8_t send_result = 0;   // hal::SendResult of this step's command
+  std::uint64_t bus_dropped = 0;  // frames the actuator bus refused so far (CRC, DLC, counter, id)
   std::uint64_t gain_version = 0;
+  std::uint32_t gains_rejected = 0;  // gain sets refused so far (invalid, mis-shaped, not finite)
   double gain_fade = 0.0;
   std::array<double, 3> stick{};  // roll, pitch, yaw
   std::array<double, kInputs> shaped_pilot{};

@@ -1,7 +1,8 @@
 // The flight loop over the loopback HAL (real CAN codec, in-process frame bus) in lockstep:
 // no allocation over 10 000 steps with the HAL calls, bit-for-bit repeatability, flagged channels
 // out of G y, gain adoption at a step boundary with a fade, frozen-surface and silent-ECU
-// detection with the surface held out of the allocation, stale sensors, missed periods.
+// detection with the surface held out of the allocation, stale sensors, missed periods, refused
+// sets and damaged frames counted in the record.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include "fcs/health/channel_flags.hpp"
+#include "hal/can/codec.hpp"
 #include "platform/testing/allocation_counter.hpp"
 #include "tests/fcs/loop_harness.hpp"
 
@@ -195,6 +197,33 @@ TEST(FlightLoop, GainAdoptedAtStepBoundaryThenFaded) {
   EXPECT_EQ(h.loop().last_record().gain_mode, static_cast<std::uint8_t>(GainMode::kSasOnly));
   for (double m : h.loop().last_record().midaas) {
     EXPECT_EQ(m, 0.0);
+  }
+}
+
+// A refused set and a damaged feedback frame show in the record of the step they happen in; the
+// gains in force stay those of the last good set.
+TEST(FlightLoop, RefusedSetsAndDroppedFramesAreCountedInTheRecord) {
+  LoopHarness h(test_config());
+  h.gain_slot().publish(test_gains(3));
+  for (int k = 0; k < 5; ++k) {
+    drive(h, k);
+    h.step();
+  }
+  EXPECT_EQ(h.loop().last_record().gains_rejected, 0u);
+  EXPECT_EQ(h.loop().last_record().bus_dropped, 0u);
+  GainSet nan = test_gains(4);
+  nan.at(1, 5) = std::numeric_limits<double>::quiet_NaN();
+  h.gain_slot().publish(nan);
+  hal::can::CanFrame bad = hal::can::encode_feedback({});
+  bad.data[2] ^= 0x04;  // the CRC no longer matches
+  ASSERT_EQ(h.actuator_link().tap().send(bad), hal::can::TxStatus::kOk);
+  drive(h, 5);
+  h.step();
+  EXPECT_EQ(h.loop().last_record().gains_rejected, 1u);
+  EXPECT_EQ(h.loop().last_record().gain_version, 3u);
+  EXPECT_EQ(h.loop().last_record().bus_dropped, 1u);
+  for (double c : h.loop().last_record().command) {
+    EXPECT_TRUE(std::isfinite(c));
   }
 }
 

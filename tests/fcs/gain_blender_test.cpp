@@ -112,7 +112,7 @@ TEST(GainBlender, FaultDropsAtOnceAndLatches) {
   EXPECT_EQ(b.offer(make_set(3, 1.0)), GainRejection::kNone);
 }
 
-TEST(GainBlender, RejectsInvalidStaleAndMisShapedSets) {
+TEST(GainBlender, RejectsInvalidStaleMisShapedAndNonFiniteSets) {
   GainBlender b;
   b.configure(0.0, 0.01, kP);
   GainSet bad = make_set(1, 1.0);
@@ -123,6 +123,13 @@ TEST(GainBlender, RejectsInvalidStaleAndMisShapedSets) {
   EXPECT_EQ(b.offer(shape), GainRejection::kShapeMismatch);
   EXPECT_EQ(b.rejected(), 2u);
   EXPECT_EQ(b.offer(make_set(2, 1.0)), GainRejection::kNotNewer);
+  GainSet nan = make_set(3, 1.0);
+  nan.at(kInputs - 1, kP - 1) = std::nan("");
+  EXPECT_EQ(b.offer(nan), GainRejection::kNotFinite);
+  GainSet inf = make_set(4, 1.0);
+  inf.at(0, 0) = HUGE_VAL;
+  EXPECT_EQ(b.offer(inf), GainRejection::kNotFinite);
+  EXPECT_EQ(b.rejected(), 4u);
   std::array<double, kInputs> out{};
   b.apply(kY, {}, out);
   EXPECT_EQ(out[0], 0.0);
