@@ -2,7 +2,8 @@
 midaas_gtest(NAME test_hal_codec LABEL unit
   SOURCES crc8_test.cpp codec_test.cpp alive_counter_test.cpp DEPS midaas::hal_can)
 midaas_gtest(NAME test_hal_can_bus LABEL unit ALLOC_GUARD
-  SOURCES can_bus_test.cpp loopback_links_test.cpp DEPS midaas::hal_loopback)
+  SOURCES can_bus_test.cpp faulty_frame_transport_test.cpp loopback_links_test.cpp
+  DEPS midaas::hal_loopback)
 
 # Test-only DBC reader (independent of the codec) and the .dbc check.
 add_library(midaas_test_dbc STATIC support/dbc_reader.cpp)
