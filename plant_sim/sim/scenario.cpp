@@ -107,15 +107,12 @@ Result<ScenarioEvent> parse_event(const JsonReader& r) {
   e.time_s = t;
   PLANT_TRY(type, r.text("type"));
   using T = ScenarioEvent::Type;
-  const std::map<std::string, T> types = {{"freeze_surface", T::freeze_surface},
-                                          {"float_surface", T::float_surface},
-                                          {"release_surface", T::release_surface},
-                                          {"sensor_dropout", T::sensor_dropout},
-                                          {"sensor_stuck", T::sensor_stuck},
-                                          {"sensor_nan", T::sensor_nan},
-                                          {"sensor_restore", T::sensor_restore},
-                                          {"configuration", T::configuration},
-                                          {"damage", T::damage}};
+  const std::map<std::string, T> types = {
+      {"freeze_surface", T::freeze_surface},   {"float_surface", T::float_surface},
+      {"release_surface", T::release_surface}, {"sensor_dropout", T::sensor_dropout},
+      {"sensor_stuck", T::sensor_stuck},       {"sensor_nan", T::sensor_nan},
+      {"sensor_bias", T::sensor_bias},         {"sensor_restore", T::sensor_restore},
+      {"configuration", T::configuration},     {"damage", T::damage}};
   const auto it = types.find(type);
   if (it == types.end()) {
     std::string known;
@@ -140,10 +137,12 @@ Result<ScenarioEvent> parse_event(const JsonReader& r) {
     case T::sensor_dropout:
     case T::sensor_stuck:
     case T::sensor_nan:
+    case T::sensor_bias:
     case T::sensor_restore: {
       PLANT_TRY(ch, r.text("channel"));
       e.channel = ch;
-      if (e.type == T::sensor_stuck && r.has("value")) {
+      // A bias needs its offset; a stuck channel holds its current value unless told one.
+      if (e.type == T::sensor_bias || (e.type == T::sensor_stuck && r.has("value"))) {
         PLANT_TRY(v, r.number("value"));
         e.value = v;
       }
@@ -392,6 +391,9 @@ void ScenarioRunner::apply(const ScenarioEvent& e) {
       break;
     case T::sensor_nan:
       each_channel(SensorFault::nan, std::nullopt);
+      break;
+    case T::sensor_bias:
+      each_channel(SensorFault::bias, e.value);
       break;
     case T::sensor_restore:
       each_channel(SensorFault::none, std::nullopt);

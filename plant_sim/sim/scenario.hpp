@@ -26,6 +26,7 @@ struct ScenarioEvent {
     sensor_dropout,
     sensor_stuck,
     sensor_nan,
+    sensor_bias,
     sensor_restore,
     configuration,
     damage
@@ -33,7 +34,7 @@ struct ScenarioEvent {
   double time_s = 0;
   std::string field;  // "events[i]" for error messages
   Surface surface = Surface::stabilator;
-  std::optional<double> value;  // frozen position / stuck value
+  std::optional<double> value;  // frozen position / stuck value / bias offset
   std::string channel;          // sensor name, or "all"
   std::string configuration;
   DamageSpec damage;

@@ -48,7 +48,7 @@ Result<Simulator> Simulator::create(const AircraftModel& model, const SimulatorO
   sim.frame_.values = Eigen::VectorXd::Zero(p);
   sim.frame_.valid.assign(static_cast<std::size_t>(p), 1);
   sim.sensor_fault_.assign(static_cast<std::size_t>(p), SensorFault::none);
-  sim.stuck_value_ = Eigen::VectorXd::Zero(p);
+  sim.fault_value_ = Eigen::VectorXd::Zero(p);
   sim.noise_sigma_ = Eigen::VectorXd::Zero(p);
   sim.noise_bias_ = Eigen::VectorXd::Zero(p);
   sim.reset();
@@ -120,13 +120,15 @@ void Simulator::release_surface(Surface s) {
   floating_[i] = false;
 }
 
-void Simulator::set_sensor_fault(int channel, SensorFault fault, std::optional<double> stuck) {
+void Simulator::set_sensor_fault(int channel, SensorFault fault, std::optional<double> value) {
   if (channel < 0 || channel >= static_cast<int>(sensor_fault_.size()))
     return;
   const auto c = static_cast<std::size_t>(channel);
   sensor_fault_[c] = fault;
   if (fault == SensorFault::stuck)
-    stuck_value_(channel) = stuck.value_or(frame_.values(channel));
+    fault_value_(channel) = value.value_or(frame_.values(channel));
+  if (fault == SensorFault::bias)
+    fault_value_(channel) = value.value_or(0.0);
   if (fault != SensorFault::dropout)
     frame_.valid[c] = 1;
 }
@@ -271,7 +273,10 @@ const SensorFrame& Simulator::step(const Commands& commands) {
         frame_.valid[c] = 0;
         break;  // value holds the last sample
       case SensorFault::stuck:
-        frame_.values(i) = stuck_value_(i);
+        frame_.values(i) = fault_value_(i);
+        break;
+      case SensorFault::bias:
+        frame_.values(i) = v + fault_value_(i);
         break;
       case SensorFault::nan:
         frame_.values(i) = std::numeric_limits<double>::quiet_NaN();

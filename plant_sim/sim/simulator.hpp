@@ -4,7 +4,7 @@
 //  - actuator position and rate limits: after every sub-step the actuator states are clamped
 //    (the linear model is the unlimited one; with no limit active the result is the exact ZOH
 //    solution);
-//  - faults: frozen and floating surfaces, sensor dropout / stuck / NaN;
+//  - faults: frozen and floating surfaces, sensor dropout / stuck / NaN / bias;
 //  - disturbances: band-limited excitation added to the actuator commands, Dryden turbulence,
 //    per-channel sensor noise and bias.
 // Deterministic: one seed, one std::mt19937_64 stream per purpose, our own normal transform.
@@ -64,7 +64,8 @@ struct TurbulenceSettings {
   double scale_length_m = 533.4;  // MIL-F-8785C above 2,000 ft: 1,750 ft
 };
 
-enum class SensorFault { none, dropout, stuck, nan };
+// bias: the true value plus a fixed offset (a drifted or mis-calibrated unit, still "valid").
+enum class SensorFault { none, dropout, stuck, nan, bias };
 
 class Simulator {
  public:
@@ -83,8 +84,8 @@ class Simulator {
   void freeze_surface(Surface s, std::optional<double> position = std::nullopt);
   void float_surface(Surface s);
   void release_surface(Surface s);
-  void set_sensor_fault(int channel, SensorFault fault,
-                        std::optional<double> stuck_value = std::nullopt);
+  // value: the stuck value (default: the current one) or the bias offset (default 0).
+  void set_sensor_fault(int channel, SensorFault fault, std::optional<double> value = std::nullopt);
 
   // Disturbances and sensor errors (set before the run; they allocate nothing per step).
   Status set_excitation(const ExcitationSettings& settings);     // builds the filters
@@ -128,7 +129,7 @@ class Simulator {
   std::array<bool, kSurfaceCount> frozen_{}, floating_{};
   std::array<double, kSurfaceCount> frozen_at_{};
   std::vector<SensorFault> sensor_fault_;
-  Eigen::VectorXd stuck_value_, noise_sigma_, noise_bias_;
+  Eigen::VectorXd fault_value_, noise_sigma_, noise_bias_;  // fault_value_: stuck value or bias
   SensorFrame frame_;
   ExcitationSettings excitation_;
   bool excitation_enabled_ = true;

@@ -41,6 +41,10 @@ TEST(PlantScenario, BadScenariosGiveClearErrors) {
             std::string::npos);
   EXPECT_NE(error_of("{\"damage\": \"left:2\"}").find("damage: expected none, left:LOSS"),
             std::string::npos);
+  EXPECT_NE(error_of("{\"events\": [{\"time_s\": 1, \"type\": \"sensor_bias\", \"channel\": "
+                     "\"cg_q\"}]}")
+                .find("events[0].value: missing"),
+            std::string::npos);
   // Channel names are checked against the aircraft when the run is set up.
   auto s = parse_scenario(
       "{\"events\": [{\"time_s\": 1, \"type\": \"sensor_nan\", \"channel\": \"cg_zz\"}]}",
@@ -74,6 +78,24 @@ TEST(PlantScenario, EventsHappenAtTheirTime) {
     const std::string expected = t < 6.0 - 1e-9 ? "full-stores" : "asymmetric-store";
     EXPECT_EQ(sim.model().configuration, expected);
     EXPECT_EQ(sim.model().damage.wing, t < 8.0 - 1e-9 ? DamagedWing::none : DamagedWing::left);
+  }
+}
+
+TEST(PlantScenario, ABiasEventOffsetsItsChannelUntilRestored) {
+  const std::string text =
+      "{\"events\": [{\"time_s\": 0.4, \"type\": \"sensor_bias\", \"channel\": \"cg_q\", "
+      "\"value\": 0.03}, {\"time_s\": 0.8, \"type\": \"sensor_restore\", \"channel\": "
+      "\"cg_q\"}]}";
+  auto biased = parse_scenario(text, "run.json");
+  ASSERT_TRUE(biased.ok()) << biased.error().message;
+  auto a = ScenarioRunner::create(reference_aircraft_config(), *biased);
+  auto b = ScenarioRunner::create(reference_aircraft_config(), *parse_scenario("{}", "none"));
+  ASSERT_TRUE(a.ok() && b.ok());
+  const int q = a->simulator().model().output_index("cg_q");
+  for (int k = 0; k < 300; ++k) {  // 1.2 s
+    const double t = a->simulator().time();
+    const double offset = a->step({}).values(q) - b->step({}).values(q);
+    EXPECT_NEAR(offset, t >= 0.4 - 1e-9 && t < 0.8 - 1e-9 ? 0.03 : 0.0, 1e-12) << t;
   }
 }
 

@@ -180,8 +180,12 @@ TEST(PlantSimulator, SensorFaults) {
   sim.set_sensor_fault(az, SensorFault::stuck);
   const double az_stuck = sim.frame().values(az);
   sim.set_sensor_fault(p, SensorFault::nan);
+  Simulator healthy = sim;  // the same flight without the bias
+  const int r = reference_aircraft().output_index("cg_r");
+  sim.set_sensor_fault(r, SensorFault::bias, 0.25);
   for (int k = 50; k < 100; ++k) {
     const SensorFrame& f = sim.step(chirp(k * 0.004, 0.02));
+    EXPECT_DOUBLE_EQ(f.values(r), healthy.step(chirp(k * 0.004, 0.02)).values(r) + 0.25);
     EXPECT_EQ(f.valid[static_cast<std::size_t>(q)], 0);
     EXPECT_EQ(f.values(q), q_before);
     EXPECT_EQ(f.values(az), az_stuck);
