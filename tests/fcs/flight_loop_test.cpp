@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "fcs/health/channel_flags.hpp"
+#include "hal/can/bus_state_machine.hpp"
 #include "hal/can/codec.hpp"
 #include "platform/testing/allocation_counter.hpp"
 #include "tests/fcs/loop_harness.hpp"
@@ -255,6 +256,30 @@ TEST(FlightLoop, FrozenSurfaceDetectedWithin100msAndHeldOutOfAllocation) {
   EXPECT_EQ(r.surface_flags[kStabilator], 0);
   EXPECT_EQ(h.loop().counters().first_flag_step[kAileron].load(),
             static_cast<std::uint64_t>(detected));
+}
+
+// While the bus is off no command reaches an ECU (it holds the last one it got): the frozen
+// monitor must not judge the surfaces against commands that never left, or every healthy surface
+// is latched frozen when the feedback returns.
+TEST(FlightLoop, BusOffDoesNotMakeHealthySurfacesLookFrozen) {
+  LoopHarness h(test_config());
+  for (int k = 0; k < 50; ++k) {
+    drive(h, k);
+    h.step();
+  }
+  ASSERT_EQ(h.actuator_link().tap().send(hal::can::make_bus_off_frame()), hal::can::TxStatus::kOk);
+  bool was_off = false;
+  for (int k = 50; k < 250; ++k) {  // 100 ms bus-off, then 700 ms of flight
+    drive(h, k);
+    h.step();
+    was_off = was_off || (h.loop().surface_flags(0) & surface_flag::kBusOff) != 0;
+    for (std::size_t i = 0; i < kSurfaces; ++i) {
+      EXPECT_EQ(h.loop().surface_flags(i) & surface_flag::kFrozen, 0)
+          << "surface " << i << " step " << k;
+    }
+  }
+  EXPECT_TRUE(was_off);
+  EXPECT_EQ(h.loop().surface_flags(0), 0);
 }
 
 TEST(FlightLoop, SilentEcuTimesOutAndIsHeldOut) {
