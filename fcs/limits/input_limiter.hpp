@@ -24,6 +24,7 @@ class InputLimiter {
     for (std::size_t i = 0; i < kInputs; ++i) {
       prev_[i] = std::clamp(previous[i], limits_[i].min, limits_[i].max);
     }
+    delivered_ = prev_;
     sat_.fill(Saturation::kNone);
   }
 
@@ -54,12 +55,25 @@ class InputLimiter {
     }
   }
 
+  // After the send. A command that never left (bus off, link down) is not what the actuators
+  // hold: the rate limit counts from the last one that did, so the first command after an
+  // outage is within one rate step of it, not a jump by everything computed meanwhile.
+  void sent(bool delivered) {
+    if (delivered) {
+      delivered_ = prev_;
+    } else {
+      prev_ = delivered_;
+    }
+  }
+
   const std::array<Saturation, kInputs>& saturation() const { return sat_; }
   const std::array<double, kInputs>& previous() const { return prev_; }
+  const std::array<double, kInputs>& delivered() const { return delivered_; }  // last one sent
 
  private:
   std::array<InputLimit, kInputs> limits_{};
   std::array<double, kInputs> prev_{};
+  std::array<double, kInputs> delivered_{};
   std::array<Saturation, kInputs> sat_{};
   double dt_ = 0.0;
 };

@@ -25,7 +25,6 @@ void FlightLoop::start(std::int64_t now_ns) {
   std::array<double, kInputs> trim{};
   trim[kThrottle] = config_.sas.throttle_trim;
   limiter_.reset(trim);
-  delivered_.fill(0.0);
   sas_.reset();
   surface_flags_.fill(0);
   held_.fill(false);
@@ -41,6 +40,7 @@ void FlightLoop::read_actuator_health(std::int64_t now_ns) {
   std::array<double, kSurfaces> pos{};
   std::array<double, kSurfaces> rate{};
   std::array<bool, kSurfaces> fresh{};
+  std::array<double, kSurfaces> sent{};
   for (std::size_t i = 0; i < kSurfaces; ++i) {
     const hal::SurfaceFeedback& fb = bus.feedback(hal::surface_at(i));
     fresh[i] = fb.frames != feedback_frames_[i];
@@ -50,10 +50,12 @@ void FlightLoop::read_actuator_health(std::int64_t now_ns) {
     }
     pos[i] = fb.position_rad;
     rate[i] = fb.rate_rad_s;
+    // What the ECU holds: a command not sent (bus off) never reached it.
+    sent[i] = limiter_.delivered()[i];
     record_.measured_position[i] = pos[i];
     record_.measured_rate[i] = rate[i];
   }
-  frozen_.update(delivered_, pos, rate, fresh);
+  frozen_.update(sent, pos, rate, fresh);
   for (std::size_t i = 0; i < kSurfaces; ++i) {
     const hal::SurfaceFeedback& fb = bus.feedback(hal::surface_at(i));
     std::uint8_t f = 0;
@@ -146,9 +148,8 @@ void FlightLoop::step(const platform::PeriodicTimer::Tick& tick) {
   }
   out_.throttle = command_[kThrottle];
   const hal::SendResult sent = ports_.actuators->send(out_);
-  if (sent == hal::SendResult::kSent) {
-    delivered_ = out_.position_rad;
-  } else {
+  limiter_.sent(sent == hal::SendResult::kSent);
+  if (sent != hal::SendResult::kSent) {
     counters_.send_failures.fetch_add(1, std::memory_order_relaxed);
   }
 

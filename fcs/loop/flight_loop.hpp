@@ -104,10 +104,6 @@ class FlightLoop {
   std::array<double, kInputs> excitation_{};
   std::array<double, kInputs> command_{};
   std::array<bool, kInputs> held_{};
-  // The surface commands last handed to the bus: what the ECUs hold. A command not sent (bus
-  // off, link down) never reached them, so the frozen monitor must not expect the surfaces to
-  // follow it.
-  std::array<double, kSurfaces> delivered_{};
   std::array<std::uint8_t, kSurfaces> surface_flags_{};
   std::array<std::uint64_t, kSurfaces> feedback_frames_{};
   std::uint64_t gain_slot_version_ = 0;

@@ -260,8 +260,9 @@ TEST(FlightLoop, FrozenSurfaceDetectedWithin100msAndHeldOutOfAllocation) {
 
 // While the bus is off no command reaches an ECU (it holds the last one it got): the frozen
 // monitor must not judge the surfaces against commands that never left, or every healthy surface
-// is latched frozen when the feedback returns.
-TEST(FlightLoop, BusOffDoesNotMakeHealthySurfacesLookFrozen) {
+// is latched frozen when the feedback returns; and the first command after the outage must be
+// within one rate step of the held one, not a jump by everything computed meanwhile.
+TEST(FlightLoop, BusOffDoesNotMakeHealthySurfacesLookFrozenNorJump) {
   LoopHarness h(test_config());
   for (int k = 0; k < 50; ++k) {
     drive(h, k);
@@ -269,10 +270,19 @@ TEST(FlightLoop, BusOffDoesNotMakeHealthySurfacesLookFrozen) {
   }
   ASSERT_EQ(h.actuator_link().tap().send(hal::can::make_bus_off_frame()), hal::can::TxStatus::kOk);
   bool was_off = false;
+  hal::ActuatorCommand held = h.last_command();
+  const double quantum = 1e-4;      // the wire's position step
   for (int k = 50; k < 250; ++k) {  // 100 ms bus-off, then 700 ms of flight
     drive(h, k);
     h.step();
     was_off = was_off || (h.loop().surface_flags(0) & surface_flag::kBusOff) != 0;
+    // What the ECUs get never moves faster than the rate limit, across the outage too.
+    for (std::size_t i = 0; i < kSurfaces; ++i) {
+      EXPECT_LE(std::fabs(h.last_command().position_rad[i] - held.position_rad[i]),
+                test_config().limits[i].rate * 0.004 + quantum)
+          << "surface " << i << " step " << k;
+    }
+    held = h.last_command();
     for (std::size_t i = 0; i < kSurfaces; ++i) {
       EXPECT_EQ(h.loop().surface_flags(i) & surface_flag::kFrozen, 0)
           << "surface " << i << " step " << k;

@@ -40,6 +40,32 @@ TEST(InputLimiter, RateThenPositionLimitWithSaturationSide) {
   EXPECT_EQ(limiter.saturation()[1], Saturation::kUpper);
 }
 
+// Commands that never left (bus off) do not move the rate limit's memory: the first one sent
+// after the outage is one rate step from the last one the actuators got.
+TEST(InputLimiter, RateCountsFromTheLastCommandSent) {
+  std::array<InputLimit, kInputs> lim{};
+  for (auto& l : lim) {
+    l = {.min = -0.5, .max = 0.5, .rate = 10.0};
+  }
+  InputLimiter limiter;
+  limiter.configure(lim, 0.01);  // 0.1 per step
+  std::array<double, kInputs> u = {0.1, 0.0, 0.0, 0.0};
+  limiter.apply(u);
+  limiter.sent(true);
+  for (int k = 0; k < 5; ++k) {  // not sent: the command wants -0.5
+    u = {-0.5, 0.0, 0.0, 0.0};
+    limiter.apply(u);
+    limiter.sent(false);
+    EXPECT_DOUBLE_EQ(u[0], 0.0);
+    EXPECT_DOUBLE_EQ(limiter.delivered()[0], 0.1);
+  }
+  u = {-0.5, 0.0, 0.0, 0.0};
+  limiter.apply(u);
+  limiter.sent(true);
+  EXPECT_DOUBLE_EQ(u[0], 0.0);  // 0.1 - one rate step, not -0.4
+  EXPECT_DOUBLE_EQ(limiter.delivered()[0], 0.0);
+}
+
 TEST(SensorValidator, FlagsEachFaultKindAndZeroesTheChannel) {
   HealthConfig hc;
   hc.sensor_stale_s = 0.01;
