@@ -16,13 +16,19 @@
 namespace midaas::fcs {
 namespace {
 
-TEST(InputLimiter, RateThenPositionLimitWithSaturationSide) {
+// Every input within +-0.5, at most 0.1 per step.
+InputLimiter limiter_of_0_1_per_step() {
   std::array<InputLimit, kInputs> lim{};
   for (auto& l : lim) {
     l = {.min = -0.5, .max = 0.5, .rate = 10.0};
   }
   InputLimiter limiter;
-  limiter.configure(lim, 0.01);  // 0.1 per step
+  limiter.configure(lim, 0.01);
+  return limiter;
+}
+
+TEST(InputLimiter, RateThenPositionLimitWithSaturationSide) {
+  InputLimiter limiter = limiter_of_0_1_per_step();
   std::array<double, kInputs> u = {0.05, 1.0, -1.0, 0.0};
   limiter.apply(u);
   EXPECT_DOUBLE_EQ(u[0], 0.05);
@@ -43,12 +49,7 @@ TEST(InputLimiter, RateThenPositionLimitWithSaturationSide) {
 // Commands that never left (bus off) do not move the rate limit's memory: the first one sent
 // after the outage is one rate step from the last one the actuators got.
 TEST(InputLimiter, RateCountsFromTheLastCommandSent) {
-  std::array<InputLimit, kInputs> lim{};
-  for (auto& l : lim) {
-    l = {.min = -0.5, .max = 0.5, .rate = 10.0};
-  }
-  InputLimiter limiter;
-  limiter.configure(lim, 0.01);  // 0.1 per step
+  InputLimiter limiter = limiter_of_0_1_per_step();
   std::array<double, kInputs> u = {0.1, 0.0, 0.0, 0.0};
   limiter.apply(u);
   limiter.sent(true);
