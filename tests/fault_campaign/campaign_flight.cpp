@@ -1,0 +1,482 @@
+#include "tests/fault_campaign/campaign_flight.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <memory>
+
+#include "fcs/config/fcs_config.hpp"
+#include "fcs/health/channel_flags.hpp"
+#include "fcs/loop/flight_loop.hpp"
+#include "hal/can/bus_state_machine.hpp"
+#include "hal/can/can_actuator_bus.hpp"
+#include "hal/can/can_ecu_bus.hpp"
+#include "hal/can/codec.hpp"
+#include "hal/can/faulty_frame_transport.hpp"
+#include "hal/can/frame_profile.hpp"
+#include "hal/can/loopback_frame_bus.hpp"
+#include "hal/loopback/loopback_links.hpp"
+#include "plant_sim/aircraft/reference_aircraft.hpp"
+#include "plant_sim/node/plant_station.hpp"
+#include "plant_sim/sim/scenario.hpp"
+#include "platform/timing/periodic_timer.hpp"
+#include "platform/timing/stepped_clock.hpp"
+#include "tests/fault_campaign/lossy_sensor_sink.hpp"
+
+namespace midaas::campaign {
+namespace {
+
+namespace can = hal::can;
+using fcs::TelemetryRecord;
+
+std::vector<Expectation> expectations(const fcs::FcsConfig& c) {
+  const auto steps = [&](double s) {
+    return static_cast<std::int64_t>(std::ceil(s / c.loop.period_s - 1e-9));
+  };
+  const std::int64_t timeout = steps(c.health.feedback_timeout_s) + 2;
+  std::vector<Expectation> e(kFaultKinds);
+  const auto set = [&](FaultKind k, Expectation x) { e[static_cast<std::size_t>(k)] = x; };
+  set(FaultKind::kFeedbackLoss, {true, timeout, "surface_flags kFeedbackTimeout"});
+  set(FaultKind::kFeedbackCorrupt, {true, 1, "bus_dropped (CRC)"});
+  set(FaultKind::kFeedbackDelay, {true, timeout, "surface_flags kFeedbackTimeout"});
+  set(FaultKind::kCommandCorrupt, {true, 1, "ECU drop_crc (plant side only)"});
+  set(FaultKind::kCommandLoss, {false, 1, "none: ECU accepts a counter gap <= 3"});
+  set(FaultKind::kBusOff, {true, 1, "bus_state, surface_flags kBusOff"});
+  set(FaultKind::kSampleDrop, {true, 1, "sensor_age_ns > 0 (kStale past 20 ms)"});
+  set(FaultKind::kSensorNan, {true, 2, "sensor_flags kNotFinite"});
+  set(FaultKind::kSensorStuck, {false, 2, "none: no stuck-channel check"});
+  set(FaultKind::kSensorBias, {false, 2, "none: no analytic redundancy"});
+  set(FaultKind::kSurfaceFrozen,
+      {true, steps(0.1), "surface_flags kFrozen (bound from the command's motion)"});
+  set(FaultKind::kGainRefused, {true, 1, "gains_rejected, gain_version kept"});
+  set(FaultKind::kGainNotFinite, {true, 1, "gains_rejected, gain_version kept"});
+  set(FaultKind::kGainMisShaped, {true, 1, "gains_rejected, gain_version kept"});
+  return e;
+}
+
+// The bias a sensor fault adds: a few times the channel's normal motion, by quantity.
+double bias_for(const plant::AircraftModel& m, std::size_t channel, double sign) {
+  const int q = m.channels[channel].quantity_index;
+  return sign * (q < 3 ? 0.02 : (q < 6 ? 0.5 : 2.0));  // rad/s, m/s, m/s^2
+}
+
+void add_sensor_events(plant::Scenario& s, const std::vector<Fault>& faults,
+                       const plant::AircraftModel& m, double period) {
+  using T = plant::ScenarioEvent::Type;
+  for (const Fault& f : faults) {
+    plant::ScenarioEvent on;
+    on.time_s = static_cast<double>(f.step) * period;
+    on.field = "campaign";
+    plant::ScenarioEvent off = on;
+    off.time_s = static_cast<double>(f.step + f.duration) * period;
+    switch (f.kind) {
+      case FaultKind::kSensorNan:
+      case FaultKind::kSensorStuck:
+      case FaultKind::kSensorBias:
+        on.type = f.kind == FaultKind::kSensorNan     ? T::sensor_nan
+                  : f.kind == FaultKind::kSensorStuck ? T::sensor_stuck
+                                                      : T::sensor_bias;
+        on.channel = m.channels[f.target].name;
+        if (f.kind == FaultKind::kSensorBias)
+          on.value = bias_for(m, f.target, f.sign);
+        off.type = T::sensor_restore;
+        off.channel = on.channel;
+        break;
+      case FaultKind::kSurfaceFrozen:
+        on.type = T::freeze_surface;  // where it stands
+        on.surface = static_cast<plant::Surface>(f.target);
+        off.type = T::release_surface;
+        off.surface = on.surface;
+        break;
+      default:
+        continue;
+    }
+    s.events.push_back(on);
+    s.events.push_back(off);
+  }
+  std::stable_sort(s.events.begin(), s.events.end(),
+                   [](const auto& a, const auto& b) { return a.time_s < b.time_s; });
+}
+
+class CampaignRig {
+ public:
+  CampaignRig(const fcs::FcsConfig& config, plant::node::PlantStation station,
+              const std::vector<Fault>& faults, CampaignResult& result)
+      : config_(config),
+        station_(std::move(station)),
+        result_(result),
+        period_ns_(static_cast<std::int64_t>(std::llround(config.loop.period_s * 1e9))),
+        timer_(clock_, platform::Nanoseconds(period_ns_)),
+        fcs_bus_(bus_.endpoint(0), can::CanBusConfig{}),
+        faulty_(bus_.endpoint(1), clock_),
+        ecu_(faulty_, can::CanBusConfig{}),
+        tap_(bus_.endpoint(2)),
+        sensors_out_(sensors_.sink()),
+        slot_(std::make_unique<fcs::GainSlot>()),
+        ring_(std::make_unique<fcs::TelemetryRing>()) {
+    for (std::size_t i = 0; i < faults.size(); ++i) {
+      const std::int64_t next =
+          i + 1 < faults.size() ? faults[i + 1].step : std::numeric_limits<std::int64_t>::max();
+      result_.detections.push_back({faults[i], next, -1, -1});
+    }
+    fcs::LoopPorts ports;
+    ports.actuators = &fcs_bus_;
+    ports.sensors = &sensors_.source();
+    ports.pilot = &pilot_.source();
+    ports.gains = slot_.get();
+    ports.telemetry = ring_.get();
+    ports.clock = &clock_;
+    loop_ = std::make_unique<fcs::FlightLoop>(config_, ports);
+  }
+
+  void fly(std::int64_t steps) {
+    timer_.start(platform::Nanoseconds{0});
+    loop_->start(0);
+    publish_good_set();
+    for (std::int64_t k = 0; k < steps; ++k) {
+      const std::int64_t t_ns = timer_.deadline(timer_.next_step()).count();
+      inject_due(k);
+      station_.publish(sensors_out_, &pilot_.sink(), ecu_, t_ns);
+      loop_->step(timer_.wait_next());
+      const bool got = station_.receive(ecu_, t_ns);
+      station_.advance();
+      ring_->drain([&](const TelemetryRecord& r) { check(r, k, got); });
+    }
+    const fcs::LoopCounters& n = loop_->counters();
+    if (n.steps.load() != static_cast<std::uint64_t>(steps) || n.missed_periods.load() != 0 ||
+        n.telemetry_dropped.load() != 0) {
+      fail(steps, "loop counters: " + std::to_string(n.steps.load()) + " steps, " +
+                      std::to_string(n.missed_periods.load()) + " missed periods, " +
+                      std::to_string(n.telemetry_dropped.load()) + " records dropped");
+    }
+    if (records_ != steps)
+      fail(steps, "telemetry held " + std::to_string(records_) + " records");
+    if (withheld_budget_ != 0)
+      fail(steps, std::to_string(withheld_budget_) + " damaged command frames never withheld");
+    const auto crc = [&](FaultKind kind) {
+      std::uint64_t n = 0;
+      for (const Detection& d : result_.detections)
+        n += d.fault.kind == kind ? d.fault.frames : 0;
+      return n;
+    };
+    if (ecu_.stats().drop_crc != crc(FaultKind::kCommandCorrupt))
+      fail(steps, "ECU refused " + std::to_string(ecu_.stats().drop_crc) + " command frames");
+    if (fcs_bus_.stats().drop_crc != crc(FaultKind::kFeedbackCorrupt))
+      fail(steps, "flight bus refused " + std::to_string(fcs_bus_.stats().drop_crc) + " frames");
+    const plant::node::FlightTruth truth = station_.truth();
+    result_.flight_stable = truth.stable;
+    if (!truth.stable)
+      fail(steps, "flight not stable: " + truth.verdict);
+  }
+
+ private:
+  void fail(std::int64_t step, const std::string& what) {
+    if (result_.failures.size() < 40)
+      result_.failures.push_back("step " + std::to_string(step) + ": " + what);
+  }
+
+  // A set shaped for the loop, under a new version, all gains zero.
+  fcs::GainSet& stage_set() {
+    staged_ = fcs::GainSet{};
+    staged_.version = ++version_;
+    staged_.inputs = static_cast<std::uint16_t>(fcs::kInputs);
+    staged_.sensors = static_cast<std::uint16_t>(config_.loop.sensor_count);
+    staged_.valid = true;
+    return staged_;
+  }
+
+  // A zero-gain set is inside every envelope (it is the SAS the envelope judges against): the
+  // loop must adopt it.
+  void publish_good_set() {
+    good_version_ = stage_set().version;
+    ++result_.good_sets;
+    slot_->publish(staged_);
+  }
+
+  // What reaches the slot when a cycle goes wrong: a set its envelope refused (marked not valid,
+  // and far outside any gain bound), one with a NaN gain marked valid, one sized for another
+  // sensor count.
+  void publish_bad_set(FaultKind kind) {
+    fcs::GainSet& g = stage_set();
+    if (kind == FaultKind::kGainRefused) {
+      g.valid = false;
+      g.at(0, 0) = 1.0e3;
+    } else if (kind == FaultKind::kGainNotFinite) {
+      g.at(1, 7) = std::nan("");
+    } else {
+      g.sensors = static_cast<std::uint16_t>(g.sensors - 1);
+    }
+    ++result_.bad_sets;
+    slot_->publish(g);
+  }
+
+  void inject_due(std::int64_t k) {
+    for (Detection& d : result_.detections) {
+      const Fault& f = d.fault;
+      if (f.step == k + 100 &&
+          (f.kind == FaultKind::kGainRefused || f.kind == FaultKind::kGainNotFinite ||
+           f.kind == FaultKind::kGainMisShaped)) {
+        publish_good_set();  // a good set before each bad one: there is something to keep
+      }
+      if (f.step != k)
+        continue;
+      before_[&d - result_.detections.data()] = {last_, ecu_.stats().drop_crc};
+      const std::uint32_t fb = can::profile::feedback_id(hal::surface_at(f.target));
+      switch (f.kind) {
+        case FaultKind::kFeedbackLoss:
+          faulty_.inject({.kind = can::FrameFaultKind::kDrop, .id = fb, .frames = f.frames});
+          break;
+        case FaultKind::kFeedbackCorrupt:
+          faulty_.inject({.kind = can::FrameFaultKind::kCorrupt,
+                          .id = fb,
+                          .frames = f.frames,
+                          .byte = f.byte,
+                          .bit = f.bit});
+          break;
+        case FaultKind::kFeedbackDelay:
+          faulty_.inject({.kind = can::FrameFaultKind::kDelay,
+                          .id = fb,
+                          .frames = 1,
+                          .delay_ns = f.duration * period_ns_});
+          break;
+        case FaultKind::kCommandCorrupt:
+        case FaultKind::kCommandLoss:
+          faulty_.inject({.kind = f.kind == FaultKind::kCommandLoss ? can::FrameFaultKind::kDrop
+                                                                    : can::FrameFaultKind::kCorrupt,
+                          .direction = can::FrameDirection::kReceive,
+                          .id = can::profile::kCommandId,
+                          .frames = f.frames,
+                          .byte = f.byte,
+                          .bit = f.bit});
+          withheld_budget_ += f.frames;
+          break;
+        case FaultKind::kBusOff:
+          tap_.send(can::make_bus_off_frame());
+          break;
+        case FaultKind::kSampleDrop:
+          sensors_out_.lose(f.frames);
+          break;
+        case FaultKind::kGainRefused:
+        case FaultKind::kGainNotFinite:
+        case FaultKind::kGainMisShaped:
+          publish_bad_set(f.kind);
+          break;
+        case FaultKind::kSensorNan:
+        case FaultKind::kSensorStuck:
+        case FaultKind::kSensorBias:
+        case FaultKind::kSurfaceFrozen:
+          break;  // scenario events, in the plant
+      }
+    }
+  }
+
+  struct Before {
+    TelemetryRecord record;
+    std::uint64_t ecu_drop_crc = 0;
+  };
+
+  bool shows(const Detection& d, const Before& b, const TelemetryRecord& r) const {
+    const Fault& f = d.fault;
+    const auto rose = [&](std::uint8_t now, std::uint8_t then, std::uint8_t bit) {
+      return (now & bit) != 0 && (then & bit) == 0;
+    };
+    const std::size_t s = f.target < fcs::kSurfaces ? f.target : 0;
+    switch (f.kind) {
+      case FaultKind::kFeedbackLoss:
+      case FaultKind::kFeedbackDelay:
+        return rose(r.surface_flags[s], b.record.surface_flags[s],
+                    fcs::surface_flag::kFeedbackTimeout);
+      case FaultKind::kFeedbackCorrupt:
+        return r.bus_dropped > b.record.bus_dropped;
+      case FaultKind::kCommandCorrupt:
+        return ecu_.stats().drop_crc > b.ecu_drop_crc;
+      case FaultKind::kBusOff:
+        return r.bus_state == static_cast<std::uint8_t>(hal::BusState::kBusOff) &&
+               rose(r.surface_flags[0], b.record.surface_flags[0], fcs::surface_flag::kBusOff);
+      case FaultKind::kSampleDrop:
+        return r.sensor_age_ns > 0;
+      case FaultKind::kSensorNan:
+        return (r.sensor_flags[f.target] & fcs::sensor_flag::kNotFinite) != 0;
+      case FaultKind::kCommandLoss:
+        return false;  // nothing records a lost command frame (see the expectation)
+      case FaultKind::kSensorStuck:
+      case FaultKind::kSensorBias:
+        return r.sensor_flags[f.target] != 0;  // any check that ever flags the channel
+      case FaultKind::kSurfaceFrozen:
+        return rose(r.surface_flags[s], b.record.surface_flags[s], fcs::surface_flag::kFrozen);
+      case FaultKind::kGainRefused:
+      case FaultKind::kGainNotFinite:
+      case FaultKind::kGainMisShaped:
+        return r.gains_rejected > b.record.gains_rejected;
+    }
+    return false;
+  }
+
+  // A frozen surface can be told from a healthy one only while it is frozen and its command
+  // moves. Observable here: away from where it froze by twice the monitor's position threshold,
+  // faster than twice its rate threshold, for its window plus the nominal actuator's lag
+  // (1 / (zeta wn), the time the monitor's model needs to follow the command).
+  bool freeze_observable(const Detection& d, const TelemetryRecord& before,
+                         const TelemetryRecord& r, std::int64_t k) {
+    const std::size_t s = d.fault.target;
+    const fcs::HealthConfig& h = config_.health;
+    const double rate = std::fabs(r.command[s] - last_.command[s]) / config_.loop.period_s;
+    const bool moving =
+        k < d.fault.step + d.fault.duration &&
+        std::fabs(r.command[s] - before.measured_position[s]) > 2.0 * h.frozen_position_threshold &&
+        rate > 2.0 * h.frozen_rate_threshold;
+    moving_steps_[s] = moving ? moving_steps_[s] + 1 : 0;
+    const double lag_s = 1.0 / (h.actuator_damping * h.actuator_bandwidth_rad_s);
+    return moving_steps_[s] * config_.loop.period_s >= h.frozen_window_s + lag_s - 1e-9;
+  }
+
+  bool frozen_by_campaign(std::size_t surface, std::int64_t k) const {
+    return std::any_of(result_.detections.begin(), result_.detections.end(), [&](const auto& d) {
+      return d.fault.kind == FaultKind::kSurfaceFrozen && d.fault.target == surface &&
+             d.fault.step <= k;
+    });
+  }
+
+  void check_command(const TelemetryRecord& r, std::int64_t k, bool got) {
+    for (std::size_t i = 0; i < fcs::kInputs; ++i) {
+      const fcs::InputLimit& l = config_.limits[i];
+      if (!(r.command[i] >= l.min && r.command[i] <= l.max))
+        fail(k, "command " + std::to_string(i) + " = " + std::to_string(r.command[i]));
+    }
+    if (got) {
+      ++result_.commands_applied;
+      const hal::ActuatorCommand& c = station_.held_command();
+      for (std::size_t i = 0; i < fcs::kSurfaces; ++i) {
+        if (c.position_rad[i] != can::quantize_command_position(r.command[i]))
+          fail(k, "the ECU applied a command the loop did not send");
+      }
+      if (c.throttle != can::quantize_throttle(r.command[fcs::kThrottle]))
+        fail(k, "the ECU applied a throttle the loop did not send");
+      return;
+    }
+    ++result_.commands_withheld;
+    if (r.send_result != static_cast<std::uint8_t>(hal::SendResult::kSent))
+      return;  // not sent (bus-off): nothing to apply
+    if (withheld_budget_ == 0) {
+      fail(k, "a command sent was not applied and no fault explains it");
+      return;
+    }
+    --withheld_budget_;
+  }
+
+  void check(const TelemetryRecord& r, std::int64_t k, bool got) {
+    ++records_;
+    if (r.step != static_cast<std::uint64_t>(k) || r.lateness_ns != 0 || r.missed_periods != 0)
+      fail(k, "step " + std::to_string(r.step) + " late or out of order");
+    check_command(r, k, got);
+    if (r.gain_version != good_version_ && r.gain_version != 0)
+      fail(k, "gain version " + std::to_string(r.gain_version) + " in force is not a good set");
+    else if (r.gain_version != good_version_)
+      fail(k, "good set " + std::to_string(good_version_) + " not adopted");
+    // A frozen flag latches and takes the surface out of the control laws: it may rise only on a
+    // surface the campaign froze.
+    for (std::size_t i = 0; i < fcs::kSurfaces; ++i) {
+      const bool rose = (r.surface_flags[i] & fcs::surface_flag::kFrozen) != 0 &&
+                        (last_.surface_flags[i] & fcs::surface_flag::kFrozen) == 0;
+      if (rose && !frozen_by_campaign(i, k))
+        fail(k, "surface " + std::to_string(i) + " flagged frozen, none was frozen");
+    }
+    for (std::size_t i = 0; i < result_.detections.size(); ++i) {
+      Detection& d = result_.detections[i];
+      // Evidence counts until the next fault starts, or its bound has run out.
+      const std::int64_t bound =
+          result_.expectations[static_cast<std::size_t>(d.fault.kind)].bound_steps;
+      const std::int64_t end =
+          std::max(d.until_step, d.observable_step >= 0 ? d.observable_step + bound + 1 : 0);
+      if (d.fault.step > k || k >= end || d.detected_step >= 0)
+        continue;
+      const auto b = before_.find(i);
+      if (d.observable_step < 0 && b != before_.end() &&
+          (d.fault.kind != FaultKind::kSurfaceFrozen ||
+           freeze_observable(d, b->second.record, r, k)))
+        d.observable_step = k;
+      if (b != before_.end() && shows(d, b->second, r))
+        d.detected_step = k;
+    }
+    last_ = r;
+  }
+
+  fcs::FcsConfig config_;
+  plant::node::PlantStation station_;
+  CampaignResult& result_;
+  std::int64_t period_ns_;
+  platform::SteppedClock clock_;
+  platform::PeriodicTimer timer_;
+  can::LoopbackFrameBus bus_;
+  can::CanActuatorBus fcs_bus_;
+  can::FaultyFrameTransport faulty_;
+  can::CanEcuBus ecu_;
+  can::FrameTransport& tap_;
+  hal::loopback::LoopbackSensorLink sensors_;
+  LossySensorSink sensors_out_;
+  hal::loopback::LoopbackPilotLink pilot_;
+  std::unique_ptr<fcs::GainSlot> slot_;
+  std::unique_ptr<fcs::TelemetryRing> ring_;
+  std::unique_ptr<fcs::FlightLoop> loop_;
+  fcs::GainSet staged_{};
+  std::uint64_t version_ = 0;
+  std::uint64_t good_version_ = 0;
+  std::uint64_t withheld_budget_ = 0;  // command frames damaged on the way, not yet withheld
+  std::int64_t records_ = 0;
+  std::array<int, fcs::kSurfaces> moving_steps_{};
+  TelemetryRecord last_{};
+  std::map<std::size_t, Before> before_;
+};
+
+}  // namespace
+
+CampaignResult fly_campaign(const CampaignOptions& o) {
+  CampaignResult result;
+  auto config = fcs::load_fcs_config(MIDAAS_FCS_DEFAULT_CONFIG);
+  auto scenario = plant::load_scenario(MIDAAS_PLANT_SCENARIO_DIR "/tracking_task.json");
+  if (!config.ok() || !scenario.ok()) {
+    result.failures.push_back(config.ok() ? scenario.error().message : config.error().message);
+    return result;
+  }
+  const double period = config->loop.period_s;
+  result.period_s = period;
+  result.steps = static_cast<std::int64_t>(std::llround(o.seconds / period));
+  result.expectations = expectations(config.value());
+  ScheduleOptions so;
+  so.seed = o.seed;
+  so.steps = result.steps;
+  so.channels = config->loop.sensor_count;
+  const std::vector<Fault> faults = make_schedule(so);
+  scenario->options.rate_hz = 1.0 / period;
+  // Pedal steps too: a frozen surface shows only when its command moves, and the tracking task
+  // moves the rudder with one doublet.
+  plant::PilotSegment pedal;
+  pedal.type = plant::PilotSegment::Type::tracking;
+  pedal.axis = plant::PilotAxis::yaw;
+  pedal.start_s = 3.0;
+  pedal.end_s = o.seconds;
+  pedal.amplitude = 0.1;
+  pedal.hold_min_s = 0.4;
+  pedal.hold_max_s = 1.0;
+  scenario->pilot.push_back(pedal);
+  const plant::AircraftConfig aircraft = plant::reference_aircraft_config();
+  add_sensor_events(scenario.value(), faults, plant::reference_aircraft(), period);
+  plant::node::StationOptions st;
+  st.throttle_trim = config->sas.throttle_trim;
+  st.roll_rate_per_stick = config->sas.roll.stick_to_rate;
+  st.pitch_rate_per_stick = config->sas.pitch.stick_to_rate;
+  auto station =
+      plant::node::PlantStation::create(aircraft, std::move(scenario).value(), "", "", st);
+  if (!station.ok()) {
+    result.failures.push_back(station.error().message);
+    return result;
+  }
+  auto rig =
+      std::make_unique<CampaignRig>(config.value(), std::move(station).value(), faults, result);
+  rig->fly(result.steps);
+  return result;
+}
+
+}  // namespace midaas::campaign
