@@ -67,8 +67,8 @@ class InputLimiter {
   }
 
   const std::array<Saturation, kInputs>& saturation() const { return sat_; }
+  // The rate limit's memory: after sent(), the last command that left.
   const std::array<double, kInputs>& previous() const { return prev_; }
-  const std::array<double, kInputs>& delivered() const { return delivered_; }  // last one sent
 
  private:
   std::array<InputLimit, kInputs> limits_{};

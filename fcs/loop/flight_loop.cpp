@@ -50,8 +50,8 @@ void FlightLoop::read_actuator_health(std::int64_t now_ns) {
     }
     pos[i] = fb.position_rad;
     rate[i] = fb.rate_rad_s;
-    // What the ECU holds: a command not sent (bus off) never reached it.
-    sent[i] = limiter_.delivered()[i];
+    // The last command sent: what the ECU holds (InputLimiter::sent()).
+    sent[i] = limiter_.previous()[i];
     record_.measured_position[i] = pos[i];
     record_.measured_rate[i] = rate[i];
   }

@@ -72,7 +72,7 @@ int report(const CampaignResult& r) {
 
 int main(int argc, char** argv) {
   midaas::campaign::CampaignOptions o;
-  o.seed = 20261220;
+  o.seed = 20;  // one whose bus-offs come while surfaces move fast (see README.md)
   for (int i = 1; i + 1 < argc; i += 2) {
     if (std::strcmp(argv[i], "--seed") == 0) {
       o.seed = std::strtoull(argv[i + 1], nullptr, 10);

@@ -58,13 +58,13 @@ TEST(InputLimiter, RateCountsFromTheLastCommandSent) {
     limiter.apply(u);
     limiter.sent(false);
     EXPECT_DOUBLE_EQ(u[0], 0.0);
-    EXPECT_DOUBLE_EQ(limiter.delivered()[0], 0.1);
+    EXPECT_DOUBLE_EQ(limiter.previous()[0], 0.1);
   }
   u = {-0.5, 0.0, 0.0, 0.0};
   limiter.apply(u);
   limiter.sent(true);
   EXPECT_DOUBLE_EQ(u[0], 0.0);  // 0.1 - one rate step, not -0.4
-  EXPECT_DOUBLE_EQ(limiter.delivered()[0], 0.0);
+  EXPECT_DOUBLE_EQ(limiter.previous()[0], 0.0);
 }
 
 TEST(SensorValidator, FlagsEachFaultKindAndZeroesTheChannel) {
