@@ -20,9 +20,9 @@
 #include "hal/loopback/loopback_links.hpp"
 #include "plant_sim/aircraft/reference_aircraft.hpp"
 #include "plant_sim/node/plant_station.hpp"
-#include "plant_sim/sim/scenario.hpp"
 #include "platform/timing/periodic_timer.hpp"
 #include "platform/timing/stepped_clock.hpp"
+#include "tests/fault_campaign/fault_events.hpp"
 #include "tests/fault_campaign/lossy_sensor_sink.hpp"
 
 namespace midaas::campaign {
@@ -30,75 +30,6 @@ namespace {
 
 namespace can = hal::can;
 using fcs::TelemetryRecord;
-
-std::vector<Expectation> expectations(const fcs::FcsConfig& c) {
-  const auto steps = [&](double s) {
-    return static_cast<std::int64_t>(std::ceil(s / c.loop.period_s - 1e-9));
-  };
-  const std::int64_t timeout = steps(c.health.feedback_timeout_s) + 2;
-  std::vector<Expectation> e(kFaultKinds);
-  const auto set = [&](FaultKind k, Expectation x) { e[static_cast<std::size_t>(k)] = x; };
-  set(FaultKind::kFeedbackLoss, {true, timeout, "surface_flags kFeedbackTimeout"});
-  set(FaultKind::kFeedbackCorrupt, {true, 1, "bus_dropped (CRC)"});
-  set(FaultKind::kFeedbackDelay, {true, timeout, "surface_flags kFeedbackTimeout"});
-  set(FaultKind::kCommandCorrupt, {true, 1, "ECU drop_crc (plant side only)"});
-  set(FaultKind::kCommandLoss, {false, 1, "none: ECU accepts a counter gap <= 3"});
-  set(FaultKind::kBusOff, {true, 1, "bus_state, surface_flags kBusOff"});
-  set(FaultKind::kSampleDrop, {true, 1, "sensor_age_ns > 0 (kStale past 20 ms)"});
-  set(FaultKind::kSensorNan, {true, 2, "sensor_flags kNotFinite"});
-  set(FaultKind::kSensorStuck, {false, 2, "none: no stuck-channel check"});
-  set(FaultKind::kSensorBias, {false, 2, "none: no analytic redundancy"});
-  set(FaultKind::kSurfaceFrozen,
-      {true, steps(0.1), "surface_flags kFrozen (bound from the command's motion)"});
-  set(FaultKind::kGainRefused, {true, 1, "gains_rejected, gain_version kept"});
-  set(FaultKind::kGainNotFinite, {true, 1, "gains_rejected, gain_version kept"});
-  set(FaultKind::kGainMisShaped, {true, 1, "gains_rejected, gain_version kept"});
-  return e;
-}
-
-// The bias a sensor fault adds: a few times the channel's normal motion, by quantity.
-double bias_for(const plant::AircraftModel& m, std::size_t channel, double sign) {
-  const int q = m.channels[channel].quantity_index;
-  return sign * (q < 3 ? 0.02 : (q < 6 ? 0.5 : 2.0));  // rad/s, m/s, m/s^2
-}
-
-void add_sensor_events(plant::Scenario& s, const std::vector<Fault>& faults,
-                       const plant::AircraftModel& m, double period) {
-  using T = plant::ScenarioEvent::Type;
-  for (const Fault& f : faults) {
-    plant::ScenarioEvent on;
-    on.time_s = static_cast<double>(f.step) * period;
-    on.field = "campaign";
-    plant::ScenarioEvent off = on;
-    off.time_s = static_cast<double>(f.step + f.duration) * period;
-    switch (f.kind) {
-      case FaultKind::kSensorNan:
-      case FaultKind::kSensorStuck:
-      case FaultKind::kSensorBias:
-        on.type = f.kind == FaultKind::kSensorNan     ? T::sensor_nan
-                  : f.kind == FaultKind::kSensorStuck ? T::sensor_stuck
-                                                      : T::sensor_bias;
-        on.channel = m.channels[f.target].name;
-        if (f.kind == FaultKind::kSensorBias)
-          on.value = bias_for(m, f.target, f.sign);
-        off.type = T::sensor_restore;
-        off.channel = on.channel;
-        break;
-      case FaultKind::kSurfaceFrozen:
-        on.type = T::freeze_surface;  // where it stands
-        on.surface = static_cast<plant::Surface>(f.target);
-        off.type = T::release_surface;
-        off.surface = on.surface;
-        break;
-      default:
-        continue;
-    }
-    s.events.push_back(on);
-    s.events.push_back(off);
-  }
-  std::stable_sort(s.events.begin(), s.events.end(),
-                   [](const auto& a, const auto& b) { return a.time_s < b.time_s; });
-}
 
 class CampaignRig {
  public:
@@ -462,7 +393,7 @@ CampaignResult fly_campaign(const CampaignOptions& o) {
   pedal.hold_max_s = 1.0;
   scenario->pilot.push_back(pedal);
   const plant::AircraftConfig aircraft = plant::reference_aircraft_config();
-  add_sensor_events(scenario.value(), faults, plant::reference_aircraft(), period);
+  add_plant_events(scenario.value(), faults, plant::reference_aircraft(), period);
   plant::node::StationOptions st;
   st.throttle_trim = config->sas.throttle_trim;
   st.roll_rate_per_stick = config->sas.roll.stick_to_rate;

@@ -10,16 +10,10 @@
 #include <string>
 #include <vector>
 
+#include "tests/fault_campaign/fault_expectations.hpp"
 #include "tests/fault_campaign/fault_schedule.hpp"
 
 namespace midaas::campaign {
-
-// What must show a fault, and how soon.
-struct Expectation {
-  bool detectable = true;        // false: the product has no detection for it (a finding)
-  std::int64_t bound_steps = 1;  // from the step it becomes observable
-  std::string evidence;          // the telemetry field (or why nothing shows)
-};
 
 struct Detection {
   Fault fault;
@@ -45,7 +39,7 @@ struct CampaignResult {
 
 struct CampaignOptions {
   std::uint64_t seed = 1;
-  double seconds = 90.0;
+  double seconds = 120.0;
 };
 
 CampaignResult fly_campaign(const CampaignOptions& options);
