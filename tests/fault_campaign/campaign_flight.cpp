@@ -227,7 +227,7 @@ class CampaignRig {
         return r.bus_state == static_cast<std::uint8_t>(hal::BusState::kBusOff) &&
                rose(r.surface_flags[0], b.record.surface_flags[0], fcs::surface_flag::kBusOff);
       case FaultKind::kSampleDrop:
-        return r.sensor_age_ns > 0;
+        return r.sensor_sequence == last_.sensor_sequence;  // the same sample again
       case FaultKind::kSensorNan:
         return (r.sensor_flags[f.target] & fcs::sensor_flag::kNotFinite) != 0;
       case FaultKind::kCommandLoss:

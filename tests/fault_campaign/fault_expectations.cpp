@@ -19,7 +19,7 @@ std::vector<Expectation> expectations(const fcs::FcsConfig& c) {
   set(FaultKind::kCommandCorrupt, {true, 1, "ECU drop_crc (plant side only)"});
   set(FaultKind::kCommandLoss, {false, 1, "none: ECU accepts a counter gap <= 3"});
   set(FaultKind::kBusOff, {true, 1, "bus_state, surface_flags kBusOff"});
-  set(FaultKind::kSampleDrop, {true, 1, "sensor_age_ns > 0 (kStale past 20 ms)"});
+  set(FaultKind::kSampleDrop, {true, 1, "sensor_sequence repeats (kStale past 20 ms)"});
   set(FaultKind::kSensorNan, {true, 2, "sensor_flags kNotFinite"});
   set(FaultKind::kSensorStuck, {false, 2, "none: no stuck-channel check"});
   set(FaultKind::kSensorBias, {false, 2, "none: no analytic redundancy"});
