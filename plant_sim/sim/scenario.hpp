@@ -29,6 +29,7 @@ struct ScenarioEvent {
     sensor_bias,
     sensor_restore,
     configuration,
+    condition,
     damage
   } type = Type::freeze_surface;
   double time_s = 0;
@@ -37,6 +38,7 @@ struct ScenarioEvent {
   std::optional<double> value;  // frozen position / stuck value / bias offset
   std::string channel;          // sensor name, or "all"
   std::string configuration;
+  FlightCondition condition;  // a named one of the aircraft's, or altitude and Mach of its own
   DamageSpec damage;
 };
 
