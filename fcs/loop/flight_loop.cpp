@@ -50,6 +50,7 @@ void FlightLoop::read_actuator_health(std::int64_t now_ns) {
     }
     pos[i] = fb.position_rad;
     rate[i] = fb.rate_rad_s;
+    // The last command sent: what the ECU holds (InputLimiter::sent()).
     sent[i] = limiter_.previous()[i];
     record_.measured_position[i] = pos[i];
     record_.measured_rate[i] = rate[i];
@@ -147,6 +148,7 @@ void FlightLoop::step(const platform::PeriodicTimer::Tick& tick) {
   }
   out_.throttle = command_[kThrottle];
   const hal::SendResult sent = ports_.actuators->send(out_);
+  limiter_.sent(sent == hal::SendResult::kSent);
   if (sent != hal::SendResult::kSent) {
     counters_.send_failures.fetch_add(1, std::memory_order_relaxed);
   }
@@ -167,7 +169,9 @@ void FlightLoop::step(const platform::PeriodicTimer::Tick& tick) {
   r.gain_mode = static_cast<std::uint8_t>(blender_.mode());
   r.bus_state = static_cast<std::uint8_t>(ports_.actuators->stats().state);
   r.send_result = static_cast<std::uint8_t>(sent);
+  r.bus_dropped = ports_.actuators->stats().dropped();
   r.gain_version = blender_.version();
+  r.gains_rejected = blender_.rejected();
   r.gain_fade = blender_.fade_fraction();
   r.stick = {stick.roll, stick.pitch, stick.yaw};
   r.shaped_pilot = sas_out_.shaped_pilot;

@@ -1,7 +1,8 @@
 // The flight loop over the loopback HAL (real CAN codec, in-process frame bus) in lockstep:
 // no allocation over 10 000 steps with the HAL calls, bit-for-bit repeatability, flagged channels
 // out of G y, gain adoption at a step boundary with a fade, frozen-surface and silent-ECU
-// detection with the surface held out of the allocation, stale sensors, missed periods.
+// detection with the surface held out of the allocation, stale sensors, missed periods, refused
+// sets and damaged frames counted in the record.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,6 +12,8 @@
 #include <vector>
 
 #include "fcs/health/channel_flags.hpp"
+#include "hal/can/bus_state_machine.hpp"
+#include "hal/can/codec.hpp"
 #include "platform/testing/allocation_counter.hpp"
 #include "tests/fcs/loop_harness.hpp"
 
@@ -198,6 +201,33 @@ TEST(FlightLoop, GainAdoptedAtStepBoundaryThenFaded) {
   }
 }
 
+// A refused set and a damaged feedback frame show in the record of the step they happen in; the
+// gains in force stay those of the last good set.
+TEST(FlightLoop, RefusedSetsAndDroppedFramesAreCountedInTheRecord) {
+  LoopHarness h(test_config());
+  h.gain_slot().publish(test_gains(3));
+  for (int k = 0; k < 5; ++k) {
+    drive(h, k);
+    h.step();
+  }
+  EXPECT_EQ(h.loop().last_record().gains_rejected, 0u);
+  EXPECT_EQ(h.loop().last_record().bus_dropped, 0u);
+  GainSet nan = test_gains(4);
+  nan.at(1, 5) = std::numeric_limits<double>::quiet_NaN();
+  h.gain_slot().publish(nan);
+  hal::can::CanFrame bad = hal::can::encode_feedback({});
+  bad.data[2] ^= 0x04;  // the CRC no longer matches
+  ASSERT_EQ(h.actuator_link().tap().send(bad), hal::can::TxStatus::kOk);
+  drive(h, 5);
+  h.step();
+  EXPECT_EQ(h.loop().last_record().gains_rejected, 1u);
+  EXPECT_EQ(h.loop().last_record().gain_version, 3u);
+  EXPECT_EQ(h.loop().last_record().bus_dropped, 1u);
+  for (double c : h.loop().last_record().command) {
+    EXPECT_TRUE(std::isfinite(c));
+  }
+}
+
 TEST(FlightLoop, FrozenSurfaceDetectedWithin100msAndHeldOutOfAllocation) {
   LoopHarness h(test_config());
   h.gain_slot().publish(test_gains(1));
@@ -226,6 +256,40 @@ TEST(FlightLoop, FrozenSurfaceDetectedWithin100msAndHeldOutOfAllocation) {
   EXPECT_EQ(r.surface_flags[kStabilator], 0);
   EXPECT_EQ(h.loop().counters().first_flag_step[kAileron].load(),
             static_cast<std::uint64_t>(detected));
+}
+
+// While the bus is off no command reaches an ECU (it holds the last one it got): the frozen
+// monitor must not judge the surfaces against commands that never left, or every healthy surface
+// is latched frozen when the feedback returns; and the first command after the outage must be
+// within one rate step of the held one, not a jump by everything computed meanwhile.
+TEST(FlightLoop, BusOffDoesNotMakeHealthySurfacesLookFrozenNorJump) {
+  LoopHarness h(test_config());
+  for (int k = 0; k < 50; ++k) {
+    drive(h, k);
+    h.step();
+  }
+  ASSERT_EQ(h.actuator_link().tap().send(hal::can::make_bus_off_frame()), hal::can::TxStatus::kOk);
+  bool was_off = false;
+  hal::ActuatorCommand held = h.last_command();
+  const double quantum = 1e-4;      // the wire's position step
+  for (int k = 50; k < 250; ++k) {  // 100 ms bus-off, then 700 ms of flight
+    drive(h, k);
+    h.step();
+    was_off = was_off || (h.loop().surface_flags(0) & surface_flag::kBusOff) != 0;
+    // What the ECUs get never moves faster than the rate limit, across the outage too.
+    for (std::size_t i = 0; i < kSurfaces; ++i) {
+      EXPECT_LE(std::fabs(h.last_command().position_rad[i] - held.position_rad[i]),
+                test_config().limits[i].rate * 0.004 + quantum)
+          << "surface " << i << " step " << k;
+    }
+    held = h.last_command();
+    for (std::size_t i = 0; i < kSurfaces; ++i) {
+      EXPECT_EQ(h.loop().surface_flags(i) & surface_flag::kFrozen, 0)
+          << "surface " << i << " step " << k;
+    }
+  }
+  EXPECT_TRUE(was_off);
+  EXPECT_EQ(h.loop().surface_flags(0), 0);
 }
 
 TEST(FlightLoop, SilentEcuTimesOutAndIsHeldOut) {

@@ -16,13 +16,19 @@
 namespace midaas::fcs {
 namespace {
 
-TEST(InputLimiter, RateThenPositionLimitWithSaturationSide) {
+// Every input within +-0.5, at most 0.1 per step.
+InputLimiter limiter_of_0_1_per_step() {
   std::array<InputLimit, kInputs> lim{};
   for (auto& l : lim) {
     l = {.min = -0.5, .max = 0.5, .rate = 10.0};
   }
   InputLimiter limiter;
-  limiter.configure(lim, 0.01);  // 0.1 per step
+  limiter.configure(lim, 0.01);
+  return limiter;
+}
+
+TEST(InputLimiter, RateThenPositionLimitWithSaturationSide) {
+  InputLimiter limiter = limiter_of_0_1_per_step();
   std::array<double, kInputs> u = {0.05, 1.0, -1.0, 0.0};
   limiter.apply(u);
   EXPECT_DOUBLE_EQ(u[0], 0.05);
@@ -38,6 +44,27 @@ TEST(InputLimiter, RateThenPositionLimitWithSaturationSide) {
   EXPECT_DOUBLE_EQ(u[1], 0.5);
   EXPECT_DOUBLE_EQ(u[2], -0.5);
   EXPECT_EQ(limiter.saturation()[1], Saturation::kUpper);
+}
+
+// Commands that never left (bus off) do not move the rate limit's memory: the first one sent
+// after the outage is one rate step from the last one the actuators got.
+TEST(InputLimiter, RateCountsFromTheLastCommandSent) {
+  InputLimiter limiter = limiter_of_0_1_per_step();
+  std::array<double, kInputs> u = {0.1, 0.0, 0.0, 0.0};
+  limiter.apply(u);
+  limiter.sent(true);
+  for (int k = 0; k < 5; ++k) {  // not sent: the command wants -0.5
+    u = {-0.5, 0.0, 0.0, 0.0};
+    limiter.apply(u);
+    limiter.sent(false);
+    EXPECT_DOUBLE_EQ(u[0], 0.0);
+    EXPECT_DOUBLE_EQ(limiter.previous()[0], 0.1);
+  }
+  u = {-0.5, 0.0, 0.0, 0.0};
+  limiter.apply(u);
+  limiter.sent(true);
+  EXPECT_DOUBLE_EQ(u[0], 0.0);  // 0.1 - one rate step, not -0.4
+  EXPECT_DOUBLE_EQ(limiter.previous()[0], 0.0);
 }
 
 TEST(SensorValidator, FlagsEachFaultKindAndZeroesTheChannel) {
