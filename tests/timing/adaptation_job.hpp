@@ -1,102 +1,96 @@
 #pragma once
-// The heavy job the timing test runs on core 0 while the loop runs on core 1: the adaptation
-// thread's real work, over and over — subspace identification of an 81-sensor record
-// (midaas::ssid::identify, N = 5000, m = 4, p = 81) followed by MIDAAS synthesis on the model
-// (midaas::synthesis::synthesize). The model is the synthetic aeroelastic model of the
-// synthesis tests (5 structural modes, rigid body, 81 sensors); the record is its c2d response
-// to white excitation plus sensor noise. Rounds and failures are counted: the test asserts the
-// job ran (load was real), not what it found.
+// The load the timing test puts on core 0 while the loop runs on core 1: the flight computer's
+// real adaptation thread (adapt/adaptation AdaptationThread: SCHED_OTHER, pinned, BLAS on one
+// thread) cycling on the reference aircraft -- SSID of a 20 s, 81-sensor window, MIDAAS
+// synthesis inside the envelope on the identified model and a two-model nominal library -- fed
+// by a drain-like thread on the same core that replays a recorded window (reference_adaptation)
+// about 100x faster than the loop rate, so a new full window is due whenever a cycle ends. The
+// test asserts the thread cycled (load was real), not what it found.
 
 #include <pthread.h>
 #include <sched.h>
 
-#include <Eigen/Dense>
 #include <atomic>
+#include <chrono>
 #include <cstdint>
-#include <random>
+#include <filesystem>
+#include <memory>
+#include <optional>
 #include <thread>
+#include <vector>
 
-#include "adapt/lti/discretize.hpp"
-#include "adapt/ssid/identify.hpp"
-#include "adapt/synthesis/design/synthesize.hpp"
+#include "adapt/adaptation/adaptation_thread.hpp"
 #include "platform/core/blas_threads.hpp"
-#include "tests/synthesis/synthetic_models.hpp"
+#include "tests/support/reference_adaptation.hpp"
 
 namespace midaas::test {
 
-class AdaptationJob {
+class AdaptationJob final : public adaptation::GainPublisher {
  public:
   explicit AdaptationJob(int cpu) {
-    // OpenBLAS's own worker threads would otherwise run the job's BLAS calls on core 1 too.
     platform::set_blas_threads(1);
-    thread_ = std::thread([this, cpu] { body(cpu); });
+    ReferenceAdaptation r =
+        reference_adaptation(std::filesystem::temp_directory_path() / "midaas_timing_adaptation");
+    window_.emplace(std::move(*r.window));
+    adaptation::ThreadOptions o;
+    o.loop_period_s = r.Ts;
+    o.surfaces = window_->command.cols();
+    o.sensors = window_->y.cols();
+    o.cpu = cpu;
+    adaptation::AdaptationPorts ports;
+    ports.gains = this;
+    thread_ =
+        std::make_unique<adaptation::AdaptationThread>(r.config, std::move(*r.library), o, ports);
+    started_ = thread_->start().ok();
+    feeder_ = std::thread([this, cpu] { feed(cpu); });
   }
-  ~AdaptationJob() {
+  ~AdaptationJob() override {
     stop_.store(true);
-    thread_.join();
+    feeder_.join();
+    thread_->stop();
   }
   AdaptationJob(const AdaptationJob&) = delete;
   AdaptationJob& operator=(const AdaptationJob&) = delete;
 
-  std::uint64_t identifications() const { return identifications_.load(); }
-  std::uint64_t syntheses() const { return syntheses_.load(); }
-  std::uint64_t failures() const { return failures_.load(); }
+  bool started() const { return started_; }
+  adaptation::AdaptationCounts counts() const { return thread_->counts(); }
+  void publish(const adaptation::PublishedSet&) override {}
 
  private:
-  void body(int cpu) {
+  void feed(int cpu) {
     cpu_set_t set;
     CPU_ZERO(&set);
     CPU_SET(cpu, &set);
     pthread_setaffinity_np(pthread_self(), sizeof(set), &set);
-
-    SyntheticSpec spec;
-    spec.sensors = 81;
-    const lti::StateSpace plant = make_aeroelastic_model(spec);
-    const double ts = 0.004;
-    auto discrete = lti::c2d(plant, ts);
-    if (!discrete.ok()) {
-      failures_.fetch_add(1);
-      return;
-    }
-    const Eigen::Index n_samples = 5000;
-    Eigen::MatrixXd u(n_samples, plant.inputs());
-    Eigen::MatrixXd y(n_samples, plant.outputs());
-    std::mt19937 rng(11);
-    std::normal_distribution<double> white(0.0, 1.0);
-    Eigen::VectorXd x = Eigen::VectorXd::Zero(plant.states());
-    for (Eigen::Index k = 0; k < n_samples; ++k) {
-      for (Eigen::Index j = 0; j < u.cols(); ++j)
-        u(k, j) = 0.01 * white(rng);
-      y.row(k) = (discrete->C * x + discrete->D * u.row(k).transpose()).transpose();
-      x = discrete->A * x + discrete->B * u.row(k).transpose();
-    }
-    const double rms = std::sqrt(y.squaredNorm() / static_cast<double>(y.size()));
-    for (Eigen::Index i = 0; i < y.size(); ++i)
-      y.data()[i] += 0.01 * rms * white(rng);
-
-    ssid::IdentifyOptions id_options;
-    id_options.order = plant.states();
-    id_options.over_order_factor = 1.0;  // the full order: nothing left to take up by over-order
-    const synthesis::SynthesisOptions synth_options;
-    while (!stop_.load(std::memory_order_relaxed)) {
-      auto id = ssid::identify(ssid::io_of(u, y), ts, id_options);
-      identifications_.fetch_add(1);
-      if (!id.ok())
-        failures_.fetch_add(1);
-      if (stop_.load(std::memory_order_relaxed))
-        break;
-      auto gains = synthesis::synthesize(plant, synth_options);
-      syntheses_.fetch_add(1);
-      if (!gains.ok())
-        failures_.fetch_add(1);
+    const auto& w = *window_;
+    std::vector<double> exc(static_cast<std::size_t>(w.excitation.cols()));
+    std::vector<double> cmd(exc.size()), y(static_cast<std::size_t>(w.y.cols()));
+    const std::vector<std::uint8_t> flags(y.size(), 0);
+    for (std::int64_t k = 0; !stop_.load(std::memory_order_relaxed); ++k) {
+      const Eigen::Index row = static_cast<Eigen::Index>(k % w.samples());
+      for (std::size_t j = 0; j < exc.size(); ++j) {
+        exc[j] = w.excitation(row, static_cast<Eigen::Index>(j));
+        cmd[j] = w.command(row, static_cast<Eigen::Index>(j));
+      }
+      for (std::size_t j = 0; j < y.size(); ++j)
+        y[j] = w.y(row, static_cast<Eigen::Index>(j));
+      adaptation::LoopSample s;
+      s.time_ns = k * 4'000'000;
+      s.excitation = exc;
+      s.command = cmd;
+      s.y = y;
+      s.sensor_flags = flags;
+      thread_->feed(s);
+      if (k % 25 == 24)
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
   }
 
+  std::optional<adaptation::WindowSnapshot> window_;
+  std::unique_ptr<adaptation::AdaptationThread> thread_;
+  bool started_ = false;
   std::atomic<bool> stop_{false};
-  std::atomic<std::uint64_t> identifications_{0};
-  std::atomic<std::uint64_t> syntheses_{0};
-  std::atomic<std::uint64_t> failures_{0};
-  std::thread thread_;
+  std::thread feeder_;
 };
 
 }  // namespace midaas::test

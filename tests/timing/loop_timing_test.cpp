@@ -1,7 +1,8 @@
 // Timing of the real loop on 2 cores (label timing, ~50 s). At 250 Hz and at 1 kHz, on core 1
-// with SCHED_FIFO 80, while core 0 runs the adaptation job (subspace identification of an
-// 81-sensor record, then MIDAAS synthesis, over and over; adaptation_job.hpp) and the plant side
-// (sensor publication, ECU answers, a bus tap), we run side by side on core 1, in short slices,
+// with SCHED_FIFO 80, while core 0 runs the flight computer's real adaptation thread cycling
+// (SSID of a 20 s, 81-sensor window, MIDAAS synthesis inside the envelope; adaptation_job.hpp)
+// and the plant side (sensor publication, ECU answers, a bus tap), we run side by side on core 1,
+// in short slices,
 //   - the FlightLoop (81 sensors, SAS + a dense 3-mode-like G) over the loopback HAL (real CAN
 //     codec and buses) on the platform PeriodicTimer, and
 //   - a bare clock_nanosleep(TIMER_ABSTIME) loop (the floor the VM gives any program) on the same
@@ -419,17 +420,18 @@ void run_rate(double rate_hz, int slices, std::int64_t slice_ns, const char* nam
   std::printf(
       "%s: bare lateness p50 %.1f p99 %.1f p99.9 %.1f max %.1f us | loop lateness p50 %.1f p99 "
       "%.1f p99.9 %.1f max %.1f us | compute p50 %.1f p99 %.1f p99.9 %.1f max %.1f us | %llu "
-      "steps, %llu missed periods in %llu overruns | job: %llu identifications, %llu syntheses, "
-      "%llu failed\n",
+      "steps, %llu missed periods in %llu overruns | adaptation thread: %llu cycles (%llu "
+      "adopted, %llu refused, %llu failed)\n",
       name, us(f.bare.percentile(0.5)), us(f.bare.percentile(0.99)), us(f.bare.percentile(0.999)),
       us(f.bare.max()), us(f.loop.percentile(0.5)), us(f.loop.percentile(0.99)),
       us(f.loop.percentile(0.999)), us(f.loop.max()), us(f.compute.percentile(0.5)),
       us(f.compute.percentile(0.99)), us(f.compute.percentile(0.999)), us(f.compute.max()),
       static_cast<unsigned long long>(f.steps), static_cast<unsigned long long>(f.missed),
       static_cast<unsigned long long>(f.overruns),
-      static_cast<unsigned long long>(job.identifications()),
-      static_cast<unsigned long long>(job.syntheses()),
-      static_cast<unsigned long long>(job.failures()));
+      static_cast<unsigned long long>(job.counts().cycles),
+      static_cast<unsigned long long>(job.counts().adopted),
+      static_cast<unsigned long long>(job.counts().refused),
+      static_cast<unsigned long long>(job.counts().failed));
   std::ofstream(std::string(MIDAAS_BINARY_DIR) + "/timing_loop_" + name + ".json")
       << "{\"bare_p50_us\": " << us(f.bare.percentile(0.5))
       << ", \"bare_p99_us\": " << us(f.bare.percentile(0.99))
@@ -442,8 +444,9 @@ void run_rate(double rate_hz, int slices, std::int64_t slice_ns, const char* nam
       << ", \"compute_p50_us\": " << us(f.compute.percentile(0.5))
       << ", \"compute_p999_us\": " << us(f.compute.percentile(0.999)) << ", \"steps\": " << f.steps
       << ", \"missed\": " << f.missed << ", \"overruns\": " << f.overruns << "}\n";
-  // The load was real: the job completed identifications while the loop ran.
-  EXPECT_GE(job.identifications(), 1u);
+  // The load was real: the adaptation thread completed cycles while the loop ran.
+  EXPECT_TRUE(job.started());
+  EXPECT_GE(job.counts().cycles, 1u);
   // The loop adds no jitter of its own beyond the floor measured in the same run.
   EXPECT_LE(us(f.loop.percentile(0.5)), 1.5 * us(f.bare.percentile(0.5)) + 50.0);
   EXPECT_LE(us(f.loop.percentile(0.99)), 1.5 * us(f.bare.percentile(0.99)) + 50.0);
