@@ -13,6 +13,7 @@ turbulence, sensor noise)
 """
 import json
 import os
+import re
 import subprocess
 import sys
 
@@ -24,6 +25,21 @@ from flight_metrics import band_accel_rms  # noqa: E402
 TRACKING = os.path.join(HERE, "..", "plant_sim", "node", "scenarios", "tracking_task.json")
 FADE_S = 1.0  # fcs.json gains.fade_time_s
 UNSTABLE = 4  # midaas fly's exit status when the flight was not stable
+
+
+def adaptation_config(path):
+    """The adaptation config the flight used, over the shipped defaults (fcs/config/adaptation.json,
+    whose values are the compiled defaults: adaptation_config_test checks that)."""
+    with open(os.path.join(HERE, "..", "fcs", "config", "adaptation.json")) as f:
+        config = json.loads(re.sub(r"//[^\n]*", "", f.read()))
+    with open(path) as f:
+        flown = json.load(f)
+    for key, value in flown.items():
+        if isinstance(value, dict) and isinstance(config.get(key), dict):
+            config[key].update(value)
+        else:
+            config[key] = value
+    return config
 
 
 def fail(message):
@@ -108,6 +124,8 @@ def main():
                    + [str(checks[k]) for k in ("flutter_hz",) if k in checks], check=True)
     with open(off_summary) as f:
         s["adaptation_off"] = json.load(f)
+    s["work"] = work
+    s["adaptation_config"] = adaptation_config(os.path.join(work, "adaptation.json"))
     globals()["check_" + checks["kind"]](checks, cycles, sets, s)
     adopted = [c for c in cycles if c["outcome"] == "adopt"]
     judged = "every set inside the envelope on the truth" if checks.get(
@@ -199,6 +217,38 @@ def check_bad_data(checks, cycles, sets, s):
         if x["time_s"] > t0:
             fail(f"set {x['version']} was handed over at {x['time_s']:.2f} s, after {sensor} "
                  "went bad")
+
+
+def check_guard(checks, cycles, sets, s):
+    """After the first swap the response grows while the guard watches it: the loop is rolled
+    back to what it flew before (SAS only), under a new version, reported; the flight stays stable
+    and adaptation designs again afterwards."""
+    with open(os.path.join(s["work"], "run.jsonl")) as f:
+        rollbacks = [e for e in map(json.loads, f) if e["event"] == "rollback"]
+    if not sets:
+        fail("no set was adopted")
+    first = sets[0]
+    guard = s["adaptation_config"]["guard"]
+    due = first["time_s"] + FADE_S + guard["settle_s"] + guard["watch_s"] + guard["blocks"]
+    mine = [r for r in rollbacks if r["from_version"] == first["version"]]
+    if not mine:
+        fail(f"set {first['version']} was not rolled back (rollbacks: {rollbacks})")
+    r = mine[0]
+    print(f"guard: set {r['from_version']} rolled back at {r['time_s']:.2f} s (flexible response "
+          f"{r['level_before']:.3g} -> {r['level_now']:.3g}) to "
+          f"{'SAS only' if r['to_version'] == 0 else 'set %d' % r['to_version']}, published as "
+          f"set {r['published_version']}")
+    if not first["time_s"] < r["time_s"] <= due:
+        fail(f"the rollback at {r['time_s']:.2f} s is outside the guard's watch "
+             f"({first['time_s']:.2f} - {due:.2f} s)")
+    if r["to_version"] != 0 or r["published_version"] <= r["from_version"]:
+        fail("the loop was not rolled back to SAS only under a new version")
+    later = [x for x in sets if x["time_s"] > r["time_s"]]
+    if not later:
+        fail("no set adopted after the rollback")
+    print(f"adaptation resumed: set {later[0]['version']} at {later[0]['time_s']:.2f} s")
+    if not s["stable"]:
+        fail("the closed loop is not stable")
 
 
 def check_towards_flutter(checks, cycles, sets, s):
