@@ -229,7 +229,8 @@ def check_guard(checks, cycles, sets, s):
         fail("no set was adopted")
     first = sets[0]
     guard = s["adaptation_config"]["guard"]
-    due = first["time_s"] + FADE_S + guard["settle_s"] + guard["watch_s"] + guard["blocks"]
+    # settle_s covers the fade; the last watched block may complete just after the watch.
+    due = first["time_s"] + guard["settle_s"] + guard["watch_s"] + guard["block_s"]
     mine = [r for r in rollbacks if r["from_version"] == first["version"]]
     if not mine:
         fail(f"set {first['version']} was not rolled back (rollbacks: {rollbacks})")

@@ -52,7 +52,8 @@ def main():
     os.makedirs(a.out, exist_ok=True)
     runs = [(label, color, load(path)) for (label, color), path in zip(RUNS, (a.off, a.on))]
     with open(a.summary) as f:
-        sets = [x for x in json.load(f)["adaptation"]["sets"] if not x["sas_only"]]
+        handovers = json.load(f)["adaptation"]["sets"]
+    sets = [x for x in handovers if not x["sas_only"]]
     prefix = a.title + ": " if a.title else ""
 
     fig, ax = plt.subplots(3, 1, figsize=(10, 6), sharex=True)
@@ -90,11 +91,12 @@ def main():
                 t, rms = band_accel_blocks(path, hz)
                 ax.semilogy(t, rms, color=color, lw=0.9, label=label)
             ax.set_ylabel(f"{hz:.2f} Hz (m/s²)")
-        for x in sets:
-            ax.axvline(x["time_s"], color="tab:green", lw=0.6, ls="--")
+        for x in handovers:  # a set green, SAS only (a rollback) red
+            ax.axvline(x["time_s"], color="tab:red" if x["sas_only"] else "tab:green", lw=0.6,
+                       ls="--")
         ax.grid(alpha=0.3)
     axes[0, 0].legend(fontsize=7)
-    axes[-1, 0].set_xlabel("time (s); dashed: a set handed over")
+    axes[-1, 0].set_xlabel("time (s); dashed: a set handed over (red: back to SAS only)")
     fig.suptitle(prefix + "resonant response (accelerometers band-passed at each target, 1 s RMS)")
     fig.tight_layout()
     fig.savefig(os.path.join(a.out, "fig_resonant.png"), dpi=110)

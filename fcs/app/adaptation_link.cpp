@@ -47,7 +47,7 @@ Result<std::unique_ptr<AdaptationLink>> AdaptationLink::create(const Options& op
 }
 
 AdaptationLink::AdaptationLink(GainSlot& slot, std::size_t sensors, std::FILE* log,
-                               hal::StatusSink* station)
+                               hal::AdaptationStatusSink* station)
     : slot_(slot), sensors_(sensors), log_(log), station_(station) {}
 
 AdaptationLink::~AdaptationLink() {

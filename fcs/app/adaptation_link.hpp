@@ -30,8 +30,8 @@ class AdaptationLink final : public TelemetryConsumer,
     std::filesystem::path config;  // the adaptation config (fcs/config/adaptation.json form)
     std::filesystem::path log;     // JSON-lines run log (empty: none)
     int cpu = -1;                  // core of the adaptation thread (-1: not pinned)
-    std::uint64_t publish_after_samples = 0;  // lockstep cycle latency (ThreadOptions)
-    hal::StatusSink* station = nullptr;       // status for a ground station (may be null)
+    std::uint64_t publish_after_samples = 0;       // lockstep cycle latency (ThreadOptions)
+    hal::AdaptationStatusSink* station = nullptr;  // status for a ground station (may be null)
   };
   // slot must outlive the link. Errors name the file and field.
   static Result<std::unique_ptr<AdaptationLink>> create(const Options& options,
@@ -58,12 +58,13 @@ class AdaptationLink final : public TelemetryConsumer,
   void rollback(const adaptation::GuardEvent& event) override;
 
  private:
-  AdaptationLink(GainSlot& slot, std::size_t sensors, std::FILE* log, hal::StatusSink* station);
+  AdaptationLink(GainSlot& slot, std::size_t sensors, std::FILE* log,
+                 hal::AdaptationStatusSink* station);
   void send(hal::AdaptationStatus status);
   GainSlot& slot_;
   std::size_t sensors_;
   std::FILE* log_;
-  hal::StatusSink* station_;
+  hal::AdaptationStatusSink* station_;
   std::uint64_t status_sequence_ = 0;
   std::uint64_t last_cycle_ = 0;
   adaptation::AdaptationConfig config_;

@@ -167,7 +167,8 @@ int main(int argc, char** argv) {
       return fail(s.error().message);
   }
   // The adaptation thread: fed by the telemetry drain, publishing into the gain slot.
-  std::unique_ptr<midaas::hal::StatusSink> station;  // outlives the link that publishes to it
+  std::unique_ptr<midaas::hal::AdaptationStatusSink>
+      station;  // outlives the link that publishes to it
   std::unique_ptr<fcs::AdaptationLink> adaptation;
   if (!adapt_path.empty()) {
     auto status = midaas::hal::dds::open_status_publisher(dds_cfg);

@@ -10,10 +10,11 @@
 namespace midaas::hal {
 
 struct AdaptationStatus {
-  static constexpr std::size_t kMaxModes = 16;    // identified structural modes carried
-  static constexpr std::size_t kMaxTargets = 8;   // design targets carried
-  static constexpr std::size_t kMaxStages = 8;    // timed cycle stages carried
-  static constexpr std::size_t kNameChars = 16;   // stage and trigger names
+  static constexpr std::size_t kMaxModes = 16;   // identified structural modes carried
+  static constexpr std::size_t kMaxTargets = 8;  // design targets carried
+  static constexpr std::size_t kMaxStages = 8;   // timed cycle stages carried
+  static constexpr std::size_t kNameChars = 16;  // stage names
+  static constexpr std::size_t kTriggerChars = 32;
   static constexpr std::size_t kTextChars = 256;  // reason or failed checks
 
   enum class Kind : std::uint8_t { adopt = 0, refused = 1, failed = 2, rollback = 3 };
@@ -43,8 +44,10 @@ struct AdaptationStatus {
   std::uint32_t stage_count = 0;
   std::array<std::array<char, kNameChars>, kMaxStages> stage_name{};
   std::array<double, kMaxStages> stage_seconds{};
-  std::array<char, kNameChars> trigger{};
-  std::array<char, kTextChars> text{};  // why refused or failed (empty on adopt); rollback: what
+  std::array<char, kTriggerChars> trigger{};
+  // Why refused or failed, and what was not carried (empty for an adopted cycle that fit);
+  // rollback: which sets. window_end_s of a rollback is its time.
+  std::array<char, kTextChars> text{};
 };
 
 static_assert(std::is_trivially_copyable_v<AdaptationStatus>);

@@ -42,7 +42,19 @@ using SensorSource = Source<SensorSample>;
 using SensorSink = Sink<SensorSample>;
 using PilotSource = Source<PilotCommand>;
 using PilotSink = Sink<PilotCommand>;
-using StatusSource = Source<AdaptationStatus>;
-using StatusSink = Sink<AdaptationStatus>;
+// In-order delivery, each sample once, oldest first: for what a reader must not miss (a ground
+// station's status), where a newest-value slot would drop all but the last of a burst.
+template <class Sample>
+class Queue {
+ public:
+  virtual ~Queue() = default;
+  // Takes the oldest sample not yet taken into `out`; false if none. Wait-free.
+  virtual bool next(Sample& out) = 0;
+  virtual LinkStatistics stats()
+      const = 0;  // rejected also counts samples the queue had no room for
+};
+
+using AdaptationStatusSink = Sink<AdaptationStatus>;
+using AdaptationStatusQueue = Queue<AdaptationStatus>;
 
 }  // namespace midaas::hal

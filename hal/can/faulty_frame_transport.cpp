@@ -16,7 +16,9 @@ void FaultyFrameTransport::inject(const FrameFault& fault) {
   fault_ = fault;
   if (fault_.frames == 0)
     fault_.kind = FrameFaultKind::kNone;
-  if (fault_.kind == FrameFaultKind::kDelay)
+  // Frames of the id being held stay in order behind it: a new delay takes over only once they
+  // are out.
+  if (fault_.kind == FrameFaultKind::kDelay && size_ == 0)
     held_id_ = fault_.id;
 }
 

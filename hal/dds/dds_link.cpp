@@ -9,6 +9,7 @@
 #include <time.h>
 
 #include "hal/dds/sample_wire.hpp"
+#include "platform/sync/spsc_ring.hpp"
 #include "platform/sync/triple_buffer.hpp"
 
 namespace midaas::hal::dds {
@@ -54,6 +55,10 @@ dds_qos_t* status_qos() {
   dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
   dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 16);
   dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
+  // Cyclone keeps historical data by the durability-service history, not the writer's (whose
+  // default would hand a late station only the newest).
+  dds_qset_durability_service(q, 0, DDS_HISTORY_KEEP_LAST, 16, DDS_LENGTH_UNLIMITED,
+                              DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
   return q;
 }
 
@@ -137,10 +142,44 @@ class DdsPublisher final : public Sink<Sample> {
   std::uint64_t failures_ = 0;
 };
 
-// The reader thread waits on a waitset, takes each sample into a preallocated buffer and
-// publishes it into the slot; latest() (the loop) only reads the slot.
+// How a subscriber hands samples on. Newest value (sensors, pilot): a wait-free slot the loop
+// reads, older sequences dropped as reordered datagrams. In order (status): a ring each sample
+// passes through once, every sequence accepted.
 template <class Sample>
-class DdsSubscriber final : public Source<Sample> {
+class NewestValue : public Source<Sample> {
+ public:
+  using Interface = Source<Sample>;
+  static constexpr bool kRejectStale = true;
+  bool latest(Sample& out) override { return slot_.read(out) != 0; }
+
+ protected:
+  bool put(const Sample& s) {
+    slot_.publish(s);
+    return true;
+  }
+
+ private:
+  platform::TripleBuffer<Sample> slot_;
+};
+
+template <class Sample>
+class InOrder : public Queue<Sample> {
+ public:
+  using Interface = Queue<Sample>;
+  static constexpr bool kRejectStale = false;
+  bool next(Sample& out) override { return ring_.try_pop(out); }
+
+ protected:
+  bool put(const Sample& s) { return ring_.try_push(s); }
+
+ private:
+  platform::SpscRing<Sample, 32> ring_;
+};
+
+// The reader thread waits on a waitset, takes each sample into a preallocated buffer and hands
+// it to the delivery; the reader of the link (the loop, a station) only reads that.
+template <class Sample, template <class> class Delivery>
+class DdsSubscriber final : public Delivery<Sample> {
  public:
   DdsSubscriber(dds_entity_t participant, dds_entity_t reader, dds_entity_t waitset,
                 dds_entity_t stop)
@@ -156,8 +195,6 @@ class DdsSubscriber final : public Source<Sample> {
   }
   DdsSubscriber(const DdsSubscriber&) = delete;
   DdsSubscriber& operator=(const DdsSubscriber&) = delete;
-
-  bool latest(Sample& out) override { return slot_.read(out) != 0; }
 
   LinkStatistics stats() const override {
     LinkStatistics s;
@@ -195,8 +232,12 @@ class DdsSubscriber final : public Source<Sample> {
       return;
     }
     const std::uint64_t last = last_sequence_.load(std::memory_order_relaxed);
-    if (received_.load(std::memory_order_relaxed) > 0 && sample.sequence <= last &&
-        last - sample.sequence < kRestartGap) {
+    if (Delivery<Sample>::kRejectStale && received_.load(std::memory_order_relaxed) > 0 &&
+        sample.sequence <= last && last - sample.sequence < kRestartGap) {
+      rejected_.fetch_add(1, std::memory_order_relaxed);
+      return;
+    }
+    if (!this->put(sample)) {  // the queue is full: the reader fell behind
       rejected_.fetch_add(1, std::memory_order_relaxed);
       return;
     }
@@ -204,7 +245,6 @@ class DdsSubscriber final : public Source<Sample> {
     clock_gettime(CLOCK_MONOTONIC, &now);
     last_receive_ns_.store(static_cast<std::int64_t>(now.tv_sec) * 1'000'000'000 + now.tv_nsec,
                            std::memory_order_relaxed);
-    slot_.publish(sample);
     last_sequence_.store(sample.sequence, std::memory_order_relaxed);
     received_.fetch_add(1, std::memory_order_relaxed);
   }
@@ -213,7 +253,6 @@ class DdsSubscriber final : public Source<Sample> {
   dds_entity_t reader_;
   dds_entity_t waitset_;
   dds_entity_t stop_;
-  platform::TripleBuffer<Sample> slot_;
   std::atomic<std::uint64_t> received_{0};
   std::atomic<std::uint64_t> rejected_{0};
   std::atomic<std::uint64_t> last_sequence_{0};
@@ -238,8 +277,9 @@ Result<std::unique_ptr<Sink<Sample>>> open_publisher(const DdsLinkConfig& c) {
   return std::unique_ptr<Sink<Sample>>(new DdsPublisher<Sample>(participant, writer));
 }
 
-template <class Sample>
-Result<std::unique_ptr<Source<Sample>>> open_subscriber(const DdsLinkConfig& c) {
+template <class Sample, template <class> class Delivery>
+Result<std::unique_ptr<typename Delivery<Sample>::Interface>> open_subscriber(
+    const DdsLinkConfig& c) {
   const std::string where = "DDS topic \"" + Wire<Sample>::topic(c) + "\"";
   dds_entity_t participant = 0;
   auto topic = open_topic<Sample>(c, participant);
@@ -267,8 +307,8 @@ Result<std::unique_ptr<Source<Sample>>> open_subscriber(const DdsLinkConfig& c) 
     return fail("attach reader", rc);
   if ((rc = dds_waitset_attach(waitset, stop, stop)) < 0)
     return fail("attach guard", rc);
-  return std::unique_ptr<Source<Sample>>(
-      new DdsSubscriber<Sample>(participant, reader, waitset, stop));
+  return std::unique_ptr<typename Delivery<Sample>::Interface>(
+      new DdsSubscriber<Sample, Delivery>(participant, reader, waitset, stop));
 }
 
 }  // namespace
@@ -289,19 +329,19 @@ Result<std::unique_ptr<SensorSink>> open_sensor_publisher(const DdsLinkConfig& c
   return open_publisher<SensorSample>(c);
 }
 Result<std::unique_ptr<SensorSource>> open_sensor_subscriber(const DdsLinkConfig& c) {
-  return open_subscriber<SensorSample>(c);
+  return open_subscriber<SensorSample, NewestValue>(c);
 }
 Result<std::unique_ptr<PilotSink>> open_pilot_publisher(const DdsLinkConfig& c) {
   return open_publisher<PilotCommand>(c);
 }
 Result<std::unique_ptr<PilotSource>> open_pilot_subscriber(const DdsLinkConfig& c) {
-  return open_subscriber<PilotCommand>(c);
+  return open_subscriber<PilotCommand, NewestValue>(c);
 }
-Result<std::unique_ptr<StatusSink>> open_status_publisher(const DdsLinkConfig& c) {
+Result<std::unique_ptr<AdaptationStatusSink>> open_status_publisher(const DdsLinkConfig& c) {
   return open_publisher<AdaptationStatus>(c);
 }
-Result<std::unique_ptr<StatusSource>> open_status_subscriber(const DdsLinkConfig& c) {
-  return open_subscriber<AdaptationStatus>(c);
+Result<std::unique_ptr<AdaptationStatusQueue>> open_status_subscriber(const DdsLinkConfig& c) {
+  return open_subscriber<AdaptationStatus, InOrder>(c);
 }
 
 }  // namespace midaas::hal::dds

@@ -40,7 +40,9 @@ Result<std::unique_ptr<SensorSink>> open_sensor_publisher(const DdsLinkConfig& c
 Result<std::unique_ptr<SensorSource>> open_sensor_subscriber(const DdsLinkConfig& config);
 Result<std::unique_ptr<PilotSink>> open_pilot_publisher(const DdsLinkConfig& config);
 Result<std::unique_ptr<PilotSource>> open_pilot_subscriber(const DdsLinkConfig& config);
-Result<std::unique_ptr<StatusSink>> open_status_publisher(const DdsLinkConfig& config);
-Result<std::unique_ptr<StatusSource>> open_status_subscriber(const DdsLinkConfig& config);
+Result<std::unique_ptr<AdaptationStatusSink>> open_status_publisher(const DdsLinkConfig& config);
+// In order, every status once (a station that joins late first gets the last ones published);
+// no stale-sequence check: a restarted flight computer counts from 1 again.
+Result<std::unique_ptr<AdaptationStatusQueue>> open_status_subscriber(const DdsLinkConfig& config);
 
 }  // namespace midaas::hal::dds

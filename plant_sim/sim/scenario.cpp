@@ -170,9 +170,10 @@ Result<ScenarioEvent> parse_event(const JsonReader& r) {
       PLANT_CHECK(check_range(r, "altitude_m", h, -500.0, 20000.0));
       PLANT_TRY(m, r.number("mach"));
       PLANT_CHECK(check_range(r, "mach", m, 0.05, 2.0));
+      // Named by its field as well, so two events close enough to print alike stay apart.
       char name[48];
       std::snprintf(name, sizeof name, "%.0f m M %.3f", h, m);
-      e.condition = {name, std::string(name) + " (" + e.field + ")", h, m};
+      e.condition = {std::string(name) + " (" + e.field + ")", "", h, m};
       break;
     }
     case T::damage: {

@@ -45,6 +45,15 @@ TEST(SwapGuard, TrustsTheSetAfterItsWatchThenAsksForACycleOnGrowth) {
   EXPECT_EQ(g.block(1.6), Action::none);       // the grown level is the new reference
 }
 
+TEST(SwapGuard, GrowthInsideTheWatchStillRollsBack) {
+  SwapGuard g(config(5.0));
+  g.swapped(1.0);
+  for (int k = 0; k < 5; ++k)  // settle 2 s, then 3 s of the 5 s watch
+    EXPECT_EQ(g.block(1.0), Action::none);
+  EXPECT_EQ(g.block(1.6), Action::none);
+  EXPECT_EQ(g.block(1.6), Action::roll_back);  // 7 s after the swap: still the swap's doing
+}
+
 TEST(SwapGuard, ASetRolledBackToIsNotGuardedAgainstItself) {
   SwapGuard g(config());
   g.swapped(1.0);

@@ -124,8 +124,8 @@ TEST(PartialSet, AModeWhoseKLIterationStallsLeavesAValidSet) {
   ASSERT_TRUE(d.ok()) << d.error().message;
   EXPECT_TRUE(d->verdict.valid) << d->verdict.failures();
   const synthesis::GainSet& g = d->gains;
-  ASSERT_EQ(g.modes.size() + g.left_out.size(), 2u);
-  ASSERT_FALSE(g.modes.empty());
+  ASSERT_EQ(g.modes.size(), 1u);
+  ASSERT_EQ(g.left_out.size(), 1u);
   EXPECT_NEAR(g.modes[0].target.frequency_hz, 5.6, 0.2);
   EXPECT_GT(synthesis::damping_of(g.modes[0].design.pole_closed),
             g.modes[0].target.damping + o.min_damping_gain);

@@ -15,7 +15,7 @@ using Status = hal::AdaptationStatus;
 adaptation::CycleReport adopted_report() {
   adaptation::CycleReport r;
   r.cycle = 3;
-  r.trigger = "new window";
+  r.trigger = "flexible response grew";  // the longest trigger the thread names
   r.window_end_s = 40.0;
   r.outcome = adaptation::CycleOutcome::adopt;
   r.version = 5;
@@ -56,7 +56,7 @@ TEST(AdaptationStatusSample, AnAdoptedCycleCarriesItsModesTargetsAndStages) {
   ASSERT_EQ(s.stage_count, 3u);
   EXPECT_STREQ(s.stage_name[1].data(), "ssid");
   EXPECT_DOUBLE_EQ(s.stage_seconds[1], 0.32);
-  EXPECT_STREQ(s.trigger.data(), "new window");
+  EXPECT_STREQ(s.trigger.data(), "flexible response grew");
   EXPECT_STREQ(s.text.data(), "");
 }
 

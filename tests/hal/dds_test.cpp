@@ -135,7 +135,7 @@ TEST(DdsLink, PilotCommandRoundTrip) {
   EXPECT_EQ(got.throttle, 0.75);
 }
 
-TEST(DdsLink, AdaptationStatusReachesAStationThatJoinsLate) {
+TEST(DdsLink, AdaptationStatusesReachAStationThatJoinsLateInOrderOnce) {
   const auto c = private_config("status");
   auto pub = open_status_publisher(c);
   ASSERT_TRUE(pub) << pub.error().message;
@@ -154,14 +154,25 @@ TEST(DdsLink, AdaptationStatusReachesAStationThatJoinsLate) {
   std::snprintf(s.stage_name[0].data(), s.stage_name[0].size(), "ssid");
   s.stage_seconds[0] = 0.146;
   std::snprintf(s.text.data(), s.text.size(), "no check failed");
-  ASSERT_TRUE((*pub)->publish(s));  // once, before any station listens
-  // Transient-local: the station that joins afterwards is handed the status it missed.
+  ASSERT_TRUE((*pub)->publish(s));  // before any station listens
+  AdaptationStatus rollback;
+  rollback.sequence = 5;
+  rollback.kind = AdaptationStatus::Kind::rollback;
+  ASSERT_TRUE((*pub)->publish(rollback));  // in the same instant: a newest-value slot drops s
+  // Transient-local, in order: the station that joins afterwards is handed both, oldest first.
   auto sub = open_status_subscriber(c);
   ASSERT_TRUE(sub) << sub.error().message;
+  const auto take = [&](AdaptationStatus& out) {
+    const std::int64_t end = mono_ns() + 5'000'000'000;
+    while (!(*sub)->next(out)) {
+      if (mono_ns() > end)
+        return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return true;
+  };
   AdaptationStatus got;
-  const std::int64_t end = mono_ns() + 5'000'000'000;
-  while (!(*sub)->latest(got) && mono_ns() < end)
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ASSERT_TRUE(take(got));
   ASSERT_EQ(got.sequence, 4u);
   EXPECT_EQ(got.kind, AdaptationStatus::Kind::adopt);
   EXPECT_EQ(got.gain_version, 9u);
@@ -171,6 +182,16 @@ TEST(DdsLink, AdaptationStatusReachesAStationThatJoinsLate) {
   EXPECT_EQ(got.target_damping[0], 0.0231);
   EXPECT_STREQ(got.stage_name[0].data(), "ssid");
   EXPECT_STREQ(got.text.data(), "no check failed");
+  ASSERT_TRUE(take(got));
+  EXPECT_EQ(got.sequence, 5u);
+  EXPECT_EQ(got.kind, AdaptationStatus::Kind::rollback);
+  // A restarted flight computer counts from 1 again: still heard.
+  AdaptationStatus restarted;
+  restarted.sequence = 1;
+  ASSERT_TRUE((*pub)->publish(restarted));
+  ASSERT_TRUE(take(got));
+  EXPECT_EQ(got.sequence, 1u);
+  EXPECT_EQ((*sub)->stats().rejected, 0u);
 }
 
 TEST(DdsLink, BadConfigurationIsReportedNotFatal) {

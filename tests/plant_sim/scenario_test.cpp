@@ -122,7 +122,7 @@ TEST(PlantScenario, ConditionEventsSwitchToNamedOrOwnFlightConditions) {
     } else if (t < 0.2 - 1e-9) {
       EXPECT_EQ(m.condition, "high-q");
     } else {
-      EXPECT_EQ(m.condition, "0 m M 0.970");
+      EXPECT_EQ(m.condition, "0 m M 0.970 (events[1])");
       ASSERT_EQ(m.modes.size(), expected->modes.size());
       for (std::size_t i = 0; i < m.modes.size(); ++i)
         EXPECT_NEAR(std::abs(m.modes[i].pole - expected->modes[i].pole), 0.0, 1e-9) << i;

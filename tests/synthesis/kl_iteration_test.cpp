@@ -251,6 +251,14 @@ TEST(KLIteration, AStalledIterationStillGivesTheBestDesignOfItsBlendFamily) {
     (poles.array() - d.pole_closed).abs().minCoeff(&k);
     EXPECT_NEAR(damping_of(poles(k)), zeta, 1e-6);
   }
+  // The search starting where the iteration stalls (its first rho) still gets that design.
+  o.blend_rule = BlendRule::fit;
+  o.rho_initial = 1e-5;
+  auto from_stall = synthesize(sys, o);
+  ASSERT_TRUE(from_stall.ok()) << from_stall.error().message;
+  EXPECT_FALSE(from_stall->modes.at(0).design.kl_converged);
+  EXPECT_GT(damping_of(from_stall->modes.at(0).design.pole_closed), 0.09);
+  o.rho_initial = SynthesisOptions{}.rho_initial;
   // Seed 18: the modal filter stalls below rho 1e-5 and converged designs stop at zeta 0.0514;
   // a stalled design reaches the goal, and the least-gain one that does is the goal's design.
   spec.seed = 18;

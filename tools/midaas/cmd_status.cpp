@@ -1,8 +1,8 @@
 // `midaas status [--dds-domain N] [--dds-loopback] [--seconds T] [--count N]`: a ground station's
 // view of a flight computer's adaptation thread. Subscribes to its status topic (reliable,
-// transient-local: the last verdicts arrive on joining) and prints one line per new status:
+// transient-local, in order: the last verdicts arrive on joining) and prints one line per status:
 // kind, cycle, set version, identified modes, targets, stage times, excitation, why. Stops after
-// T seconds, or after N statuses (exit 1 when fewer arrived).
+// T seconds, or after N statuses (exit 1 when fewer arrived); says so when statuses were lost.
 #include <CLI/CLI.hpp>
 
 #include <chrono>
@@ -44,11 +44,12 @@ const char* target_status_name(midaas::hal::AdaptationStatus::TargetStatus s) {
 }
 
 void print(const midaas::hal::AdaptationStatus& s) {
-  std::printf("status %llu: %s cycle %llu (%s, to %.2f s) set %llu",
+  const bool rollback = s.kind == midaas::hal::AdaptationStatus::Kind::rollback;
+  std::printf("status %llu: %s cycle %llu (%s, %s %.2f s) set %llu",
               static_cast<unsigned long long>(s.sequence), kind_name(s.kind),
-              static_cast<unsigned long long>(s.cycle), s.trigger.data(), s.window_end_s,
-              static_cast<unsigned long long>(s.gain_version));
-  if (s.kind == midaas::hal::AdaptationStatus::Kind::rollback) {
+              static_cast<unsigned long long>(s.cycle), s.trigger.data(), rollback ? "at" : "to",
+              s.window_end_s, static_cast<unsigned long long>(s.gain_version));
+  if (rollback) {
     std::printf(" | flexible %.3g -> %.3g", s.flexible_level_before, s.flexible_level_now);
   } else {
     std::printf(" | modes");
@@ -81,16 +82,19 @@ void run(const StatusOptions& o) {
     throw midaas::cli::CommandFailed(2);
   }
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(o.seconds);
-  std::uint64_t last = 0;
   int received = 0;
   midaas::hal::AdaptationStatus s;
   while (std::chrono::steady_clock::now() < end && (o.count == 0 || received < o.count)) {
-    if ((*source)->latest(s) && s.sequence != last) {
-      last = s.sequence;
+    if ((*source)->next(s)) {
       ++received;
       print(s);
+      continue;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  if (const auto lost = (*source)->stats().rejected; lost > 0) {
+    std::fprintf(stderr, "midaas status: %llu statuses malformed or not taken in time, lost\n",
+                 static_cast<unsigned long long>(lost));
   }
   if (o.count > 0 && received < o.count) {
     std::fprintf(stderr, "midaas status: %d of %d statuses in %.0f s\n", received, o.count,

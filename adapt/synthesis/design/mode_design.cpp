@@ -524,8 +524,10 @@ Result<ModeDesign> design_with(const ModeSetup& setup, BlendRule rule, const lti
     };
     double rho = std::clamp(options.rho_initial, options.rho_min, options.rho_max);
     auto first = run(rho);
-    if (!first.ok())
-      return first.error();
+    if (!first.ok()) {
+      // A stall at the first rho still leaves its family's LQR designs to choose from.
+      return stalled_at_goal || reachable ? short_of_goal(first.error().message) : first.error();
+    }
     double lo = 0.0, hi = 0.0;  // damping(lo) >= goal > damping(hi)
     Iterate at_lo;
     if (first->damping >= goal) {
