@@ -9,6 +9,10 @@ midaas_gtest(NAME test_hal_can_bus LABEL unit ALLOC_GUARD
 add_library(midaas_test_dbc STATIC support/dbc_reader.cpp)
 target_include_directories(midaas_test_dbc PUBLIC ${PROJECT_SOURCE_DIR})
 midaas_warnings(midaas_test_dbc)
+# GCC 12 with -fsanitize at -O1 (the asan preset) warns that std::regex's own std::function
+# members may be used uninitialized: a false positive inside libstdc++ that -Werror would make a
+# build failure.
+target_compile_options(midaas_test_dbc PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 midaas_gtest(NAME test_hal_dbc LABEL unit SOURCES dbc_test.cpp
   DEPS midaas::hal_can midaas_test_dbc)
 
