@@ -12,6 +12,7 @@ Writes WORK_DIR/fig*.png like the paper's Figures 11-14 (tools/plot_adaptation.p
 turbulence, sensor noise)
 """
 import json
+import math
 import os
 import re
 import subprocess
@@ -20,7 +21,7 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 from adaptation_report import print_cycles  # noqa: E402
-from flight_metrics import band_accel_rms  # noqa: E402
+from flight_metrics import band_accel_rms, quiet_spans  # noqa: E402
 
 TRACKING = os.path.join(HERE, "..", "plant_sim", "node", "scenarios", "tracking_task.json")
 FADE_S = 1.0  # fcs.json gains.fade_time_s
@@ -73,13 +74,14 @@ def main():
     flight = [midaas, "fly", "--config", sc["truth"]["configuration"], "--condition",
               sc["truth"]["condition"], "--gains", "none", "--seconds", str(sc["seconds"]),
               "--scenario", os.path.join(work, "plant.json")]
+    requests = [a for t in sc.get("adaptation_requests_s", []) for a in ("--adapt-request-at", str(t))]
     off_summary, off_csv = os.path.join(work, "off_summary.json"), os.path.join(work, "off.csv")
     off = subprocess.run(flight + ["--summary", off_summary, "--out", off_csv],
                          capture_output=True, text=True)
     if off.returncode not in (0, UNSTABLE):
         print(off.stdout + off.stderr)
         fail(f"midaas fly (adaptation off) exited {off.returncode}")
-    run = subprocess.run(flight + ["--adapt", os.path.join(work, "adaptation.json"),
+    run = subprocess.run(flight + requests + ["--adapt", os.path.join(work, "adaptation.json"),
                                    "--adapt-log", log, "--summary", summary, "--out", csv],
                          capture_output=True, text=True)
     print(run.stdout)
@@ -100,17 +102,30 @@ def main():
     if sets:
         first = sets[0]["time_s"]
         last = sets[-1]["time_s"] + FADE_S
-        print(f"first set handed over at {first:.2f} s; resonant response (band-passed "
-              f"accelerometers, RMS) before it and after the last set faded in ({last:.1f} s), "
-              "and over those last seconds with the adaptation off:")
+        with open(off_summary) as f:
+            off_modes = json.load(f)["all_modes"]
+        quiet = quiet_spans(csv, after=last)
+        print(f"first set handed over at {first:.2f} s, the last faded in at {last:.1f} s; the "
+              "resonant response of its targets (modal-velocity RMS on the truth; accelerometers "
+              "band-passed at the mode, RMS) from then on, against the same seconds with the "
+              "adaptation off; 'quiet': only the seconds with the identification excitation "
+              "paused (" + (", ".join(f"{a:.1f}-{b:.1f} s" for a, b in quiet) or "none") + "):")
         for t in sets[-1]["targets"]:
             before = band_accel_rms(csv, t["truth_hz"], span=(2.0, first))
             after = band_accel_rms(csv, t["truth_hz"], span=(last, end))
             off_after = band_accel_rms(off_csv, t["truth_hz"], span=(last, end))
             t["resonant_before"], t["resonant_after"] = before, after
-            print(f"  {t['truth_hz']:6.2f} Hz {t['truth_label']:<34} {before:.4g} -> {after:.4g} "
-                  f"m/s^2 ({100 * (after / before - 1):+.0f} %); off: {off_after:.4g} "
-                  f"({100 * (after / off_after - 1):+.0f} % with adaptation)")
+            row = f"  {t['truth_hz']:6.2f} Hz {t['truth_label']:<34}"
+            for name, spans in (("after", [(last, end)]), ("quiet", quiet)):
+                if not spans:
+                    continue
+                on_v = span_rms(s["all_modes"], t["truth_hz"], spans)
+                off_v = span_rms(off_modes, t["truth_hz"], spans)
+                t[f"eta_dot_{name}"], t[f"eta_dot_{name}_off"] = on_v, off_v
+                row += f" {name}: eta_dot {100 * (on_v / off_v - 1):+.0f} %"
+            print(row + f"; accel {before:.4g} -> {after:.4g} m/s^2 "
+                  f"({100 * (after / before - 1):+.0f} %), off {off_after:.4g} "
+                  f"({100 * (after / off_after - 1):+.0f} %)")
     checks = sc["checks"]
     # Never a set outside the envelope on the truth it was flown on (the final truth: a set
     # handed over before a configuration change is judged in the scenario's own check).
@@ -134,6 +149,14 @@ def main():
           f"adopted" + (f", first set at {sets[0]['time_s']:.1f} s" if sets else "") +
           f", {judged}")
     print("PASS")
+
+
+def span_rms(modes, hz, spans):
+    """The truth's modal-velocity RMS of the mode nearest hz over the whole seconds of spans,
+    from the flight's per-second RMS (midaas fly --summary: all_modes[].eta_dot_rms_per_s)."""
+    m = min(modes, key=lambda x: abs(x["hz"] - hz))["eta_dot_rms_per_s"]
+    blocks = [b for t0, t1 in spans for b in m[int(math.ceil(t0)):int(t1)]]
+    return math.sqrt(sum(b * b for b in blocks) / len(blocks)) if blocks else float("nan")
 
 
 def reported_within(sets, tol, one_sided=False):

@@ -44,3 +44,25 @@ def band_accel_blocks(csv_file, hz, block_s=1.0, rate_hz=250.0, width=0.15):
     blocks = len(t) // n
     rms = [float(np.sqrt(np.mean(filtered[k * n:(k + 1) * n] ** 2))) for k in range(blocks)]
     return [float(t[k * n]) for k in range(blocks)], rms
+
+
+def quiet_spans(csv_file, after=0.0, min_s=2.0):
+    """[(t0, t1)] from `after` on where the adaptation's identification excitation was off on
+    every surface (telemetry exc_* columns), each at least min_s long: the resonant response
+    the aircraft flies with between identification windows."""
+    with open(csv_file) as f:
+        rows = csv.reader(f)
+        header = next(rows)
+        cols = [i for i, name in enumerate(header) if name.startswith("exc_")]
+        t_col = header.index("t_s")
+        marks = [(float(r[t_col]), all(float(r[i]) == 0.0 for i in cols)) for r in rows]
+    spans, start = [], None
+    for t, quiet in marks + [(float("inf"), False)]:
+        if quiet and t >= after and start is None:
+            start = t
+        elif not quiet and start is not None:
+            end = min(t, marks[-1][0])
+            if end - start >= min_s:
+                spans.append((start, end))
+            start = None
+    return spans

@@ -47,6 +47,7 @@ Result<AdaptationConfig> load_adaptation_config(const std::filesystem::path& fil
                                 "identify",
                                 "synthesis",
                                 "excitation_rms_rad",
+                                "excitation_recheck_s",
                                 "min_mean_vaf_percent",
                                 "stuck_sensor_s",
                                 "guard",
@@ -59,6 +60,7 @@ Result<AdaptationConfig> load_adaptation_config(const std::filesystem::path& fil
   for (Status s :
        {number(j, "window_s", c.window_s, 1.0, 600.0, where),
         number(j, "excitation_rms_rad", c.excitation_rms_rad, 0.0, 1.0, where),
+        number(j, "excitation_recheck_s", c.excitation_recheck_s, 0.0, 3600.0, where),
         number(j, "min_mean_vaf_percent", c.min_mean_vaf_percent, 0.0, 100.0, where),
         number(j, "stuck_sensor_s", c.stuck_sensor_s, 0.0, 60.0, where),
         number(j, "identified_fit_tolerance", c.identified_fit_tolerance, 0.0, 0.5, where)}) {

@@ -33,9 +33,12 @@ struct AdaptationConfig {
   // The output blends' fit tolerance on an identified model (synthesis.blend_fit_tolerance, when
   // that is not set): the relative singular value below which a fit direction is dropped.
   double identified_fit_tolerance = 1e-2;
-  // Excitation per surface while a window lacks it (its surface commands move less than the
-  // excitation would move them), within the loop's excitation budget.
+  // Excitation per surface while the thread wants a window (excitation_schedule.hpp), within the
+  // loop's excitation budget; 0: none, the windows are the aircraft's own motion.
   double excitation_rms_rad = 0.01;
+  // Once a set is trusted the excitation pauses (it rings the structure); it comes back for a
+  // window this long after, to check the aircraft has not changed (0: only when asked for).
+  double excitation_recheck_s = 60.0;
   // The identified model must explain the window: mean VAF over the sensors, percent.
   double min_mean_vaf_percent = 50.0;
   // A sensor whose value repeats exactly for this long is stuck (real sensors carry noise).

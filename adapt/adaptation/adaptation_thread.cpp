@@ -1,5 +1,6 @@
 #include "adapt/adaptation/adaptation_thread.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "platform/core/blas_threads.hpp"
@@ -11,14 +12,6 @@ namespace {
 
 Eigen::Index samples_of(double seconds, double period) {
   return std::max<Eigen::Index>(1, static_cast<Eigen::Index>(std::llround(seconds / period)));
-}
-
-// RMS of the first difference of each column, averaged over the columns.
-double difference_rms(const Eigen::MatrixXd& x) {
-  if (x.rows() < 2 || x.cols() == 0)
-    return 0.0;
-  const Eigen::MatrixXd d = x.bottomRows(x.rows() - 1) - x.topRows(x.rows() - 1);
-  return std::sqrt(d.squaredNorm() / static_cast<double>(d.size()));
 }
 
 }  // namespace
@@ -39,12 +32,19 @@ AdaptationThread::AdaptationThread(AdaptationConfig config, DesignLibrary librar
               options.sensors),
       snapshot_(window_.capacity(), options.surfaces, options.sensors),
       monitor_(options.sensors, samples_of(config_.guard.block_s, options.loop_period_s)),
-      guard_(config_.guard) {
+      guard_(config_.guard),
+      excites_(ports.excitation != nullptr && config_.excitation_rms_rad > 0.0),
+      schedule_(static_cast<std::uint64_t>(window_.capacity()),
+                config_.excitation_recheck_s > 0.0
+                    ? static_cast<std::uint64_t>(
+                          samples_of(config_.excitation_recheck_s, options.loop_period_s))
+                    : 0) {
   current_.G = Eigen::MatrixXd::Zero(options.surfaces, options.sensors);
   previous_ = current_;
-  // Cold start: no window yet to say whether the aircraft's own motion excites enough.
-  if (ports_.excitation != nullptr)
+  if (excites_) {  // cold start: a window is wanted
     ports_.excitation->set_excitation_rms(config_.excitation_rms_rad);
+    excitation_on_ = true;
+  }
 }
 
 AdaptationThread::~AdaptationThread() {
@@ -119,6 +119,8 @@ void AdaptationThread::feed(const LoopSample& s) {
   const double t = static_cast<double>(s.time_ns) * 1e-9;
   if (monitor_.add(s.y))
     guard(t);
+  schedule_excitation(
+      std::any_of(s.excitation.begin(), s.excitation.end(), [](double e) { return e != 0.0; }));
   if ((s.surface_flags & ~lost_) != 0) {
     lost_ |= s.surface_flags;
     redesign_pending_ = true;
@@ -140,21 +142,26 @@ void AdaptationThread::start_jobs() {
     trigger_ = "surface flagged";
     redesign_pending_ = false;
   } else if (window_.size() == window_.capacity()) {
-    const bool asked = operator_request_.exchange(false, std::memory_order_relaxed);
-    if (window_.fresh() >= static_cast<std::uint64_t>(window_.capacity())) {
+    if (operator_request_.exchange(false, std::memory_order_relaxed))
+      schedule_.ask("operator request");
+    if (growth_pending_)
+      schedule_.ask("flexible response grew");
+    growth_pending_ = false;
+    // Only a window excited from end to end identifies the closed loop (the excitation is the
+    // instrument); an ask while paused waits for one.
+    if (excites_ && !schedule_.informative())
+      return;
+    if (schedule_.asked()) {
+      trigger_ = schedule_.reason();
+    } else if (window_.fresh() >= static_cast<std::uint64_t>(window_.capacity())) {
       trigger_ = "new window";
-    } else if (growth_pending_) {
-      trigger_ = "flexible response grew";
-    } else if (asked) {
-      trigger_ = "operator request";
     } else {
       return;
     }
     job = Job::cycle;
-    growth_pending_ = false;
+    schedule_.window_taken();
     redesign_pending_ = false;  // the cycle leaves the flagged surfaces out
     window_.copy_to(snapshot_);
-    decide_excitation();
   }
   if (job == Job::none)
     return;
@@ -206,6 +213,9 @@ void AdaptationThread::guard(double time_s) {
   switch (guard_.block(monitor_.block_level())) {
     case SwapGuard::Action::none:
       return;
+    case SwapGuard::Action::trusted:
+      schedule_.trusted();
+      return;
     case SwapGuard::Action::new_cycle:
       growth_pending_ = true;
       return;
@@ -229,19 +239,16 @@ void AdaptationThread::guard(double time_s) {
     ports_.status->rollback(e);
 }
 
-void AdaptationThread::decide_excitation() {
-  if (ports_.excitation == nullptr)
+void AdaptationThread::schedule_excitation(bool excited) {
+  if (!excites_)
     return;
-  // The window lacks excitation when the commands' own motion (excitation taken out) moves
-  // less, sample to sample, than the excitation would.
-  const double own = difference_rms(snapshot_.command - snapshot_.excitation);
-  const double rms = std::sqrt(snapshot_.excitation.squaredNorm() /
-                               static_cast<double>(snapshot_.excitation.size()));
-  if (rms > 0.0)
-    excitation_activity_ = difference_rms(snapshot_.excitation) / rms;
-  const bool lacking =
-      excitation_activity_ <= 0.0 || own < excitation_activity_ * config_.excitation_rms_rad;
-  ports_.excitation->set_excitation_rms(lacking ? config_.excitation_rms_rad : 0.0);
+  schedule_.sample(excited);
+  // Never switched while the guard compares blocks with the level before a swap.
+  if (schedule_.wanted() == excitation_on_ || guard_.guarding())
+    return;
+  excitation_on_ = schedule_.wanted();
+  ports_.excitation->set_excitation_rms(excitation_on_ ? config_.excitation_rms_rad : 0.0);
+  guard_.excitation_switched();
 }
 
 }  // namespace midaas::adaptation

@@ -5,10 +5,11 @@
 // cycle found one inside the envelope. Triggers: a full new window, a surface newly flagged (a
 // redesign without it on the last identified model), a flexible response that grew with no
 // swap, an operator request. After a swap the guard watches the flexible response and rolls
-// back to the previous set (or SAS only) when it grows. Excitation is asked for while the
-// windows lack it. Everything the thread does to the outside happens inside feed(), on the
-// feeder's thread, so a lockstep run is repeatable: with publish_after_samples > 0 a cycle's
-// outcome is handed over exactly that many samples after its trigger (feed() waits for it there).
+// back to the previous set (or SAS only) when it grows. Excitation runs only while a window is
+// wanted (excitation_schedule.hpp), and only excited windows are identified. Everything the
+// thread does to the outside happens inside feed(), on the feeder's thread, so a lockstep run is
+// repeatable: with publish_after_samples > 0 a cycle's outcome is handed over exactly that many
+// samples after its trigger (feed() waits for it there).
 
 #include <Eigen/Dense>
 #include <atomic>
@@ -24,6 +25,7 @@
 #include "adapt/adaptation/adaptation_cycle.hpp"
 #include "adapt/adaptation/adaptation_ports.hpp"
 #include "adapt/adaptation/design_library.hpp"
+#include "adapt/adaptation/excitation_schedule.hpp"
 #include "adapt/adaptation/flexible_response_monitor.hpp"
 #include "adapt/adaptation/loop_data_window.hpp"
 #include "adapt/adaptation/swap_guard.hpp"
@@ -68,7 +70,7 @@ class AdaptationThread {
   void start_jobs();
   void hand_over();
   void guard(double time_s);
-  void decide_excitation();
+  void schedule_excitation(bool excited);
   void publish(PublishedSet set);
 
   AdaptationConfig config_;
@@ -102,8 +104,11 @@ class AdaptationThread {
   std::optional<IdentifiedModel> held_model_;
 
   std::uint64_t next_version_ = 1;
-  PublishedSet current_, previous_;   // version 0: SAS only
-  double excitation_activity_ = 0.0;  // first-difference RMS per rad of excitation, when known
+  PublishedSet current_, previous_;  // version 0: SAS only
+  // Whether the thread excites (a control and a level): else windows are the aircraft's own motion.
+  bool excites_ = false;
+  ExcitationSchedule schedule_;
+  bool excitation_on_ = false;
   AdaptationCounts counts_;
 
   bool stop_ = false;

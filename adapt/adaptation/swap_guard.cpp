@@ -15,6 +15,12 @@ void SwapGuard::rolled_back(double level) {
   reference_ = level;
 }
 
+void SwapGuard::excitation_switched() {
+  over_ = 0;
+  reference_ = 0.0;
+  skip_ = 1;
+}
+
 SwapGuard::Action SwapGuard::block(double level) {
   if (guarding_) {
     const double since = ++blocks_since_swap_ * config_.block_s;
@@ -23,11 +29,15 @@ SwapGuard::Action SwapGuard::block(double level) {
     over_ = level > config_.growth * level_before_ ? over_ + 1 : 0;
     if (over_ >= config_.blocks)
       return Action::roll_back;
-    if (since > config_.settle_s + config_.watch_s) {
-      guarding_ = false;
-      over_ = 0;
-      reference_ = level;
-    }
+    if (since <= config_.settle_s + config_.watch_s)
+      return Action::none;
+    guarding_ = false;
+    over_ = 0;
+    reference_ = level;
+    return Action::trusted;
+  }
+  if (skip_ > 0) {
+    --skip_;
     return Action::none;
   }
   if (reference_ <= 0.0) {

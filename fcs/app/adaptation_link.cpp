@@ -39,7 +39,8 @@ Result<std::unique_ptr<AdaptationLink>> AdaptationLink::create(const Options& op
   o.publish_after_samples = options.publish_after_samples;
   adaptation::AdaptationPorts ports;
   ports.gains = link.get();
-  ports.excitation = link.get();
+  // A zero budget: the loop never excites, the windows are the aircraft's own motion.
+  ports.excitation = fcs.excitation.max_rms_rad > 0.0 ? link.get() : nullptr;
   ports.status = link.get();
   link->thread_ = std::make_unique<adaptation::AdaptationThread>(
       std::move(config).value(), std::move(library).value(), o, ports);

@@ -9,7 +9,8 @@
 //              [--allow-non-rt] [--lockstep] [--adapt adaptation.json [--adapt-log run.jsonl]
 //              [--adapt-cpu N]]
 // With --adapt the adaptation thread flies along and publishes its status on DDS
-// (topic midaas_adaptation_status; `midaas status` prints it).
+// (topic midaas_adaptation_status; `midaas status` prints it); SIGUSR1 asks it for a new
+// identification (an operator request).
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -43,6 +44,13 @@ namespace {
 std::atomic<bool> g_stop{false};
 void on_signal(int) {
   g_stop.store(true);
+}
+
+// SIGUSR1: an operator request for a new identification (the thread's request is one atomic).
+std::atomic<midaas::adaptation::AdaptationThread*> g_adaptation{nullptr};
+void on_request(int) {
+  if (auto* thread = g_adaptation.load())
+    thread->request_cycle();
 }
 
 int fail(const std::string& message) {
@@ -210,6 +218,10 @@ int main(int argc, char** argv) {
 
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+  if (adaptation) {
+    g_adaptation.store(&adaptation->thread());
+    std::signal(SIGUSR1, on_request);
+  }
   writer.start(*ring);
   const std::uint64_t max_steps =
       duration > 0 ? static_cast<std::uint64_t>(duration / c.loop.period_s + 0.5) : 0;
@@ -263,6 +275,7 @@ int main(int argc, char** argv) {
   }
   writer.stop();
   if (adaptation) {
+    g_adaptation.store(nullptr);
     adaptation->thread().stop();
     std::printf("adaptation: %s\n",
                 midaas::adaptation::describe(adaptation->thread().counts()).c_str());

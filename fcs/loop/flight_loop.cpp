@@ -1,6 +1,5 @@
 #include "fcs/loop/flight_loop.hpp"
 
-#include <algorithm>
 #include <limits>
 
 #include "fcs/health/channel_flags.hpp"
@@ -128,13 +127,15 @@ void FlightLoop::step(const platform::PeriodicTimer::Tick& tick) {
   sas_.step(stick, validated_.y.data(), validated_.usable.data(), limiter_.saturation(), held_,
             sas_out_);
   blender_.apply(validated_.y.data(), held_, midaas_);
-  // Excitation only while every surface is healthy: a flagged surface is being held, and the
-  // data of a degraded aircraft are not what the next design should be identified from.
+  // Excitation only at healthy surfaces: a flagged one is being held. The others keep exciting,
+  // so the aircraft as it now is can be identified without it.
   excitation_.fill(0.0);
   if (ports_.excitation != nullptr) {
     ports_.excitation->next(excitation_);
-    if (std::any_of(surface_flags_.begin(), surface_flags_.end(), [](auto f) { return f != 0; }))
-      excitation_.fill(0.0);
+    for (std::size_t i = 0; i < kSurfaces; ++i) {
+      if (surface_flags_[i] != 0)
+        excitation_[i] = 0.0;
+    }
   }
   for (std::size_t i = 0; i < kInputs; ++i) {
     command_[i] = sas_out_.shaped_pilot[i] + sas_out_.feedback[i] + midaas_[i] + excitation_[i];

@@ -2,6 +2,7 @@
 # adaptation in lockstep flights of the reference aircraft (label adaptation).
 midaas_gtest(NAME test_adaptation LABEL unit
              SOURCES loop_data_window_test.cpp adaptation_config_test.cpp swap_guard_test.cpp
+                     excitation_schedule_test.cpp
              DEPS midaas::adaptation)
 # Issue 12's scenarios, each a lockstep flight of the flight computer with its adaptation thread
 # on a truth its nominal library does not hold (tools/adaptation_scenario.py prints the table and

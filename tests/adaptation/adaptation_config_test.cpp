@@ -35,6 +35,7 @@ TEST(AdaptationConfig, ShippedFileStatesTheDefaults) {
   EXPECT_EQ(c->window_s, d.window_s);
   EXPECT_EQ(c->identified_fit_tolerance, d.identified_fit_tolerance);
   EXPECT_EQ(c->excitation_rms_rad, d.excitation_rms_rad);
+  EXPECT_EQ(c->excitation_recheck_s, d.excitation_recheck_s);
   EXPECT_EQ(c->min_mean_vaf_percent, d.min_mean_vaf_percent);
   EXPECT_EQ(c->stuck_sensor_s, d.stuck_sensor_s);
   EXPECT_EQ(c->guard.block_s, d.guard.block_s);
@@ -50,13 +51,15 @@ TEST(AdaptationConfig, ErrorsNameTheFileAndKey) {
     const char* text;
     const char* key;
   };
-  for (const Case& k : {Case{R"({})", "nominal_models"},
-                        Case{R"({"nominal_models": ["a"], "window_s": -1})", "window_s"},
-                        Case{R"({"nominal_models": ["a"], "windows": 3})", "windows"},
-                        Case{R"({"nominal_models": ["a"], "guard": {"growth": 0.5}})", "growth"},
-                        Case{R"({"nominal_models": ["a"], "guard": {"watch": 5}})", "guard.watch"},
-                        Case{R"({"nominal_models": ["a"], "identify": {"order": "x"}})", "order"},
-                        Case{R"({"nominal_models": ["a"], "synthesis": {"rho": "x"}})", "rho"}}) {
+  for (const Case& k :
+       {Case{R"({})", "nominal_models"},
+        Case{R"({"nominal_models": ["a"], "window_s": -1})", "window_s"},
+        Case{R"({"nominal_models": ["a"], "windows": 3})", "windows"},
+        Case{R"({"nominal_models": ["a"], "excitation_recheck_s": -1})", "excitation_recheck_s"},
+        Case{R"({"nominal_models": ["a"], "guard": {"growth": 0.5}})", "growth"},
+        Case{R"({"nominal_models": ["a"], "guard": {"watch": 5}})", "guard.watch"},
+        Case{R"({"nominal_models": ["a"], "identify": {"order": "x"}})", "order"},
+        Case{R"({"nominal_models": ["a"], "synthesis": {"rho": "x"}})", "rho"}}) {
     const auto p = write("bad.json", k.text);
     auto c = load_adaptation_config(p);
     ASSERT_FALSE(c.ok()) << k.text;

@@ -38,8 +38,10 @@ TEST(SwapGuard, GrowthBelowTheThresholdNeverRollsBack) {
 TEST(SwapGuard, TrustsTheSetAfterItsWatchThenAsksForACycleOnGrowth) {
   SwapGuard g(config(5.0));
   g.swapped(1.0);
-  for (int k = 0; k < 8; ++k)  // settle 2 s + watch 5 s: trusted from the 8th block on
+  for (int k = 0; k < 7; ++k)  // settle 2 s + watch 5 s: trusted at the 8th block
     EXPECT_EQ(g.block(1.0), Action::none);
+  EXPECT_EQ(g.block(1.0), Action::trusted);
+  EXPECT_FALSE(g.guarding());
   EXPECT_EQ(g.block(1.6), Action::none);
   EXPECT_EQ(g.block(1.6), Action::new_cycle);  // growth with no swap to blame
   EXPECT_EQ(g.block(1.6), Action::none);       // the grown level is the new reference
@@ -64,6 +66,19 @@ TEST(SwapGuard, ASetRolledBackToIsNotGuardedAgainstItself) {
   g.rolled_back(2.0);
   EXPECT_EQ(g.block(2.0), Action::none);
   EXPECT_EQ(g.block(2.0), Action::none);
+}
+
+TEST(SwapGuard, AnExcitationSwitchTakesANewReferenceAfterTheMixedBlock) {
+  SwapGuard g(config(0.0));
+  g.swapped(1.0);
+  for (int k = 0; k < 2; ++k)
+    g.block(1.0);
+  ASSERT_EQ(g.block(1.0), Action::trusted);
+  g.excitation_switched();                // off: the level halves
+  EXPECT_EQ(g.block(0.7), Action::none);  // the mixed block is not judged
+  EXPECT_EQ(g.block(0.5), Action::none);  // the new reference
+  EXPECT_EQ(g.block(0.8), Action::none);  // growth against it, not against the excited 1.0
+  EXPECT_EQ(g.block(0.8), Action::new_cycle);
 }
 
 }  // namespace

@@ -258,6 +258,29 @@ TEST(FlightLoop, FrozenSurfaceDetectedWithin100msAndHeldOutOfAllocation) {
             static_cast<std::uint64_t>(detected));
 }
 
+// The identification excitation stops at a flagged surface only: the others keep exciting, so
+// the aircraft as it now is can be identified without it.
+TEST(FlightLoop, ExcitationStopsAtAFlaggedSurfaceOnly) {
+  LoopHarness h(test_config());
+  h.excitation().set_rms(0.001);  // small: the bench servo is not the model the monitor holds
+  const int freeze = 500;
+  for (int k = 0; k < 1000; ++k) {
+    drive(h, k);
+    if (k == freeze)
+      h.servos()[kAileron].frozen = true;
+    h.step();
+    const TelemetryRecord& r = h.loop().last_record();
+    if (k < freeze) {
+      ASSERT_NE(r.excitation[kAileron], 0.0) << "step " << k;
+    } else if (r.surface_flags[kAileron] != 0) {
+      ASSERT_EQ(r.excitation[kAileron], 0.0) << "step " << k;
+      ASSERT_NE(r.excitation[kRudder], 0.0) << "step " << k;
+      ASSERT_NE(r.excitation[kStabilator], 0.0) << "step " << k;
+    }
+  }
+  EXPECT_NE(h.loop().last_record().surface_flags[kAileron], 0);
+}
+
 // While the bus is off no command reaches an ECU (it holds the last one it got): the frozen
 // monitor must not judge the surfaces against commands that never left, or every healthy surface
 // is latched frozen when the feedback returns; and the first command after the outage must be

@@ -22,7 +22,8 @@ class LoopHarness {
         clock_(platform::Nanoseconds{0}),
         timer_(clock_,
                platform::Nanoseconds(static_cast<std::int64_t>(config.loop.period_s * 1e9))),
-        telemetry_(std::make_unique<TelemetryRing>()) {
+        telemetry_(std::make_unique<TelemetryRing>()),
+        excitation_(config.excitation, config.loop.period_s) {
     LoopPorts ports;
     ports.actuators = &actuators_.flight_side();
     ports.sensors = &sensors_.source();
@@ -30,6 +31,7 @@ class LoopHarness {
     ports.gains = &gains_;
     ports.telemetry = telemetry_.get();
     ports.clock = &clock_;
+    ports.excitation = &excitation_;  // level 0 until a test sets one
     loop_ = std::make_unique<FlightLoop>(config, ports);
     sample_.count = static_cast<std::uint32_t>(config.loop.sensor_count);
     for (std::size_t i = 0; i < sample_.count; ++i) {
@@ -46,6 +48,7 @@ class LoopHarness {
   FlightLoop& loop() { return *loop_; }
   GainSlot& gain_slot() { return gains_; }
   TelemetryRing& telemetry() { return *telemetry_; }
+  ExcitationSource& excitation() { return excitation_; }
   hal::loopback::LoopbackActuatorLink& actuator_link() { return actuators_; }
   std::array<bool, kSurfaces>& ecu_silent() { return ecu_silent_; }
   bool& publish_sensors() { return publish_sensors_; }
@@ -91,6 +94,7 @@ class LoopHarness {
   hal::loopback::LoopbackPilotLink pilot_;
   GainSlot gains_;
   std::unique_ptr<TelemetryRing> telemetry_;
+  ExcitationSource excitation_;
   std::unique_ptr<FlightLoop> loop_;
   hal::SensorSample sample_{};
   hal::PilotCommand pilot_cmd_{};

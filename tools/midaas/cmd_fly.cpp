@@ -1,6 +1,7 @@
 // `midaas fly --aircraft fa18c --config full-stores --gains G.mat|none --seconds T
 //   [--scenario FILE] [--fcs-config fcs.json] [--out run.csv] [--summary run.json]
-//   [--adapt adaptation.json [--adapt-log run.jsonl] [--cycle-latency S]]`
+//   [--adapt adaptation.json [--adapt-log run.jsonl] [--cycle-latency S] [--adapt-request-at
+//   T]...]`
 // A lockstep flight through the real flight loop (midaas::fcs FlightLoop on a SteppedClock and
 // the platform PeriodicTimer) and the plant node's station over the loopback HAL (real CAN
 // codec, in-process frame bus): bit-for-bit repeatable. Prints per problem mode the truth
@@ -17,6 +18,7 @@
 #include <complex>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -55,6 +57,8 @@ struct FlyOptions {
   std::string adapt;  // adaptation config: the adaptation thread flies along
   std::string adapt_log;
   double cycle_latency_s = 1.0;
+  // Operator (or stores-management) requests for a new identification, at these flight times.
+  std::vector<double> adapt_requests_s;
 };
 
 [[noreturn]] void fail(const std::string& message, int code = 2) {
@@ -190,8 +194,20 @@ void run(const FlyOptions& o) {
   // Steps whose sent command sits on a position limit or moved by the full rate limit.
   std::array<std::int64_t, fcs::kSurfaces> saturated_steps{};
   std::array<double, fcs::kSurfaces> previous_command{};
+  // Each mode's eta_dot RMS per second of flight (a scenario's span is any run of them), from the
+  // truth's running sums of squares.
+  const auto block_steps = std::max<std::int64_t>(1, std::llround(1.0 / period));
+  std::vector<std::vector<double>> velocity_blocks;  // [mode][second]
+  std::vector<double> velocity_sums;
+  std::int64_t summed_frames = 0;
+  std::vector<double> requests = o.adapt_requests_s;
+  std::sort(requests.begin(), requests.end(), std::greater<>());  // the next one at the back
   for (std::int64_t k = 0; k < steps; ++k) {
     const std::int64_t t_ns = timer.deadline(timer.next_step()).count();
+    if (adaptation && !requests.empty() && static_cast<double>(t_ns) * 1e-9 >= requests.back()) {
+      adaptation->link().thread().request_cycle();
+      requests.pop_back();
+    }
     station->publish(sensors.sink(), &pilot.sink(), actuators.plant_side(), t_ns);
     const auto tick = timer.wait_next();
     // Compute time on the host clock: the lockstep clock does not move inside a step.
@@ -217,6 +233,19 @@ void run(const FlyOptions& o) {
       previous_command[i] = c;
     }
     writer.drain(*ring);
+    if ((k + 1) % block_steps == 0) {
+      const plant::node::FlightTruth so_far = station->truth();
+      const auto frames = static_cast<double>(so_far.frames);
+      velocity_sums.resize(so_far.mode_velocity_rms.size(), 0.0);
+      velocity_blocks.resize(so_far.mode_velocity_rms.size());
+      for (std::size_t m = 0; m < velocity_sums.size(); ++m) {
+        const double sum = so_far.mode_velocity_rms[m] * so_far.mode_velocity_rms[m] * frames;
+        velocity_blocks[m].push_back(std::sqrt(std::max(0.0, sum - velocity_sums[m]) /
+                                               static_cast<double>(so_far.frames - summed_frames)));
+        velocity_sums[m] = sum;
+      }
+      summed_frames = so_far.frames;
+    }
   }
   writer.stop();
   if (adaptation)
@@ -371,8 +400,12 @@ void run(const FlyOptions& o) {
     }
     j["modes"] = modes;
     nlohmann::json all = nlohmann::json::array();
-    for (std::size_t i = 0; i < flown.modes.size(); ++i)
-      all.push_back(mode_json(i));
+    for (std::size_t i = 0; i < flown.modes.size(); ++i) {
+      nlohmann::json m = mode_json(i);
+      if (i < velocity_blocks.size())
+        m["eta_dot_rms_per_s"] = velocity_blocks[i];
+      all.push_back(m);
+    }
     j["all_modes"] = all;
     nlohmann::json flags = nlohmann::json::array();
     for (std::size_t i = 0; i < fcs::kSurfaces; ++i) {
@@ -412,6 +445,9 @@ void setup(CLI::App& root) {
   cmd->add_option("--adapt-log", opts->adapt_log, "adaptation run log (JSON lines)");
   cmd->add_option("--cycle-latency", opts->cycle_latency_s,
                   "flight seconds from a cycle's trigger to its outcome (repeatable runs)");
+  cmd->add_option("--adapt-request-at", opts->adapt_requests_s,
+                  "an operator request for a new identification at T s (repeatable; e.g. the "
+                  "stores-management system's release discrete)");
   cmd->callback([opts] { run(*opts); });
 }
 
