@@ -141,6 +141,8 @@ def main():
         s["adaptation_off"] = json.load(f)
     s["work"] = work
     s["adaptation_config"] = adaptation_config(os.path.join(work, "adaptation.json"))
+    with open(os.path.join(work, "resonant.json"), "w") as f:  # the robustness tool's figures
+        json.dump(sets[-1]["targets"] if sets else [], f)
     globals()["check_" + checks["kind"]](checks, cycles, sets, s)
     adopted = [c for c in cycles if c["outcome"] == "adopt"]
     judged = "every set inside the envelope on the truth" if checks.get(

@@ -99,8 +99,7 @@ void design(CycleReport& r, Stages& stages, const IdentifiedModel& model,
     return reject(r, CycleOutcome::failed, "synthesis: " + d.error().message);
   r.checks = d->verdict.checks.size();
   for (const auto& m : d->gains.modes) {
-    TargetReport t{m.target.frequency_hz, m.target.damping, std::nan(""),
-                   synthesis::goal_status_name(m.status), m.binding};
+    TargetReport t{m.target.frequency_hz, m.target.damping, std::nan(""), m.status, m.binding};
     for (const auto& tr : d->verdict.structural) {
       if (std::abs(tr.open - m.target.pole) <= 1e-6 * std::abs(tr.open))
         t.reported_damping = synthesis::damping_of(tr.closed);
@@ -109,7 +108,7 @@ void design(CycleReport& r, Stages& stages, const IdentifiedModel& model,
   }
   for (const auto& l : d->gains.left_out) {
     r.targets.push_back({l.target.frequency_hz, l.target.damping, l.target.damping,
-                         synthesis::goal_status_name(synthesis::GoalStatus::left_out), l.reason});
+                         synthesis::GoalStatus::left_out, l.reason});
   }
   if (d->gains.modes.empty()) {
     return reject(r, CycleOutcome::refused, "envelope: no target can gain damping inside it");

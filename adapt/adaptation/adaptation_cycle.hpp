@@ -26,8 +26,8 @@ struct TargetReport {
   double frequency_hz = 0.0;
   double open_damping = 0.0;      // on the identified model
   double reported_damping = 0.0;  // closed loop, on the identified model
-  std::string status;             // met, best safe, left out
-  std::string binding;            // what bounds a target short of its goal
+  synthesis::GoalStatus status = synthesis::GoalStatus::left_out;
+  std::string binding;  // what bounds a target short of its goal
 };
 
 // A gain set ready for the loop: rows are the loop's surfaces in its order (a surface the design

@@ -11,7 +11,7 @@ nlohmann::json to_json(const CycleReport& r) {
     targets.push_back({{"hz", t.frequency_hz},
                        {"zeta_open", t.open_damping},
                        {"zeta_reported", t.reported_damping},
-                       {"status", t.status},
+                       {"status", synthesis::goal_status_name(t.status)},
                        {"binding", t.binding}});
   }
   nlohmann::json stages = nlohmann::json::object();

@@ -97,7 +97,8 @@ void AdaptationLink::cycle(const adaptation::CycleReport& r) {
   if (r.outcome == adaptation::CycleOutcome::adopt) {
     std::printf(" set %llu:", static_cast<unsigned long long>(r.version));
     for (const auto& t : r.targets)
-      std::printf(" %.2f Hz %s zeta %.3f", t.frequency_hz, t.status.c_str(), t.reported_damping);
+      std::printf(" %.2f Hz %s zeta %.3f", t.frequency_hz, synthesis::goal_status_name(t.status),
+                  t.reported_damping);
   } else {
     std::printf(" -- %s", r.reason.c_str());
   }

@@ -26,11 +26,15 @@ Status::Kind kind_of(adaptation::CycleOutcome o) {
   return Status::Kind::failed;
 }
 
-Status::TargetStatus target_status(const adaptation::TargetReport& t) {
-  if (t.status == synthesis::goal_status_name(synthesis::GoalStatus::met))
-    return Status::TargetStatus::met;
-  if (t.status == synthesis::goal_status_name(synthesis::GoalStatus::best_safe))
-    return Status::TargetStatus::best_safe;
+Status::TargetStatus target_status(synthesis::GoalStatus s) {
+  switch (s) {
+    case synthesis::GoalStatus::met:
+      return Status::TargetStatus::met;
+    case synthesis::GoalStatus::best_safe:
+      return Status::TargetStatus::best_safe;
+    case synthesis::GoalStatus::left_out:
+      break;
+  }
   return Status::TargetStatus::left_out;
 }
 
@@ -71,7 +75,7 @@ Status status_sample(const adaptation::CycleReport& r, std::int64_t time_ns) {
     s.target_hz[i] = r.targets[i].frequency_hz;
     s.target_open_damping[i] = r.targets[i].open_damping;
     s.target_damping[i] = r.targets[i].reported_damping;
-    s.target_status[i] = target_status(r.targets[i]);
+    s.target_status[i] = target_status(r.targets[i].status);
   }
   s.stage_count = static_cast<std::uint32_t>(std::min(r.stages.size(), Status::kMaxStages));
   for (std::size_t i = 0; i < s.stage_count; ++i) {

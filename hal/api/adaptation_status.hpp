@@ -52,4 +52,31 @@ struct AdaptationStatus {
 
 static_assert(std::is_trivially_copyable_v<AdaptationStatus>);
 
+// The names a station prints: the adaptation's own words for a cycle's outcome and a target.
+constexpr const char* kind_name(AdaptationStatus::Kind k) {
+  switch (k) {
+    case AdaptationStatus::Kind::adopt:
+      return "adopt";
+    case AdaptationStatus::Kind::refused:
+      return "refused";
+    case AdaptationStatus::Kind::failed:
+      return "failed";
+    case AdaptationStatus::Kind::rollback:
+      return "rollback";
+  }
+  return "?";
+}
+
+constexpr const char* target_status_name(AdaptationStatus::TargetStatus s) {
+  switch (s) {
+    case AdaptationStatus::TargetStatus::met:
+      return "goal met";
+    case AdaptationStatus::TargetStatus::best_safe:
+      return "best safe";
+    case AdaptationStatus::TargetStatus::left_out:
+      return "left out";
+  }
+  return "?";
+}
+
 }  // namespace midaas::hal

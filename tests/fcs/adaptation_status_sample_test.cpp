@@ -29,9 +29,9 @@ adaptation::CycleReport adopted_report() {
     m.damping = 0.02 + 0.001 * i;
     r.identified.push_back(m);
   }
-  r.targets.push_back({8.0, 0.0168, 0.0231, "best safe", "surface activity"});
-  r.targets.push_back({5.58, 0.0246, 0.0246, "left out", "no damping gain"});
-  r.targets.push_back({9.8, 0.0171, 0.10, "goal met", ""});
+  r.targets.push_back({8.0, 0.0168, 0.0231, synthesis::GoalStatus::best_safe, "surface activity"});
+  r.targets.push_back({5.58, 0.0246, 0.0246, synthesis::GoalStatus::left_out, "no damping gain"});
+  r.targets.push_back({9.8, 0.0171, 0.10, synthesis::GoalStatus::met, ""});
   r.stages = {{"data", 0.0004}, {"ssid", 0.32}, {"synthesis", 0.58}};
   return r;
 }

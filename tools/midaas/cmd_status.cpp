@@ -23,30 +23,10 @@ struct StatusOptions {
   int count = 0;
 };
 
-const char* kind_name(midaas::hal::AdaptationStatus::Kind k) {
-  using K = midaas::hal::AdaptationStatus::Kind;
-  switch (k) {
-    case K::adopt:
-      return "adopt";
-    case K::refused:
-      return "refused";
-    case K::failed:
-      return "failed";
-    case K::rollback:
-      return "rollback";
-  }
-  return "?";
-}
-
-const char* target_status_name(midaas::hal::AdaptationStatus::TargetStatus s) {
-  using T = midaas::hal::AdaptationStatus::TargetStatus;
-  return s == T::met ? "met" : (s == T::best_safe ? "best safe" : "left out");
-}
-
 void print(const midaas::hal::AdaptationStatus& s) {
   const bool rollback = s.kind == midaas::hal::AdaptationStatus::Kind::rollback;
   std::printf("status %llu: %s cycle %llu (%s, %s %.2f s) set %llu",
-              static_cast<unsigned long long>(s.sequence), kind_name(s.kind),
+              static_cast<unsigned long long>(s.sequence), midaas::hal::kind_name(s.kind),
               static_cast<unsigned long long>(s.cycle), s.trigger.data(), rollback ? "at" : "to",
               s.window_end_s, static_cast<unsigned long long>(s.gain_version));
   if (rollback) {
@@ -58,7 +38,7 @@ void print(const midaas::hal::AdaptationStatus& s) {
     std::printf(" | targets");
     for (std::uint32_t i = 0; i < s.target_count; ++i) {
       std::printf(" %.2f Hz %.4f->%.4f %s", s.target_hz[i], s.target_open_damping[i],
-                  s.target_damping[i], target_status_name(s.target_status[i]));
+                  s.target_damping[i], midaas::hal::target_status_name(s.target_status[i]));
     }
     std::printf(" | %u checks | stages", s.checks);
     for (std::uint32_t i = 0; i < s.stage_count; ++i)

@@ -80,7 +80,7 @@ Result<nlohmann::json> FlightAdaptation::judge_on_truth(const plant::AircraftMod
       return with_g.error();
     nlohmann::json targets = nlohmann::json::array();
     for (const auto& t : h.set.targets) {
-      if (t.status == "left out")
+      if (t.status == synthesis::GoalStatus::left_out)
         continue;
       std::size_t best = 0;
       for (std::size_t i = 1; i < truth.modes.size(); ++i) {
@@ -94,10 +94,10 @@ Result<nlohmann::json> FlightAdaptation::judge_on_truth(const plant::AircraftMod
       const double zeta_sas = -q.real() / std::abs(q);
       std::printf("%4llu %8.2f %-10.3f %-10s %14.4f %14.3f %10.4f %12.4f %8.4f\n",
                   static_cast<unsigned long long>(h.set.version), h.time_s, t.frequency_hz,
-                  t.status.c_str(), t.reported_damping, truth.modes[best].hz, zeta_sas, zeta,
-                  std::fabs(zeta - t.reported_damping));
+                  synthesis::goal_status_name(t.status), t.reported_damping, truth.modes[best].hz,
+                  zeta_sas, zeta, std::fabs(zeta - t.reported_damping));
       targets.push_back({{"hz", t.frequency_hz},
-                         {"status", t.status},
+                         {"status", synthesis::goal_status_name(t.status)},
                          {"zeta_reported", t.reported_damping},
                          {"truth_hz", truth.modes[best].hz},
                          {"truth_label", truth.modes[best].label},
