@@ -171,6 +171,7 @@ void read_config(const Reader& root, FcsConfig& c) {
   HealthConfig& hc = c.health;
   h.number("sensor_stale_s", hc.sensor_stale_s, 1.0e-5, 10.0);
   h.number("sensor_abs_limit", hc.sensor_abs_limit, 1.0e-9, kBig);
+  h.number("sensor_stuck_s", hc.sensor_stuck_s, 0.0, 60.0);
   h.number("feedback_timeout_s", hc.feedback_timeout_s, 1.0e-5, 10.0);
   h.number("frozen_position_threshold", hc.frozen_position_threshold, 0.0, kBig);
   h.number("frozen_rate_threshold", hc.frozen_rate_threshold, 0.0, kBig);

@@ -50,6 +50,7 @@ struct InputLimit {
 struct HealthConfig {
   double sensor_stale_s = 0.02;      // sample older than this: every channel flagged stale
   double sensor_abs_limit = 1.0e3;   // |y| beyond this: channel flagged out of range
+  double sensor_stuck_s = 0.25;      // value repeated exactly this long: stuck (0: no check)
   double feedback_timeout_s = 0.05;  // no feedback frame from an actuator node for this long
   double frozen_position_threshold = 0.005;  // |model - measured| position
   double frozen_rate_threshold = 0.05;       // |model - measured| rate, per second

@@ -11,6 +11,7 @@ inline constexpr std::uint8_t kStale = 1u << 0;          // sample older than se
 inline constexpr std::uint8_t kNotFinite = 1u << 1;      // NaN or inf
 inline constexpr std::uint8_t kOutOfRange = 1u << 2;     // |y| > sensor_abs_limit
 inline constexpr std::uint8_t kSourceInvalid = 1u << 3;  // the sensor unit's validity bit clear
+inline constexpr std::uint8_t kStuck = 1u << 4;          // value repeated for sensor_stuck_s
 }  // namespace sensor_flag
 
 namespace surface_flag {

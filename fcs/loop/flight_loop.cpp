@@ -15,6 +15,7 @@ FlightLoop::FlightLoop(const FcsConfig& config, const LoopPorts& ports)
   blender_.configure(config.gains.fade_time_s, dt_, config.loop.sensor_count);
   limiter_.configure(config.limits, dt_);
   validator_.configure(config.health, config.loop.sensor_count);
+  stuck_.configure(config.health, config.loop.period_s, config.loop.sensor_count);
   frozen_.configure(config.health, dt_);
   feedback_timeout_.configure(config.health.feedback_timeout_s);
 }
@@ -104,6 +105,9 @@ void FlightLoop::step(const platform::PeriodicTimer::Tick& tick) {
     source_valid_[i] = count_ok && sample_.valid.test(i);
   }
   validator_.check(sample_.values.data(), source_valid_.data(), age_ns, validated_);
+  stuck_.apply(sample_.values.data(), count_ok && sample_.sequence != checked_sequence_,
+               validated_);
+  checked_sequence_ = sample_.sequence;
 
   Stick stick;
   if (ports_.pilot != nullptr && ports_.pilot->latest(pilot_)) {

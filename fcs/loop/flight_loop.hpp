@@ -17,6 +17,7 @@
 #include "fcs/health/feedback_timeout_monitor.hpp"
 #include "fcs/health/frozen_surface_monitor.hpp"
 #include "fcs/health/sensor_validator.hpp"
+#include "fcs/health/stuck_sensor_monitor.hpp"
 #include "fcs/limits/input_limiter.hpp"
 #include "fcs/sas/stability_augmentation.hpp"
 #include "fcs/telemetry/telemetry_record.hpp"
@@ -89,6 +90,8 @@ class FlightLoop {
   GainBlender blender_;
   InputLimiter limiter_;
   SensorValidator validator_;
+  StuckSensorMonitor stuck_;
+  std::uint64_t checked_sequence_ = 0;  // the sensor sample the stuck monitor saw last
   FrozenSurfaceMonitor frozen_;
   FeedbackTimeoutMonitor feedback_timeout_;
   platform::ComputeTimeStats compute_;

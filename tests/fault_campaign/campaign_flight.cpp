@@ -233,6 +233,7 @@ class CampaignRig {
       case FaultKind::kCommandLoss:
         return false;  // nothing records a lost command frame (see the expectation)
       case FaultKind::kSensorStuck:
+        return (r.sensor_flags[f.target] & fcs::sensor_flag::kStuck) != 0;
       case FaultKind::kSensorBias:
         return r.sensor_flags[f.target] != 0;  // any check that ever flags the channel
       case FaultKind::kSurfaceFrozen:

@@ -21,7 +21,8 @@ std::vector<Expectation> expectations(const fcs::FcsConfig& c) {
   set(FaultKind::kBusOff, {true, 1, "bus_state, surface_flags kBusOff"});
   set(FaultKind::kSampleDrop, {true, 1, "sensor_sequence repeats (kStale past 20 ms)"});
   set(FaultKind::kSensorNan, {true, 2, "sensor_flags kNotFinite"});
-  set(FaultKind::kSensorStuck, {false, 2, "none: no stuck-channel check"});
+  set(FaultKind::kSensorStuck,
+      {true, steps(c.health.sensor_stuck_s) + 2, "sensor_flags kStuck (an exact repeat)"});
   set(FaultKind::kSensorBias, {false, 2, "none: no analytic redundancy"});
   set(FaultKind::kSurfaceFrozen,
       {true, steps(0.1), "surface_flags kFrozen (bound from the command's motion)"});

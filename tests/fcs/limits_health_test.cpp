@@ -10,6 +10,7 @@
 #include "fcs/health/feedback_timeout_monitor.hpp"
 #include "fcs/health/frozen_surface_monitor.hpp"
 #include "fcs/health/sensor_validator.hpp"
+#include "fcs/health/stuck_sensor_monitor.hpp"
 #include "fcs/limits/input_limiter.hpp"
 #include "tests/fcs/servo.hpp"
 
@@ -92,6 +93,51 @@ TEST(SensorValidator, FlagsEachFaultKindAndZeroesTheChannel) {
   v.check(raw, src, 20'000'000, out);  // 20 ms old
   EXPECT_EQ(out.flags[0], sensor_flag::kStale);
   EXPECT_EQ(out.flagged, 5);
+}
+
+// sensor_stuck_s 0.1 s at a 10 ms step: the 10th exact repeat of a new sample flags the channel,
+// the same sample seen again does not count, a moving value clears it, 0 switches it off.
+TEST(StuckSensorMonitor, FlagsAnExactRepeatOverNewSamplesOnly) {
+  HealthConfig hc;
+  hc.sensor_stuck_s = 0.1;
+  StuckSensorMonitor m;
+  m.configure(hc, 0.01, 2);
+  ValidatedSensors out;
+  const auto step = [&](double held, double moving, bool new_sample) {
+    out = {};
+    out.y = {held, moving};
+    out.usable = {true, true};
+    const double raw[2] = {held, moving};
+    m.apply(raw, new_sample, out);
+  };
+  step(0.5, 0.0, true);
+  for (int k = 1; k < 10; ++k) {
+    step(0.5, 0.01 * k, true);
+    ASSERT_EQ(out.flags[0], 0) << "repeat " << k;
+  }
+  for (int k = 0; k < 50; ++k)  // the same sample again: staleness, not stuck
+    step(0.5, 0.09, false);
+  EXPECT_EQ(out.flags[0], 0);
+  step(0.5, 0.1, true);  // the 10th repeat
+  EXPECT_EQ(out.flags[0], sensor_flag::kStuck);
+  EXPECT_EQ(out.y[0], 0.0);
+  EXPECT_FALSE(out.usable[0]);
+  EXPECT_EQ(out.flagged, 1);
+  EXPECT_EQ(out.flags[1], 0);
+  EXPECT_EQ(out.y[1], 0.1);
+  step(0.51, 0.11, true);  // moves again
+  EXPECT_EQ(out.flags[0], 0);
+  EXPECT_EQ(out.y[0], 0.51);
+
+  hc.sensor_stuck_s = 0.0;
+  StuckSensorMonitor off;
+  off.configure(hc, 0.01, 1);
+  const double raw[1] = {0.5};
+  for (int k = 0; k < 100; ++k) {
+    out = {};
+    off.apply(raw, true, out);
+  }
+  EXPECT_EQ(out.flags[0], 0);
 }
 
 TEST(FeedbackTimeoutMonitor, FlagsASilentNodeAndRecovers) {
