@@ -110,7 +110,7 @@ def main():
               "band-passed at the mode, RMS) from then on, against the same seconds with the "
               "adaptation off; 'quiet': only the seconds with the identification excitation "
               "paused (" + (", ".join(f"{a:.1f}-{b:.1f} s" for a, b in quiet) or "none") + "):")
-        for t in sets[-1]["targets"]:
+        for t in sets[-1]["targets"] if last < end else []:
             before = band_accel_rms(csv, t["truth_hz"], span=(2.0, first))
             after = band_accel_rms(csv, t["truth_hz"], span=(last, end))
             off_after = band_accel_rms(off_csv, t["truth_hz"], span=(last, end))
