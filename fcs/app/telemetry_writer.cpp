@@ -22,7 +22,7 @@ Status TelemetryWriter::open(const std::filesystem::path& file, std::size_t sens
   std::fprintf(file_,
                "step,t_s,lateness_ns,compute_ns,missed_periods,sensor_seq,sensor_age_ns,"
                "sensors_flagged,gain_mode,gain_version,gain_fade,bus_state,send_result,"
-               "bus_dropped,gains_rejected,stick_roll,stick_pitch,stick_yaw");
+               "bus_dropped,commands_missed,gains_rejected,stick_roll,stick_pitch,stick_yaw");
   const char* in[kInputs] = {"stab", "ail", "rud", "thr"};
   for (const char* kind : {"pilot", "sas", "midaas", "exc", "cmd"}) {
     for (const char* n : in) {
@@ -41,15 +41,16 @@ Status TelemetryWriter::open(const std::filesystem::path& file, std::size_t sens
 
 void TelemetryWriter::write(const TelemetryRecord& r) {
   std::FILE* f = file_;
-  std::fprintf(f, "%llu,%.6f,%lld,%lld,%llu,%llu,%lld,%u,%u,%llu,%.4f,%u,%u,%llu,%u,%.6g,%.6g,%.6g",
-               static_cast<unsigned long long>(r.step), static_cast<double>(r.deadline_ns) * 1e-9,
-               static_cast<long long>(r.lateness_ns), static_cast<long long>(r.compute_ns),
-               static_cast<unsigned long long>(r.missed_periods),
-               static_cast<unsigned long long>(r.sensor_sequence),
-               static_cast<long long>(r.sensor_age_ns), r.sensors_flagged, r.gain_mode,
-               static_cast<unsigned long long>(r.gain_version), r.gain_fade, r.bus_state,
-               r.send_result, static_cast<unsigned long long>(r.bus_dropped), r.gains_rejected,
-               r.stick[0], r.stick[1], r.stick[2]);
+  std::fprintf(
+      f, "%llu,%.6f,%lld,%lld,%llu,%llu,%lld,%u,%u,%llu,%.4f,%u,%u,%llu,%llu,%u,%.6g,%.6g,%.6g",
+      static_cast<unsigned long long>(r.step), static_cast<double>(r.deadline_ns) * 1e-9,
+      static_cast<long long>(r.lateness_ns), static_cast<long long>(r.compute_ns),
+      static_cast<unsigned long long>(r.missed_periods),
+      static_cast<unsigned long long>(r.sensor_sequence), static_cast<long long>(r.sensor_age_ns),
+      r.sensors_flagged, r.gain_mode, static_cast<unsigned long long>(r.gain_version), r.gain_fade,
+      r.bus_state, r.send_result, static_cast<unsigned long long>(r.bus_dropped),
+      static_cast<unsigned long long>(r.commands_missed), r.gains_rejected, r.stick[0], r.stick[1],
+      r.stick[2]);
   for (const auto* arr : {&r.shaped_pilot, &r.sas, &r.midaas, &r.excitation, &r.command}) {
     for (double v : *arr) {
       std::fprintf(f, ",%.9g", v);

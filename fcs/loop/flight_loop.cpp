@@ -175,6 +175,11 @@ void FlightLoop::step(const platform::PeriodicTimer::Tick& tick) {
   r.bus_state = static_cast<std::uint8_t>(ports_.actuators->stats().state);
   r.send_result = static_cast<std::uint8_t>(sent);
   r.bus_dropped = ports_.actuators->stats().dropped();
+  r.commands_missed = 0;
+  for (std::size_t i = 0; i < kSurfaces; ++i) {
+    const std::uint64_t missed = ports_.actuators->feedback(hal::surface_at(i)).commands_missed;
+    r.commands_missed = missed > r.commands_missed ? missed : r.commands_missed;
+  }
   r.gain_version = blender_.version();
   r.gains_rejected = blender_.rejected();
   r.gain_fade = blender_.fade_fraction();

@@ -26,6 +26,8 @@ struct TelemetryRecord {
   std::uint8_t bus_state = 0;     // hal::BusState
   std::uint8_t send_result = 0;   // hal::SendResult of this step's command
   std::uint64_t bus_dropped = 0;  // frames the actuator bus refused so far (CRC, DLC, counter, id)
+  // Command frames an actuator node reported missing so far (the most any node reported).
+  std::uint64_t commands_missed = 0;
   std::uint64_t gain_version = 0;
   std::uint32_t gains_rejected = 0;  // gain sets refused so far (invalid, mis-shaped, not finite)
   double gain_fade = 0.0;

@@ -35,6 +35,7 @@ struct SurfaceFeedback {
   double rate_rad_s = 0.0;
   std::uint8_t status = 0;             // actuator_status bits from the node
   std::uint8_t command_echo = 0;       // alive counter of the last command the node applied
+  std::uint64_t commands_missed = 0;   // command frames the node reported missing, so far
   std::int64_t receive_time_ns = 0;    // kernel receive timestamp on CLOCK_MONOTONIC (0: never)
   std::int64_t heartbeat_time_ns = 0;  // newest valid heartbeat (0: never)
   NodeState node_state = NodeState::kBoot;  // from the newest heartbeat

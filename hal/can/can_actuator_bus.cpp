@@ -55,6 +55,10 @@ void CanActuatorBus::handle(const CanFrame& frame) {
       fb.rate_rad_s = p.rate_rad_s;
       fb.status = p.status;
       fb.command_echo = p.command_echo;
+      if (missed_referenced_[i])
+        fb.commands_missed += (p.commands_missed - missed_reference_[i]) & 0x0F;
+      missed_reference_[i] = p.commands_missed;
+      missed_referenced_[i] = true;
       fb.receive_time_ns = frame.timestamp_ns;
       ++fb.frames;
       ++stats_.rx_frames;
@@ -96,6 +100,7 @@ void CanActuatorBus::poll(std::int64_t now_ns) {
       // A node that comes back (reboot) restarts its counters: accept its first frame.
       feedback_counter_[i].resync();
       heartbeat_counter_[i].resync();
+      missed_referenced_[i] = false;
     }
     fb.alive = alive;
   }

@@ -39,6 +39,9 @@ class CanActuatorBus final : public ActuatorBus {
   BusStateMachine bus_state_{};
   std::array<AliveCounterCheck, kSurfaces> feedback_counter_;
   std::array<AliveCounterCheck, kSurfaces> heartbeat_counter_;
+  // Each node's missed-command count (modulo 16) in its last feedback; the change is counted.
+  std::array<std::uint8_t, kSurfaces> missed_reference_{};
+  std::array<bool, kSurfaces> missed_referenced_{};
   std::uint8_t command_counter_ = 0;
   std::uint8_t heartbeat_tx_counter_ = 0;
 };

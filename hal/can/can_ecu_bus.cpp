@@ -25,7 +25,9 @@ bool CanEcuBus::poll(std::int64_t now_ns, ActuatorCommand& newest) {
         CommandPayload p;
         if (!count_decode(decode_command(frame, p), stats_))
           return;
-        if (!count_counter(command_counter_check_.check(p.counter), stats_))
+        const CounterVerdict verdict = command_counter_check_.check(p.counter);
+        count_missed(p.counter, verdict);
+        if (!count_counter(verdict, stats_))
           return;
         ++stats_.rx_frames;
         ++commands_accepted_;
@@ -50,10 +52,24 @@ bool CanEcuBus::poll(std::int64_t now_ns, ActuatorCommand& newest) {
   const bool timed_out =
       last_command_time_ns_ == 0 || now_ns - last_command_time_ns_ > config_.command_timeout_ns;
   // After a silence the commander may have restarted its counter: accept its next frame.
-  if (timed_out && !command_timed_out_)
+  if (timed_out && !command_timed_out_) {
     command_counter_check_.resync();
+    counting_ = false;
+  }
   command_timed_out_ = timed_out;
   return got;
+}
+
+void CanEcuBus::count_missed(std::uint8_t counter, CounterVerdict verdict) {
+  if (counting_ && verdict != CounterVerdict::kRepeated) {
+    const auto gap = static_cast<std::uint8_t>((counter - seen_counter_) & 0x0F);
+    // Accepted: the frames in between are missing; a jump drops this frame as well.
+    const auto missed =
+        static_cast<std::uint8_t>(verdict == CounterVerdict::kAccept ? gap - 1 : gap);
+    commands_missed_ = static_cast<std::uint8_t>((commands_missed_ + missed) & 0x0F);
+  }
+  seen_counter_ = counter;
+  counting_ = true;
 }
 
 SendResult CanEcuBus::send_feedback(Surface surface, const SurfaceReport& report) {
@@ -65,6 +81,7 @@ SendResult CanEcuBus::send_feedback(Surface surface, const SurfaceReport& report
   p.status = static_cast<std::uint8_t>(report.status |
                                        (command_timed_out_ ? actuator_status::kCommandTimeout : 0));
   p.command_echo = last_command_counter_;
+  p.commands_missed = commands_missed_;
   p.counter = feedback_counter_[i];
   CanFrame frame = encode_feedback(p);
   frame.timestamp_ns = report.time_ns;

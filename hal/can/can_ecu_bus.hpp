@@ -26,6 +26,8 @@ class CanEcuBus final : public ActuatorEcuBus {
 
  private:
   SendResult transmit(const CanFrame& frame);
+  // Command frames missing between this counter and the last one seen (none before a resync).
+  void count_missed(std::uint8_t counter, CounterVerdict verdict);
 
   FrameTransport& transport_;
   CanBusConfig config_;
@@ -33,6 +35,9 @@ class CanEcuBus final : public ActuatorEcuBus {
   BusStateMachine bus_state_{};
   AliveCounterCheck command_counter_check_;
   std::uint8_t last_command_counter_ = 0;
+  std::uint8_t seen_counter_ = 0;     // of the last command frame that passed its CRC
+  bool counting_ = false;             // seen_counter_ is a reference (not since a resync)
+  std::uint8_t commands_missed_ = 0;  // modulo 16, in every feedback frame
   std::uint64_t commands_accepted_ = 0;
   std::int64_t last_command_time_ns_ = 0;
   bool command_timed_out_ = true;

@@ -153,6 +153,7 @@ CanFrame encode_feedback(const FeedbackPayload& fb) {
       static_cast<std::uint64_t>(to_raw(fb.rate_rad_s, p::kFbRateScale, -m - 1, m)));
   put(w, p::kFbStatusBit, 8, fb.status);
   put(w, p::kFbEchoBit, 4, fb.command_echo);
+  put(w, p::kFbMissedBit, 4, fb.commands_missed);
   return seal(p::feedback_id(fb.surface), w, fb.counter);
 }
 
@@ -191,6 +192,7 @@ DecodeError decode_feedback(const CanFrame& f, FeedbackPayload& out) {
   out.rate_rad_s = static_cast<double>(get_signed(w, p::kFbRateBit, 16)) * p::kFbRateScale;
   out.status = static_cast<std::uint8_t>(get(w, p::kFbStatusBit, 8));
   out.command_echo = static_cast<std::uint8_t>(get(w, p::kFbEchoBit, 4));
+  out.commands_missed = static_cast<std::uint8_t>(get(w, p::kFbMissedBit, 4));
   out.counter = counter_of(w);
   return DecodeError::kNone;
 }

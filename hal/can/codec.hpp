@@ -30,8 +30,9 @@ struct FeedbackPayload {
   double position_rad = 0.0;
   double rate_rad_s = 0.0;
   std::uint8_t status = 0;
-  std::uint8_t command_echo = 0;  // 0..15
-  std::uint8_t counter = 0;       // 0..15
+  std::uint8_t command_echo = 0;     // 0..15
+  std::uint8_t commands_missed = 0;  // 0..15: command frames missed so far, modulo 16
+  std::uint8_t counter = 0;          // 0..15
 };
 
 struct HeartbeatPayload {

@@ -50,6 +50,9 @@ inline constexpr unsigned kFbRateBit = 16;        // 16-bit signed
 inline constexpr double kFbRateScale = 1e-3;      // rad/s per bit, +-32.767 rad/s
 inline constexpr unsigned kFbStatusBit = 32;      // 8 bits, hal::actuator_status
 inline constexpr unsigned kFbEchoBit = 40;        // 4 bits: alive counter of the applied command
+// 4 bits: command frames the node found missing (alive-counter gaps) since it started, modulo 16:
+// the flight computer counts the change, so a lost feedback frame loses no count.
+inline constexpr unsigned kFbMissedBit = 44;
 
 // Heartbeat frame 0x701..0x703, 0x710: node state, node number.
 inline constexpr unsigned kHbStateBit = 0;  // 8 bits, hal::NodeState

@@ -231,7 +231,7 @@ class CampaignRig {
       case FaultKind::kSensorNan:
         return (r.sensor_flags[f.target] & fcs::sensor_flag::kNotFinite) != 0;
       case FaultKind::kCommandLoss:
-        return false;  // nothing records a lost command frame (see the expectation)
+        return r.commands_missed > b.record.commands_missed;
       case FaultKind::kSensorStuck:
         return (r.sensor_flags[f.target] & fcs::sensor_flag::kStuck) != 0;
       case FaultKind::kSensorBias:

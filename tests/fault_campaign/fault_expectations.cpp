@@ -17,7 +17,8 @@ std::vector<Expectation> expectations(const fcs::FcsConfig& c) {
   set(FaultKind::kFeedbackCorrupt, {true, 1, "bus_dropped (CRC)"});
   set(FaultKind::kFeedbackDelay, {true, timeout, "surface_flags kFeedbackTimeout"});
   set(FaultKind::kCommandCorrupt, {true, 1, "ECU drop_crc (plant side only)"});
-  set(FaultKind::kCommandLoss, {false, 1, "none: ECU accepts a counter gap <= 3"});
+  // The node counts the gap at the next command and says so in its next feedback.
+  set(FaultKind::kCommandLoss, {true, 3, "commands_missed (the ECU's count in its feedback)"});
   set(FaultKind::kBusOff, {true, 1, "bus_state, surface_flags kBusOff"});
   set(FaultKind::kSampleDrop, {true, 1, "sensor_sequence repeats (kStale past 20 ms)"});
   set(FaultKind::kSensorNan, {true, 2, "sensor_flags kNotFinite"});

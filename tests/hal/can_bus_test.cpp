@@ -76,6 +76,39 @@ TEST_F(CanBusTest, CommandReachesPlantAndFeedbackComesBack) {
   EXPECT_EQ(fcs.stats().dropped(), 0u);
 }
 
+// The node counts the command frames missing from the alive counter (a jump past the accepted gap
+// drops that frame too) and carries the count, modulo 16, in its feedback; the flight computer
+// adds up the change, so feedback frames lost in between lose none of it.
+TEST_F(CanBusTest, MissingCommandFramesAreCountedByTheNodeAndReachTheFlightComputer) {
+  const auto command = [&](std::uint8_t counter, std::int64_t t) {
+    can::CommandPayload p;
+    p.counter = counter;
+    CanFrame f = can::encode_command(p);
+    f.timestamp_ns = t;
+    inject(f);
+    ActuatorCommand got;
+    plant.poll(t, got);
+  };
+  const auto feedback = [&](std::int64_t t) {
+    SurfaceReport r{0.0, 0.0, actuator_status::kEngaged, t};
+    ASSERT_EQ(plant.send_feedback(Surface::kStabilator, r), SendResult::kSent);
+    fcs.poll(t);
+  };
+  command(0, 1 * kMs);
+  command(1, 2 * kMs);
+  feedback(2 * kMs);
+  EXPECT_EQ(fcs.feedback(Surface::kStabilator).commands_missed, 0u);
+  command(3, 3 * kMs);  // 2 never came
+  feedback(3 * kMs);
+  EXPECT_EQ(fcs.feedback(Surface::kStabilator).commands_missed, 1u);
+  command(3, 4 * kMs);  // a repeat is stale, not missing
+  command(7, 5 * kMs);  // 4, 5, 6 missing, and 7 dropped as a jump
+  command(8, 6 * kMs);
+  command(10, 7 * kMs);  // 9 missing; no feedback since (as if those frames were lost)
+  feedback(7 * kMs);
+  EXPECT_EQ(fcs.feedback(Surface::kStabilator).commands_missed, 6u);
+}
+
 TEST_F(CanBusTest, PlantFlagsCommandTimeoutUntilCommandsArrive) {
   ActuatorCommand got;
   EXPECT_FALSE(plant.poll(1 * kMs, got));

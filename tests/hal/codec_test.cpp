@@ -87,6 +87,7 @@ TEST(Codec, FeedbackRoundTripAtLimits) {
       fb.rate_rad_s = -pos * 10;  // spans +-32.767 rad/s
       fb.status = 0x1F;
       fb.command_echo = 15;
+      fb.commands_missed = 15;
       fb.counter = 3;
       FeedbackPayload out;
       ASSERT_EQ(decode_feedback(encode_feedback(fb), out), DecodeError::kNone);
@@ -96,6 +97,7 @@ TEST(Codec, FeedbackRoundTripAtLimits) {
       EXPECT_NEAR(out.rate_rad_s, rate, 0.5e-3 + 1e-12);
       EXPECT_EQ(out.status, 0x1F);
       EXPECT_EQ(out.command_echo, 15);
+      EXPECT_EQ(out.commands_missed, 15);
       EXPECT_EQ(out.counter, 3);
     }
   }

@@ -87,6 +87,7 @@ TEST(Dbc, CodecFramesDecodeToTheSameValues) {
     fb.rate_rad_s = pos(rng) * 40;
     fb.status = static_cast<std::uint8_t>(byte(rng) & 0x1F);
     fb.command_echo = static_cast<std::uint8_t>(byte(rng) & 0xF);
+    fb.commands_missed = static_cast<std::uint8_t>(byte(rng) & 0xF);
     fb.counter = static_cast<std::uint8_t>(byte(rng) & 0xF);
     const CanFrame g = encode_feedback(fb);
     FeedbackPayload fback;
@@ -100,6 +101,7 @@ TEST(Dbc, CodecFramesDecodeToTheSameValues) {
     EXPECT_EQ(w.at("Fault"), (fb.status & actuator_status::kFault) ? 1 : 0);
     EXPECT_EQ(w.at("CommandTimeout"), (fb.status & actuator_status::kCommandTimeout) ? 1 : 0);
     EXPECT_EQ(w.at("CommandEcho"), fb.command_echo);
+    EXPECT_EQ(w.at("CommandsMissed"), fb.commands_missed);
     EXPECT_EQ(w.at("AliveCounter"), fb.counter);
   }
   HeartbeatPayload hb{2, NodeState::kOperational, 11};
