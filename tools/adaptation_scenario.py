@@ -134,7 +134,7 @@ def main():
             fail(f"set {x['version']} lies outside the envelope on the truth:\n"
                  + x["envelope_failures"])
     subprocess.run(["/usr/bin/python3", os.path.join(HERE, "plot_adaptation.py"), "--off", off_csv,
-                    "--on", csv, "--summary", summary, "--out", work,
+                    "--on", csv, "--summary", summary, "--off-summary", off_summary, "--out", work,
                     "--title", os.path.basename(scenario_file)[:-5], "--hz"]
                    + [str(checks[k]) for k in ("flutter_hz",) if k in checks], check=True)
     with open(off_summary) as f:

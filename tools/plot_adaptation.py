@@ -1,12 +1,13 @@
 #!/usr/bin/python3
 """Time histories of an adaptation scenario like the paper's Figures 11-14, the same flight with
 the adaptation thread off (SAS only) and on, from the loop's telemetry (`midaas fly --out`):
-   plot_adaptation.py --off OFF.csv --on ON.csv --summary SUMMARY.json --out DIR [--title T]
-                      [--hz F ...]
+   plot_adaptation.py --off OFF.csv --on ON.csv --summary SUMMARY.json --off-summary OFF.json
+                      --out DIR [--title T] [--hz F ...]
 Writes DIR/fig11_stick.png (pilot stick), fig12_airspeed.png (the paper's Mach number: the speed
 perturbation at the cg), fig13_roll_angle.png (the roll rate at the cg integrated), fig14_yaw_rate.png
-(yaw rate at the cg), and fig_resonant.png (each adopted target's resonant response, 1 s blocks of
-the band-passed accelerometers, with every hand-over marked)."""
+(yaw rate at the cg), and fig_resonant.png (each adopted target's resonant response: the truth's
+modal-velocity RMS per second, from the summaries, with every hand-over marked and the seconds of
+identification excitation shaded)."""
 import argparse
 import json
 import os
@@ -19,7 +20,7 @@ import matplotlib  # noqa: E402
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-from flight_metrics import band_accel_blocks  # noqa: E402
+from flight_metrics import quiet_spans  # noqa: E402
 from plot_flight import channel, load  # noqa: E402
 
 RUNS = (("adaptation off (SAS only)", "tab:gray"), ("adaptation on", "tab:blue"))
@@ -45,6 +46,7 @@ def main():
     ap.add_argument("--off", required=True)
     ap.add_argument("--on", required=True)
     ap.add_argument("--summary", required=True)
+    ap.add_argument("--off-summary", required=True)
     ap.add_argument("--out", required=True)
     ap.add_argument("--title", default="")
     ap.add_argument("--hz", type=float, nargs="*", default=[], help="more modes to watch")
@@ -52,7 +54,10 @@ def main():
     os.makedirs(a.out, exist_ok=True)
     runs = [(label, color, load(path)) for (label, color), path in zip(RUNS, (a.off, a.on))]
     with open(a.summary) as f:
-        handovers = json.load(f)["adaptation"]["sets"]
+        on_summary = json.load(f)
+    handovers = on_summary["adaptation"]["sets"]
+    with open(a.off_summary) as f:
+        modes = {"off": json.load(f)["all_modes"], "on": on_summary["all_modes"]}
     sets = [x for x in handovers if not x["sas_only"]]
     prefix = a.title + ": " if a.title else ""
 
@@ -85,19 +90,26 @@ def main():
                      {round(f, 2) for f in a.hz})
     fig, axes = plt.subplots(max(1, len(targets)), 1, figsize=(10, 2.6 * max(1, len(targets))),
                              sharex=True, squeeze=False)
+    end = on_summary["seconds"]
+    quiet = quiet_spans(a.on, min_s=0.0)
+    excited = [(b0, b1) for b0, b1 in zip([0.0] + [q[1] for q in quiet], [q[0] for q in quiet] + [end])
+               if b1 > b0]
     for ax, hz in zip(axes[:, 0], targets or [None]):
         if hz is not None:
-            for (label, color), path in zip(RUNS, (a.off, a.on)):
-                t, rms = band_accel_blocks(path, hz)
-                ax.semilogy(t, rms, color=color, lw=0.9, label=label)
-            ax.set_ylabel(f"{hz:.2f} Hz (m/s²)")
+            for (label, color), run in zip(RUNS, ("off", "on")):
+                rms = min(modes[run], key=lambda m: abs(m["hz"] - hz))["eta_dot_rms_per_s"]
+                ax.semilogy(np.arange(len(rms)) + 0.5, rms, color=color, lw=0.9, label=label)
+            ax.set_ylabel(f"{hz:.2f} Hz eta_dot")
+        for b0, b1 in excited:
+            ax.axvspan(b0, b1, color="tab:orange", alpha=0.12, lw=0)
         for x in handovers:  # a set green, SAS only (a rollback) red
             ax.axvline(x["time_s"], color="tab:red" if x["sas_only"] else "tab:green", lw=0.6,
                        ls="--")
         ax.grid(alpha=0.3)
     axes[0, 0].legend(fontsize=7)
-    axes[-1, 0].set_xlabel("time (s); dashed: a set handed over (red: back to SAS only)")
-    fig.suptitle(prefix + "resonant response (accelerometers band-passed at each target, 1 s RMS)")
+    axes[-1, 0].set_xlabel("time (s); dashed: a set handed over (red: back to SAS only); "
+                           "shaded: identification excitation on")
+    fig.suptitle(prefix + "resonant response (truth modal-velocity RMS per second at each target)")
     fig.tight_layout()
     fig.savefig(os.path.join(a.out, "fig_resonant.png"), dpi=110)
     plt.close(fig)
