@@ -147,9 +147,12 @@ def main():
     adopted = [c for c in cycles if c["outcome"] == "adopt"]
     judged = "every set inside the envelope on the truth" if checks.get(
         "envelope_from_s", 0.0) <= end else "the envelope judged on the library in flight only"
+    paused = [f"{t['truth_hz']:.2f} Hz {100 * (t['eta_dot_quiet'] / t['eta_dot_quiet_off'] - 1):+.0f} %"
+              for t in (sets[-1]["targets"] if sets else []) if "eta_dot_quiet" in t]
     print(f"RESULT {os.path.basename(scenario_file)}: {len(adopted)} of {len(cycles)} cycles "
           f"adopted" + (f", first set at {sets[0]['time_s']:.1f} s" if sets else "") +
-          f", {judged}")
+          f", {judged}" + (f"; resonant response with the excitation paused, against SAS only: "
+                           + ", ".join(paused) if paused else ""))
     print("PASS")
 
 
