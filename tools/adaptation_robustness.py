@@ -27,8 +27,9 @@ def main():
                               midaas, scenario, out, str(seed)], capture_output=True, text=True)
         if run.returncode != 0:
             failed_runs += 1
-            print(f"seed {seed}: FAIL " + ((run.stdout + run.stderr).strip().splitlines() or
-                                            ["(no output)"])[-1])
+            lines = (run.stdout + run.stderr).strip().splitlines()
+            print(f"seed {seed}: " + next((x for x in lines if x.startswith("FAIL")),
+                                          lines[-1] if lines else "FAIL (no output)"))
         with open(os.path.join(out, "run.jsonl")) as f:
             for line in f:
                 c = json.loads(line)

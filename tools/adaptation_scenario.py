@@ -25,6 +25,8 @@ from flight_metrics import band_accel_rms, quiet_spans  # noqa: E402
 
 TRACKING = os.path.join(HERE, "..", "plant_sim", "node", "scenarios", "tracking_task.json")
 FADE_S = 1.0  # fcs.json gains.fade_time_s
+CYCLE_LATENCY_S = 1.0  # midaas fly --cycle-latency (default): a cycle's outcome after its window
+LOOP_PERIOD_S = 0.004  # fcs.json loop.period_s
 UNSTABLE = 4  # midaas fly's exit status when the flight was not stable
 
 
@@ -192,8 +194,13 @@ def check_stores_release(checks, cycles, sets, s):
     if not before or not after:
         fail(f"need a set before and after the release at {release} s "
              f"({len(before)} before, {len(after)} after)")
-    if after[0]["time_s"] > release + checks["adapt_within_s"]:
-        fail(f"first set after the release at {after[0]['time_s']:.2f} s")
+    # Within N windows of the release: each window, the cycle's latency, and the loop step by
+    # which the excitation asked for at the release reaches the data.
+    due = (release + checks["adapt_within_windows"] * s["adaptation_config"]["window_s"]
+           + CYCLE_LATENCY_S + LOOP_PERIOD_S)
+    if after[0]["time_s"] > due + 1e-9:
+        fail(f"first set after the release at {after[0]['time_s']:.3f} s, later than {due:.3f} s "
+             f"({checks['adapt_within_windows']} windows)")
     # Restored: the first set designed after the release damps each of its targets on the new
     # truth beyond SAS alone, and no report after the release is optimistic by more than 0.01.
     for t in after[0]["targets"]:
