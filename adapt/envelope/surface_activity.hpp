@@ -26,6 +26,18 @@
 
 namespace midaas::envelope {
 
+// The fixed parts of the activity loop in the non-rigid coordinates (rigid body out, filter
+// states in). With the feedback M = (I + G D)^-1 G the loop is
+//   x' = (A - Bu M C) x + (Bw - Bu M Z) [xi; n],  [xi; n] white with `intensity`,
+// and each surface's deflection and rate are two rows of `actuator_rows`.
+struct ActivityQuotient {
+  Eigen::MatrixXd A, Bu, C, Bw, Z, D;
+  Eigen::VectorXd intensity;
+  Eigen::MatrixXd actuator_rows;  // surface k: rows 2k (deflection), 2k + 1 (rate)
+  Result<Eigen::MatrixXd> feedback(
+      const Eigen::MatrixXd& G) const;  // M; fails for I + G D singular
+};
+
 // Everything of one model that does not change with G: built once, evaluated per candidate.
 class SurfaceActivity {
  public:
@@ -39,12 +51,15 @@ class SurfaceActivity {
   // Fails when the non-rigid closed loop is not stable (the RMS is unbounded).
   Result<std::vector<synthesis::SurfaceActivityFigure>> evaluate(const Eigen::MatrixXd& G) const;
 
+  const ActivityQuotient& quotient() const { return q_; }
+  // The figures from the variances of quotient().actuator_rows (any path to the covariance).
+  Result<std::vector<synthesis::SurfaceActivityFigure>> figures(
+      const Eigen::VectorXd& variances) const;
+
  private:
-  lti::StateSpace sys_;
-  lti::Disturbances w_;
-  lti::ActivityModel activity_;
-  Eigen::MatrixXd W_;  // non-rigid basis
-  Eigen::VectorXd noise_;
+  ActivityQuotient q_;
+  std::vector<std::string> surfaces_;
+  Eigen::MatrixXd limits_;  // per surface: position, rate authority
 };
 
 // Worst share of authority used at the given multiple of sigma (3 sigma by default) over every

@@ -4,6 +4,7 @@
 // Counters: the synthesis stage times of the last iteration (ms), the LQR solve count per mode.
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <optional>
@@ -81,10 +82,28 @@ void synthesis_in_envelope(benchmark::State& state, std::vector<double> modes) {
     state.SkipWithError(judge.error().message.c_str());
     return;
   }
-  auto last = timed(
-      state, [&] { return syn::synthesize(aircraft.continuous, o, gusts, {}, judge->judge()); });
-  if (last)
+  // The judge's share: its calls and time over the last iteration.
+  int calls = 0;
+  double judge_seconds = 0.0;
+  const syn::CandidateJudge inner = judge->judge();
+  const syn::CandidateJudge counted([&](const syn::PartialSet& set,
+                                        const std::vector<syn::TrackedMode>& structural) {
+    const auto t0 = std::chrono::steady_clock::now();
+    auto j = inner(set, structural);
+    ++calls;
+    judge_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return j;
+  });
+  auto last = timed(state, [&] {
+    calls = 0;
+    judge_seconds = 0.0;
+    return syn::synthesize(aircraft.continuous, o, gusts, {}, counted);
+  });
+  if (last) {
     state.counters["modes designed"] = static_cast<double>(last->modes.size());
+    state.counters["judge calls"] = calls;
+    state.counters["judge [ms]"] = 1e3 * judge_seconds;
+  }
 }
 
 void validation(benchmark::State& state, std::vector<double> modes,

@@ -5,9 +5,11 @@
 
 #include <Eigen/Dense>
 
+#include <concepts>
 #include <functional>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "adapt/synthesis/verdict/verdict.hpp"
@@ -22,10 +24,42 @@ struct CandidateJudgement {
   double activity_share = 0.0;  // share of the authority used (bound: activity_authority_share)
 };
 
-// G: the partial set over the model's own inputs and outputs (m x p, u = -G y); structural: every
-// structural mode of the model, open loop -> with G (the design's rank-one tracking), targets
-// flagged.
-using CandidateJudge = std::function<CandidateJudgement(
-    const Eigen::MatrixXd& G, const std::vector<TrackedMode>& structural)>;
+// A candidate partial set as the search builds it (m x p over the model's own inputs and
+// outputs, u = -G y): the gains of the targets before this one, fixed while this target is
+// searched, plus its rank-one K L. A judge may exploit that only K L changes between candidates.
+struct PartialSet {
+  Eigen::MatrixXd before;  // m x p
+  Eigen::VectorXd K;       // m
+  Eigen::RowVectorXd L;    // p
+  Eigen::MatrixXd gain() const { return before + K * L; }
+};
+
+// Judges a partial set; structural: every structural mode of the model, open loop -> with the
+// set (the design's rank-one tracking), targets flagged. Made from a judge of the summed gain
+// G (G, structural) or of the partial set itself.
+class CandidateJudge {
+ public:
+  using OnSet =
+      std::function<CandidateJudgement(const PartialSet&, const std::vector<TrackedMode>&)>;
+
+  CandidateJudge() = default;
+  explicit CandidateJudge(OnSet judge) : judge_(std::move(judge)) {}
+  template <class F>
+  requires std::invocable < const F&, const Eigen::MatrixXd&, const std::vector<TrackedMode>
+  & > CandidateJudge(F judge)  // implicit: a plain judge of G stands for one
+      : judge_([judge = std::move(judge)](const PartialSet& set,
+                                          const std::vector<TrackedMode>& structural) {
+          return judge(set.gain(), structural);
+        }) {}
+
+  explicit operator bool() const { return static_cast<bool>(judge_); }
+  CandidateJudgement operator()(const PartialSet& set,
+                                const std::vector<TrackedMode>& structural) const {
+    return judge_(set, structural);
+  }
+
+ private:
+  OnSet judge_;
+};
 
 }  // namespace midaas::synthesis

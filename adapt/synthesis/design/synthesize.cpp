@@ -128,7 +128,7 @@ class TargetSearch {
     Eigen::VectorXd K = Eigen::VectorXd::Zero(p_.model.B.cols());
     for (size_t j = 0; j < p_.inputs.size(); ++j)
       K(p_.inputs[j]) = d.K(static_cast<Eigen::Index>(j));
-    const Eigen::MatrixXd G = (G_ + K * d.L).topRows(p_.model_inputs);
+    const PartialSet set{G_.topRows(p_.model_inputs), K.head(p_.model_inputs), d.L};
     std::vector<TrackedMode> structural;
     size_t k = 0;
     for (size_t j = 0; j < p_.targets.size(); ++j) {
@@ -138,7 +138,7 @@ class TargetSearch {
     }
     for (size_t j = 0; j < p_.others.size(); ++j)
       structural.push_back({p_.others[j], d.tracked_closed[k++], false});
-    return p_.judge(G, structural);
+    return p_.judge(set, structural);
   }
 
   const SweepProblem& p_;
