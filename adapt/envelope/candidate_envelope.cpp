@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <sstream>
 
+#include "adapt/envelope/rank_one_activity.hpp"
 #include "adapt/envelope/spill_over.hpp"
 #include "adapt/synthesis/model/closed_loop.hpp"
 #include "adapt/synthesis/model/eigenbasis.hpp"
@@ -44,7 +46,70 @@ std::vector<TrackedMode> match_by_proximity(const std::vector<cd>& open,
   return out;
 }
 
+// The rank-one path is used on a base only after it matched the dense solve to this on the
+// base's second candidate: each RMS figure relative to its authority, the scale the check judges
+// it by (a surface the set hardly moves has an RMS of roundoff, 1e-17, in both).
+constexpr double kRankOneAgreement = 1e-8;
+
+bool agree(const std::vector<synthesis::SurfaceActivityFigure>& a,
+           const std::vector<synthesis::SurfaceActivityFigure>& b) {
+  if (a.size() != b.size())
+    return false;
+  auto close = [](double x, double y, double authority) {
+    return std::abs(x - y) <= kRankOneAgreement * authority;
+  };
+  for (size_t k = 0; k < a.size(); ++k) {
+    if (!close(a[k].position_rms, b[k].position_rms, b[k].position_authority) ||
+        !close(a[k].rate_rms, b[k].rate_rms, b[k].rate_authority))
+      return false;
+  }
+  return true;
+}
+
 }  // namespace
+
+// A judge's current base: the targets before, its first candidate with the dense figures, and
+// the base's rank-one path once trusted.
+struct CandidateEnvelope::OnBase {
+  std::mutex lock;  // the copies of one judge share it
+  Eigen::MatrixXd base;
+  int candidates = 0;
+  synthesis::PartialSet first;
+  ActivityFigures first_figures = std::vector<synthesis::SurfaceActivityFigure>{};
+  std::optional<RankOneActivity> fast;
+};
+
+// The design model's activity for `set`: densely for a base's first candidate (a target whose
+// goal design is safe has no other); at the second the base's rank-one path is built and used
+// from then on if it gives the first candidate's dense figures again.
+CandidateEnvelope::ActivityFigures CandidateEnvelope::activity_on_base(
+    OnBase& on_base, const SurfaceActivity& activity, const synthesis::PartialSet& set,
+    const SynthesisOptions& options) {
+  const std::lock_guard<std::mutex> hold(on_base.lock);
+  if (on_base.base.rows() != set.before.rows() || on_base.base.cols() != set.before.cols() ||
+      on_base.base != set.before) {
+    on_base.base = set.before;
+    on_base.candidates = 0;
+    on_base.fast.reset();
+  }
+  if (++on_base.candidates == 2 && on_base.first_figures.ok()) {
+    auto fast =
+        RankOneActivity::create(activity, set.before, options.lqr.max_eigenvector_condition);
+    if (fast.ok() && *fast) {
+      auto check = (*fast)->evaluate(on_base.first.K, on_base.first.L);
+      if (check.ok() && agree(*check, *on_base.first_figures))
+        on_base.fast = std::move(*fast);
+    }
+  }
+  if (on_base.fast)
+    return on_base.fast->evaluate(set.K, set.L);
+  ActivityFigures dense = activity.evaluate(set.gain());
+  if (on_base.candidates == 1) {
+    on_base.first = set;
+    on_base.first_figures = dense;
+  }
+  return dense;
+}
 
 Result<CandidateEnvelope> CandidateEnvelope::create(const lti::StateSpace& sys,
                                                     const lti::Disturbances& disturbances,
@@ -105,8 +170,8 @@ Result<CandidateEnvelope> CandidateEnvelope::create(const lti::StateSpace& sys,
 // Every bound is evaluated (the fronts want the margins); the first that fails is the binding one.
 void CandidateEnvelope::judge_model(CandidateJudgement& j, const State& state, const Model& m,
                                     const Eigen::MatrixXd& G,
-                                    const std::vector<TrackedMode>* tracked,
-                                    double rigid_tolerance) {
+                                    const std::vector<TrackedMode>* tracked, double rigid_tolerance,
+                                    const std::function<ActivityFigures()>& activity) {
   const synthesis::ValidationOptions& vo = state.options.validation;
   auto fail = [&j](std::string why) {
     if (j.safe)
@@ -148,7 +213,7 @@ void CandidateEnvelope::judge_model(CandidateJudgement& j, const State& state, c
     }
   }
   if (m.activity) {
-    auto figures = m.activity->evaluate(G);
+    auto figures = activity ? activity() : m.activity->evaluate(G);
     if (!figures)
       return fail("surface activity" + m.label + ": " + figures.error().message);
     const ActivityMargin a = activity_share(*figures, vo.activity_sigmas);
@@ -160,8 +225,11 @@ void CandidateEnvelope::judge_model(CandidateJudgement& j, const State& state, c
   }
 }
 
-CandidateJudgement CandidateEnvelope::judge_all(const State& state, const Eigen::MatrixXd& G,
-                                                const std::vector<TrackedMode>& structural) {
+CandidateJudgement CandidateEnvelope::judge_all(const State& state,
+                                                const synthesis::PartialSet& set,
+                                                const std::vector<TrackedMode>& structural,
+                                                OnBase* on_base) {
+  const Eigen::MatrixXd G = set.gain();
   if (!G.allFinite())
     return {false, "the candidate gain has NaN or Inf entries"};
   CandidateJudgement j;
@@ -175,20 +243,27 @@ CandidateJudgement CandidateEnvelope::judge_all(const State& state, const Eigen:
     }
     const double rigid = design ? state.options.validation.rigid_pole_tolerance
                                 : state.options.validation.nominal_rigid_pole_tolerance;
-    judge_model(j, state, m, Gm, design ? &structural : nullptr, rigid);
+    std::function<ActivityFigures()> activity;
+    if (design && m.activity && on_base)
+      activity = [&] { return activity_on_base(*on_base, *m.activity, set, state.options); };
+    judge_model(j, state, m, Gm, design ? &structural : nullptr, rigid, activity);
   }
   return j;
 }
 
 CandidateJudgement CandidateEnvelope::operator()(const Eigen::MatrixXd& G,
                                                  const std::vector<TrackedMode>& structural) const {
-  return judge_all(*state_, G, structural);
+  const synthesis::PartialSet set{G, Eigen::VectorXd::Zero(G.rows()),
+                                  Eigen::RowVectorXd::Zero(G.cols())};
+  return judge_all(*state_, set, structural, nullptr);
 }
 
 synthesis::CandidateJudge CandidateEnvelope::judge() const {
-  return [state = state_](const Eigen::MatrixXd& G, const std::vector<TrackedMode>& structural) {
-    return judge_all(*state, G, structural);
-  };
+  return synthesis::CandidateJudge(
+      [state = state_, on_base = std::make_shared<OnBase>()](
+          const synthesis::PartialSet& set, const std::vector<TrackedMode>& structural) {
+        return judge_all(*state, set, structural, on_base.get());
+      });
 }
 
 }  // namespace midaas::envelope

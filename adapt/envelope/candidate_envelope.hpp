@@ -7,6 +7,7 @@
 // left to the final validation unless asked for (with_margins: each synthesis input of the
 // design model on a coarser grid), for a set the final verdict refuses for a margin alone.
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -32,7 +33,10 @@ class CandidateEnvelope {
   synthesis::CandidateJudgement operator()(
       const Eigen::MatrixXd& G, const std::vector<synthesis::TrackedMode>& structural) const;
 
-  // A judge sharing this object's state (valid however this object is moved or destroyed).
+  // A judge sharing this object's state (valid however this object is moved or destroyed). From
+  // the second candidate on one base (the targets before, fixed while one target is searched) it
+  // judges the design model's surface activity by that base's rank-one path
+  // (rank_one_activity.hpp), once that path has matched the dense solve on the second candidate.
   synthesis::CandidateJudge judge() const;
 
  private:
@@ -49,13 +53,18 @@ class CandidateEnvelope {
     std::vector<double> margin_grid;  // empty: margins not judged
     std::vector<Model> models;        // the design model first
   };
+  struct OnBase;  // a judge's rank-one activity path on its current base
+  using ActivityFigures = Result<std::vector<synthesis::SurfaceActivityFigure>>;
   static void judge_model(synthesis::CandidateJudgement& judgement, const State& state,
                           const Model& m, const Eigen::MatrixXd& G,
                           const std::vector<synthesis::TrackedMode>* tracked,
-                          double rigid_tolerance);
+                          double rigid_tolerance, const std::function<ActivityFigures()>& activity);
+  static ActivityFigures activity_on_base(OnBase& on_base, const SurfaceActivity& activity,
+                                          const synthesis::PartialSet& set,
+                                          const SynthesisOptions& options);
   static synthesis::CandidateJudgement judge_all(
-      const State& state, const Eigen::MatrixXd& G,
-      const std::vector<synthesis::TrackedMode>& structural);
+      const State& state, const synthesis::PartialSet& set,
+      const std::vector<synthesis::TrackedMode>& structural, OnBase* on_base);
 
   // Shared with the judges handed out, so a judge stays valid when this object moves.
   std::shared_ptr<const State> state_;

@@ -53,6 +53,7 @@ Result<SurfaceActivity> SurfaceActivity::create(const lti::StateSpace& sys,
   q.Bw = Wa.transpose() * Bw;
   q.C = C * Wa;
   q.D = sys.D;
+  q.filter_states = nf;
   q.intensity.resize(r + p);
   q.intensity << Eigen::VectorXd::Ones(r), activity.noise_intensity(p);
   for (Eigen::Index k = 0; k < m; ++k) {

@@ -33,7 +33,8 @@ namespace midaas::envelope {
 struct ActivityQuotient {
   Eigen::MatrixXd A, Bu, C, Bw, Z, D;
   Eigen::VectorXd intensity;
-  Eigen::MatrixXd actuator_rows;  // surface k: rows 2k (deflection), 2k + 1 (rate)
+  Eigen::MatrixXd actuator_rows;   // surface k: rows 2k (deflection), 2k + 1 (rate)
+  Eigen::Index filter_states = 0;  // the last states: the shaping filter, which G does not drive
   Result<Eigen::MatrixXd> feedback(
       const Eigen::MatrixXd& G) const;  // M; fails for I + G D singular
 };

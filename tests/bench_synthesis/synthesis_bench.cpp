@@ -85,7 +85,7 @@ void synthesis_in_envelope(benchmark::State& state, std::vector<double> modes) {
   // The judge's share: its calls and time over the last iteration.
   int calls = 0;
   double judge_seconds = 0.0;
-  const syn::CandidateJudge inner = judge->judge();
+  syn::CandidateJudge inner;
   const syn::CandidateJudge counted([&](const syn::PartialSet& set,
                                         const std::vector<syn::TrackedMode>& structural) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -97,6 +97,7 @@ void synthesis_in_envelope(benchmark::State& state, std::vector<double> modes) {
   auto last = timed(state, [&] {
     calls = 0;
     judge_seconds = 0.0;
+    inner = judge->judge();  // each synthesis its own judge, as `midaas synth` runs once
     return syn::synthesize(aircraft.continuous, o, gusts, {}, counted);
   });
   if (last) {

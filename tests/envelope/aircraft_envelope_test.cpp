@@ -1,10 +1,13 @@
 // The envelope on the reference aircraft (plant_sim): its declared activity model reproduces the
-// MIL-F-8785C turbulence.
+// MIL-F-8785C turbulence; the search's rank-one activity path gives the dense solve's figures.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
+#include "adapt/envelope/rank_one_activity.hpp"
 #include "adapt/lti/lyapunov.hpp"
+#include "adapt/synthesis/design/synthesize.hpp"
+#include "plant_sim/aircraft/reference_aircraft.hpp"
 #include "plant_sim/aircraft/turbulence.hpp"
 
 namespace midaas::envelope {
@@ -22,6 +25,59 @@ TEST(AircraftEnvelope, TheDrydenFilterHasTheRmsItIsGiven) {
   // MIL-F-8785C Figure 7, 1e-3 (moderate): 10.1 ft/s at 7,500 ft, 8.0 at 15,000, linear between.
   EXPECT_NEAR(plant::moderate_turbulence_sigma(3048.0), (10.1 - 2.1 / 3.0) * 0.3048, 1e-12);
   EXPECT_NEAR(plant::moderate_turbulence_sigma(0.0), 8.6 * 0.3048, 1e-12);
+}
+
+// On the aircraft with its Dryden filter (whose double poles are defective), on the open loop and
+// on the loop of a designed mode: partial sets G0 + K L, L also reading the feed-through (L D !=
+// 0), judged by the rank-one path and by the dense Bartels-Stewart solve; an unstable one by
+// neither.
+TEST(AircraftEnvelope, TheRankOneActivityPathGivesTheDenseFigures) {
+  const plant::AircraftModel& aircraft = plant::reference_aircraft();
+  const lti::StateSpace& sys = aircraft.continuous;
+  auto activity = SurfaceActivity::create(sys, aircraft.gust_disturbances(),
+                                          aircraft.activity_model(), 2.0 * M_PI);
+  ASSERT_TRUE(activity.ok()) << activity.error().message;
+  synthesis::SynthesisOptions o;
+  o.targets.frequencies_hz = {5.6, 8.0};
+  auto g = synthesis::synthesize(sys, o);
+  ASSERT_TRUE(g.ok()) << g.error().message;
+  ASSERT_EQ(g->modes.size(), 2u);
+  const Eigen::MatrixXd first = g->modes[0].K * g->modes[0].L;
+  // The designs keep L D = 0; a little of the largest feed-through column read besides.
+  Eigen::Index fed = 0;
+  sys.D.colwise().norm().maxCoeff(&fed);
+  const Eigen::RowVectorXd wobble =
+      1e-4 * g->modes[1].L.norm() * sys.D.col(fed).transpose() / sys.D.col(fed).norm();
+  ASSERT_GT(((g->modes[1].L + wobble) * sys.D).norm(), 1e-6 * sys.D.col(fed).norm());
+  for (const Eigen::MatrixXd& base :
+       {Eigen::MatrixXd(Eigen::MatrixXd::Zero(sys.inputs(), sys.outputs())), first}) {
+    auto fast = RankOneActivity::create(*activity, base, 1e7);
+    ASSERT_TRUE(fast.ok()) << fast.error().message;
+    ASSERT_TRUE(fast->has_value());
+    for (double scale : {0.5, 1.0, 2.0}) {
+      SCOPED_TRACE("base norm " + std::to_string(base.norm()) + ", K scaled by " +
+                   std::to_string(scale));
+      const Eigen::VectorXd K = scale * g->modes[1].K;
+      const Eigen::RowVectorXd L = g->modes[1].L + wobble;
+      auto dense = activity->evaluate(base + K * L);
+      auto quick = (*fast)->evaluate(K, L);
+      ASSERT_TRUE(dense.ok()) << dense.error().message;
+      ASSERT_TRUE(quick.ok()) << quick.error().message;
+      ASSERT_EQ(quick->size(), dense->size());
+      for (size_t k = 0; k < dense->size(); ++k) {
+        const auto &a = (*quick)[k], &b = (*dense)[k];
+        EXPECT_NEAR(a.position_rms, b.position_rms, 1e-9 * b.position_authority) << b.surface;
+        EXPECT_NEAR(a.rate_rms, b.rate_rms, 1e-9 * b.rate_authority) << b.surface;
+      }
+    }
+    // Positive feedback through the surfaces: unstable, an error either way.
+    const Eigen::VectorXd K = -1e3 * g->modes[1].K;
+    EXPECT_FALSE(activity->evaluate(base + K * g->modes[1].L).ok());
+    auto unstable = (*fast)->evaluate(K, g->modes[1].L);
+    ASSERT_FALSE(unstable.ok());
+    EXPECT_NE(unstable.error().message.find("not stable"), std::string::npos)
+        << unstable.error().message;
+  }
 }
 
 }  // namespace
