@@ -18,7 +18,10 @@ bool newton(const Eigen::VectorXcd& lambda, const Eigen::VectorXcd& q, Eigen::In
     for (Eigen::Index i = 0; i < lambda.size(); ++i) {
       if (i == t)
         continue;
-      const cd r = 1.0 / (s - lambda(i));
+      // 1 / z as conj(z) / |z|^2: no call to the library's scaled complex division (the
+      // distances here are far from overflow), which made this loop the tracking's cost.
+      const cd z = s - lambda(i);
+      const cd r = std::conj(z) / std::norm(z);
       sum1 += q(i) * r;
       sum2 += q(i) * r * r;
     }
