@@ -19,6 +19,26 @@ std::optional<RankOneActivity> untrusted() {
   return std::nullopt;
 }
 
+// A complex matrix by its real and imaginary parts: products with real matrices as real products
+// (Eigen's complex kernels take several times the work).
+struct Split {
+  Eigen::MatrixXd re, im;
+  explicit Split(const Eigen::MatrixXcd& Y) : re(Y.real()), im(Y.imag()) {}
+  Eigen::MatrixXcd times(const Eigen::MatrixXd& B) const {  // Y B
+    Eigen::MatrixXcd out(re.rows(), B.cols());
+    out.real() = re * B;
+    out.imag() = im * B;
+    return out;
+  }
+  Eigen::MatrixXcd congruence(const Eigen::MatrixXd& N) const {  // Y N Y^H, N real
+    const Eigen::MatrixXd a = re * N, b = im * N;
+    Eigen::MatrixXcd out(re.rows(), re.rows());
+    out.real() = a * re.transpose() + b * im.transpose();
+    out.imag() = b * re.transpose() - a * im.transpose();
+    return out;
+  }
+};
+
 }  // namespace
 
 Result<std::optional<RankOneActivity>> RankOneActivity::create(const SurfaceActivity& activity,
@@ -64,8 +84,9 @@ Result<std::optional<RankOneActivity>> RankOneActivity::create(const SurfaceActi
       return make_error("surface activity", P.error().message);
     Pff = std::move(P).value();
   }
+  const Split Y(eb.Y), Xt(eb.X.transpose());
   const Eigen::MatrixXcd YR0 =
-      eb.Y * (A0.topRightCorner(np, nf) * Pff + Bp0 * W.asDiagonal() * Bf.transpose()).cast<cd>();
+      Y.times(A0.topRightCorner(np, nf) * Pff + Bp0 * W.asDiagonal() * Bf.transpose());
   out.X0_.resize(np, nf);
   const Eigen::MatrixXcd Aft = Af.transpose().cast<cd>();
   for (Eigen::Index i = 0; i < np; ++i) {
@@ -83,17 +104,16 @@ Result<std::optional<RankOneActivity>> RankOneActivity::create(const SurfaceActi
   out.np_ = np;
   out.partner_ = eb.partner;
   out.pairs_ = synthesis::ConjugatePairs(eb.partner);
-  out.YBu_ = eb.Y * q.Bu.topRows(np).cast<cd>();
-  out.XtCp_ = eb.X.transpose() * q.C.leftCols(np).transpose().cast<cd>();
-  out.YF0_ = eb.Y * A0.topRightCorner(np, nf).cast<cd>();
+  out.YBu_ = Y.times(q.Bu.topRows(np));
+  out.XtCp_ = Xt.times(q.C.leftCols(np).transpose());
+  out.YF0_ = Y.times(A0.topRightCorner(np, nf));
   out.Cf_ = q.C.rightCols(nf);
   out.Rl_ = out.Cf_ * Pff + q.Z * W.asDiagonal() * Bf.transpose();
-  const Eigen::MatrixXcd YBp0 = eb.Y * Bp0.cast<cd>();
-  out.hZ_ = YBp0 * (W.asDiagonal() * q.Z.transpose()).cast<cd>();
+  out.hZ_ = Y.times(Bp0 * W.asDiagonal() * q.Z.transpose());
   out.ZWZt_ = q.Z * W.asDiagonal() * q.Z.transpose();
-  out.P0_ = out.cauchy_.cwiseProduct(YBp0 * W.cast<cd>().asDiagonal() * YBp0.adjoint());
-  out.S0_ = out.cauchy_.cwiseProduct(eb.Y * eb.Y.adjoint());
-  out.Xhe_ = eb.X.adjoint() * q.actuator_rows.leftCols(np).transpose().cast<cd>();
+  out.P0_ = out.cauchy_.cwiseProduct(Y.congruence(Bp0 * W.asDiagonal() * Bp0.transpose()));
+  out.S0_ = out.cauchy_.cwiseProduct(Y.congruence(Eigen::MatrixXd::Identity(np, np)));
+  out.Xhe_ = Xt.times(q.actuator_rows.leftCols(np).transpose()).conjugate();
   return std::optional<RankOneActivity>{std::move(out)};
 }
 
