@@ -46,8 +46,8 @@ std::vector<TrackedMode> match_by_proximity(const std::vector<cd>& open,
   return out;
 }
 
-// The rank-one path is used on a base only after it matched the dense solve to this on the
-// base's second candidate: each RMS figure relative to its authority, the scale the check judges
+// The rank-one path is used on a base only after it reproduced the dense figures of the base's
+// first candidate to this: each RMS figure relative to its authority, the scale the check judges
 // it by (a surface the set hardly moves has an RMS of roundoff, 1e-17, in both).
 constexpr double kRankOneAgreement = 1e-8;
 

@@ -36,7 +36,7 @@ class CandidateEnvelope {
   // A judge sharing this object's state (valid however this object is moved or destroyed). From
   // the second candidate on one base (the targets before, fixed while one target is searched) it
   // judges the design model's surface activity by that base's rank-one path
-  // (rank_one_activity.hpp), once that path has matched the dense solve on the second candidate.
+  // (rank_one_activity.hpp), once that path has reproduced the first candidate's dense figures.
   synthesis::CandidateJudge judge() const;
 
  private:

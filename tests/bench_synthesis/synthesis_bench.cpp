@@ -1,7 +1,8 @@
 // Synthesis and validation time on the reference aircraft (plant_sim, 106 states, 3 surface
 // inputs, 81 outputs), single thread.
 // Run: OPENBLAS_NUM_THREADS=1 build/bin/bench_synthesis
-// Counters: the synthesis stage times of the last iteration (ms), the LQR solve count per mode.
+// Counters: the synthesis stage times of the last iteration (ms), the LQR solve count per mode;
+// with the envelope, the judge's calls and time.
 #include <benchmark/benchmark.h>
 
 #include <chrono>

@@ -5,10 +5,10 @@
 
 #include <Eigen/Dense>
 
-#include <concepts>
 #include <functional>
 #include <limits>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -44,9 +44,10 @@ class CandidateJudge {
 
   CandidateJudge() = default;
   explicit CandidateJudge(OnSet judge) : judge_(std::move(judge)) {}
-  template <class F>
-  requires std::invocable < const F&, const Eigen::MatrixXd&, const std::vector<TrackedMode>
-  & > CandidateJudge(F judge)  // implicit: a plain judge of G stands for one
+  // Implicit: a plain judge of the summed gain, judge(G, structural), stands for one.
+  template <class F, class = std::enable_if_t<std::is_invocable_v<const F&, const Eigen::MatrixXd&,
+                                                                  const std::vector<TrackedMode>&>>>
+  CandidateJudge(F judge)
       : judge_([judge = std::move(judge)](const PartialSet& set,
                                           const std::vector<TrackedMode>& structural) {
           return judge(set.gain(), structural);
