@@ -1,9 +1,11 @@
 // Synthesis and validation time on the reference aircraft (plant_sim, 106 states, 3 surface
 // inputs, 81 outputs), single thread.
 // Run: OPENBLAS_NUM_THREADS=1 build/bin/bench_synthesis
-// Counters: the synthesis stage times of the last iteration (ms), the LQR solve count per mode.
+// Counters: the synthesis stage times of the last iteration (ms), the LQR solve count per mode;
+// with the envelope, the judge's calls and time.
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <optional>
@@ -81,10 +83,29 @@ void synthesis_in_envelope(benchmark::State& state, std::vector<double> modes) {
     state.SkipWithError(judge.error().message.c_str());
     return;
   }
-  auto last = timed(
-      state, [&] { return syn::synthesize(aircraft.continuous, o, gusts, {}, judge->judge()); });
-  if (last)
+  // The judge's share: its calls and time over the last iteration.
+  int calls = 0;
+  double judge_seconds = 0.0;
+  syn::CandidateJudge inner;
+  const syn::CandidateJudge counted([&](const syn::PartialSet& set,
+                                        const std::vector<syn::TrackedMode>& structural) {
+    const auto t0 = std::chrono::steady_clock::now();
+    auto j = inner(set, structural);
+    ++calls;
+    judge_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return j;
+  });
+  auto last = timed(state, [&] {
+    calls = 0;
+    judge_seconds = 0.0;
+    inner = judge->judge();  // each synthesis its own judge, as `midaas synth` runs once
+    return syn::synthesize(aircraft.continuous, o, gusts, {}, counted);
+  });
+  if (last) {
     state.counters["modes designed"] = static_cast<double>(last->modes.size());
+    state.counters["judge calls"] = calls;
+    state.counters["judge [ms]"] = 1e3 * judge_seconds;
+  }
 }
 
 void validation(benchmark::State& state, std::vector<double> modes,
