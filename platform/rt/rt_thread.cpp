@@ -13,6 +13,8 @@
 #include <future>
 #include <utility>
 
+#include "platform/rt/resident_heap.hpp"
+
 namespace midaas::platform {
 namespace {
 
@@ -143,6 +145,7 @@ bool apply_memory_lock(RtReport& report, Refusals& refusals) {
     return refusals.refuse(report, what);
   }
   report.memory_locked = true;
+  keep_heap_resident();  // locked pages stay locked: no trim, no mmap'd blocks
   return true;
 }
 

@@ -3,7 +3,7 @@
 if(MIDAAS_BUILD_BENCHMARKS AND TARGET midaas::plant)
   add_executable(bench_synthesis synthesis_bench.cpp)
   target_link_libraries(bench_synthesis PRIVATE midaas::synthesis midaas::envelope midaas::plant
-                                                benchmark::benchmark)
+                                                midaas::platform benchmark::benchmark)
   target_include_directories(bench_synthesis PRIVATE ${PROJECT_SOURCE_DIR})
   midaas_warnings(bench_synthesis)
   set_target_properties(bench_synthesis PROPERTIES RUNTIME_OUTPUT_DIRECTORY

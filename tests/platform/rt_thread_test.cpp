@@ -6,14 +6,18 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <malloc.h>
 #include <sched.h>
 #include <sys/mman.h>
 #include <sys/resource.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cstdlib>
 #include <string>
 #include <thread>
+
+#include "platform/rt/resident_heap.hpp"
 
 namespace midaas::platform {
 namespace {
@@ -167,6 +171,20 @@ TEST(RtThread, AppliesToTheCallingThread) {
     EXPECT_EQ(report->observed_priority, 10);
   });
   worker.join();
+}
+
+// A block of megabytes comes from the heap, not from mmap, once the heap is kept resident (so
+// freeing it returns nothing to the kernel to fault in and lock again).
+TEST(ResidentHeap, LargeBlocksComeFromTheHeapNotMmap) {
+  if (kSanitizer)
+    GTEST_SKIP() << "a sanitizer's allocator does not take mallopt settings";
+  keep_heap_resident();
+  const std::size_t mapped_before = mallinfo2().hblks;
+  void* block = std::malloc(8u << 20);
+  ASSERT_NE(block, nullptr);
+  static_cast<volatile char*>(block)[0] = 1;
+  EXPECT_EQ(mallinfo2().hblks, mapped_before);
+  std::free(block);
 }
 
 }  // namespace
