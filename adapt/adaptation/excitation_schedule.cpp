@@ -14,15 +14,18 @@ void ExcitationSchedule::sample(bool excited) {
 }
 
 void ExcitationSchedule::trusted() {
+  if (!reason_.empty())
+    return;  // a window asked for since the swap still wants its data
   wanted_ = false;
   paused_ = 0;
-  reason_.clear();
 }
 
 void ExcitationSchedule::ask(std::string reason) {
   wanted_ = true;
-  if (reason_.empty())
-    reason_ = std::move(reason);
+  if (!reason_.empty())
+    return;
+  reason_ = std::move(reason);
+  excited_run_ = 0;  // what asked (a release, a dive) changed the aircraft: a window after it
 }
 
 }  // namespace midaas::adaptation

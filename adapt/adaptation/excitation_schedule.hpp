@@ -5,7 +5,8 @@
 // only while the thread needs a window: from the start until a set it designed has passed its
 // guard's watch, then again when something asks for a new identification (the flexible response
 // grew with no swap to blame, an operator request) or `recheck` samples after it paused. A window
-// is informative only when it was excited from end to end. Pure logic, per fed sample.
+// is informative only when it was excited from end to end, and an asked-for one starts at the ask
+// (what asked is a change: data from before it are the old aircraft). Pure logic, per sample.
 
 #include <cstdint>
 #include <string>
@@ -19,9 +20,10 @@ class ExcitationSchedule {
 
   // Each sample fed: whether excitation was summed into it.
   void sample(bool excited);
-  // A set passed its guard's watch: pause.
+  // A set passed its guard's watch: pause, unless a window was asked for meanwhile.
   void trusted();
-  // A new identification is wanted; the reason becomes the trigger of the cycle on its window.
+  // A new identification is wanted, from a window that starts now; the reason becomes the
+  // trigger of the cycle on it.
   void ask(std::string reason);
   // A cycle took the window: a reason asked for is spent.
   void window_taken() { reason_.clear(); }

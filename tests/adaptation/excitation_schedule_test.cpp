@@ -1,6 +1,6 @@
 // When the adaptation thread excites: from the start until a set is trusted, then paused until
-// asked or the recheck is due; a window counts only when excited from end to end, and the reason
-// a window was asked for is its cycle's trigger.
+// asked or the recheck is due; a window counts only when excited from end to end (an asked-for
+// one from the ask on), and the reason a window was asked for is its cycle's trigger.
 #include <gtest/gtest.h>
 
 #include "adapt/adaptation/excitation_schedule.hpp"
@@ -45,6 +45,25 @@ TEST(ExcitationSchedule, PausesWhenTrustedAndComesBackWhenAskedWithTheReason) {
   EXPECT_TRUE(s.wanted());  // until the next set is trusted
 }
 
+TEST(ExcitationSchedule, AnAskedForWindowStartsAtTheAsk) {
+  ExcitationSchedule s(10, 0);
+  feed(s, 25, true);
+  ASSERT_TRUE(s.informative());
+  s.ask("operator request");  // a stores release: the window so far is the old aircraft
+  EXPECT_FALSE(s.informative());
+  feed(s, 9, true);
+  s.ask("flexible response grew");  // a second ask does not restart it
+  EXPECT_FALSE(s.informative());
+  s.sample(true);
+  EXPECT_TRUE(s.informative());
+  EXPECT_EQ(s.reason(), "operator request");
+  s.trusted();  // a set swapped in before the ask passes its watch: the asked window still runs
+  EXPECT_TRUE(s.wanted());
+  s.window_taken();
+  s.trusted();
+  EXPECT_FALSE(s.wanted());
+}
+
 TEST(ExcitationSchedule, ARecheckIsDueAfterThePause) {
   ExcitationSchedule s(10, 50);
   s.trusted();
@@ -53,7 +72,8 @@ TEST(ExcitationSchedule, ARecheckIsDueAfterThePause) {
   s.sample(false);
   EXPECT_TRUE(s.wanted());
   EXPECT_EQ(s.reason(), "recheck");
-  s.trusted();  // a trust restarts the pause
+  s.window_taken();  // the recheck cycle ran
+  s.trusted();       // and its set is trusted: the pause restarts
   feed(s, 49, false);
   EXPECT_FALSE(s.wanted());
 }
