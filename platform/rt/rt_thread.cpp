@@ -9,7 +9,9 @@
 
 #include <cerrno>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <future>
 #include <utility>
 
@@ -132,15 +134,37 @@ bool apply_fifo(int priority, RtReport& report, Refusals& refusals) {
   return true;
 }
 
+// The kernel's count of this process's locked memory (VmLck, kB); nullopt without /proc.
+std::optional<long> locked_kib() {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.starts_with("VmLck:"))
+      return std::strtol(line.c_str() + 6, nullptr, 10);
+  }
+  return std::nullopt;
+}
+
+std::string memlock_limit() {
+  rlimit limit{};
+  if (getrlimit(RLIMIT_MEMLOCK, &limit) != 0 || limit.rlim_cur == RLIM_INFINITY)
+    return "";
+  return " (RLIMIT_MEMLOCK " + std::to_string(limit.rlim_cur / 1024) + " KiB)";
+}
+
 bool apply_memory_lock(RtReport& report, Refusals& refusals) {
+  const std::string where = "mlockall(MCL_CURRENT|MCL_FUTURE)";
   if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
     const int error = errno;
-    std::string what = "mlockall(MCL_CURRENT|MCL_FUTURE): " + errno_text(error);
-    rlimit limit{};
-    if (getrlimit(RLIMIT_MEMLOCK, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY) {
-      what += " (RLIMIT_MEMLOCK " + std::to_string(limit.rlim_cur / 1024) + " KiB)";
-    }
-    return refusals.refuse(report, what);
+    return refusals.refuse(report, where + ": " + errno_text(error) + memlock_limit());
+  }
+  // Read back like the other items: the sanitizers' mlockall returns 0 and locks nothing (their
+  // shadow maps are terabytes), whatever RLIMIT_MEMLOCK says.
+  if (const std::optional<long> kib = locked_kib(); kib && *kib == 0) {
+    return refusals.refuse(report, where +
+                                       ": accepted but the kernel counts no locked memory "
+                                       "(VmLck 0 kB; a sanitizer's mlockall locks nothing)" +
+                                       memlock_limit());
   }
   report.memory_locked = true;
   return true;

@@ -30,7 +30,8 @@ struct RtConfig {
   bool allow_non_rt = false;
 };
 
-// What was applied, as observed afterwards through sched_getscheduler/sched_getaffinity.
+// What was applied, as observed afterwards through sched_getscheduler/sched_getaffinity and
+// VmLck (/proc/self/status).
 struct RtReport {
   bool fifo_applied = false;
   bool affinity_applied = false;
