@@ -25,7 +25,8 @@ namespace {
 using ::testing::HasSubstr;
 
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-constexpr bool kSanitizer = true;  // mlockall would fault in the sanitizer's huge shadow maps
+// A sanitizer's mlockall locks nothing and returns 0; the set-up reads VmLck back and refuses.
+constexpr bool kSanitizer = true;
 #else
 constexpr bool kSanitizer = false;
 #endif

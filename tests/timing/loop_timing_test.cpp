@@ -61,7 +61,8 @@ constexpr int kLoopPriority = 80;
 // other builds keep core 0 busy, or the bus queues would overflow for reasons outside the loop.
 constexpr int kPlantPriority = 60;
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-constexpr bool kLockMemory = false;  // mlockall would fault in the sanitizer's huge shadow maps
+// A sanitizer's mlockall locks nothing and returns 0; the set-up reads VmLck back and refuses.
+constexpr bool kLockMemory = false;
 #else
 constexpr bool kLockMemory = true;
 #endif
