@@ -27,10 +27,11 @@ TEST(AircraftEnvelope, TheDrydenFilterHasTheRmsItIsGiven) {
   EXPECT_NEAR(plant::moderate_turbulence_sigma(0.0), 8.6 * 0.3048, 1e-12);
 }
 
-// On the aircraft with its Dryden filter (whose double poles are defective), on the open loop and
-// on the loop of a designed mode: partial sets G0 + K L, L also reading the feed-through (L D !=
-// 0), judged by the rank-one path and by the dense Bartels-Stewart solve; an unstable one by
-// neither.
+// On the aircraft with its Dryden filter (whose double poles are defective), as the search meets
+// them: the first target's partial sets on the open loop, the second's on the loop of the first
+// (the designs are nested: a later mode's gain is stable on the loop it was designed on, not
+// necessarily without the modes before it). Each L also reads a little feed-through (L D != 0);
+// judged by the rank-one path and by the dense Bartels-Stewart solve; an unstable one by neither.
 TEST(AircraftEnvelope, TheRankOneActivityPathGivesTheDenseFigures) {
   const plant::AircraftModel& aircraft = plant::reference_aircraft();
   const lti::StateSpace& sys = aircraft.continuous;
@@ -42,23 +43,21 @@ TEST(AircraftEnvelope, TheRankOneActivityPathGivesTheDenseFigures) {
   auto g = synthesis::synthesize(sys, o);
   ASSERT_TRUE(g.ok()) << g.error().message;
   ASSERT_EQ(g->modes.size(), 2u);
-  const Eigen::MatrixXd first = g->modes[0].K * g->modes[0].L;
   // The designs keep L D = 0; a little of the largest feed-through column read besides.
   Eigen::Index fed = 0;
   sys.D.colwise().norm().maxCoeff(&fed);
-  const Eigen::RowVectorXd wobble =
-      1e-4 * g->modes[1].L.norm() * sys.D.col(fed).transpose() / sys.D.col(fed).norm();
-  ASSERT_GT(((g->modes[1].L + wobble) * sys.D).norm(), 1e-6 * sys.D.col(fed).norm());
-  for (const Eigen::MatrixXd& base :
-       {Eigen::MatrixXd(Eigen::MatrixXd::Zero(sys.inputs(), sys.outputs())), first}) {
+  const Eigen::RowVectorXd feed_through = sys.D.col(fed).transpose() / sys.D.col(fed).norm();
+  Eigen::MatrixXd base = Eigen::MatrixXd::Zero(sys.inputs(), sys.outputs());
+  for (const auto& mode : g->modes) {
+    const Eigen::RowVectorXd L = mode.L + 1e-4 * mode.L.norm() * feed_through;
+    ASSERT_GT((L * sys.D).norm(), 1e-6 * sys.D.col(fed).norm());
     auto fast = RankOneActivity::create(*activity, base, 1e7);
     ASSERT_TRUE(fast.ok()) << fast.error().message;
     ASSERT_TRUE(fast->has_value());
     for (double scale : {0.5, 1.0, 2.0}) {
-      SCOPED_TRACE("base norm " + std::to_string(base.norm()) + ", K scaled by " +
+      SCOPED_TRACE("mode " + std::to_string(mode.target.frequency_hz) + " Hz, K scaled by " +
                    std::to_string(scale));
-      const Eigen::VectorXd K = scale * g->modes[1].K;
-      const Eigen::RowVectorXd L = g->modes[1].L + wobble;
+      const Eigen::VectorXd K = scale * mode.K;
       auto dense = activity->evaluate(base + K * L);
       auto quick = (*fast)->evaluate(K, L);
       ASSERT_TRUE(dense.ok()) << dense.error().message;
@@ -71,12 +70,13 @@ TEST(AircraftEnvelope, TheRankOneActivityPathGivesTheDenseFigures) {
       }
     }
     // Positive feedback through the surfaces: unstable, an error either way.
-    const Eigen::VectorXd K = -1e3 * g->modes[1].K;
-    EXPECT_FALSE(activity->evaluate(base + K * g->modes[1].L).ok());
-    auto unstable = (*fast)->evaluate(K, g->modes[1].L);
+    const Eigen::VectorXd K = -1e3 * mode.K;
+    EXPECT_FALSE(activity->evaluate(base + K * mode.L).ok());
+    auto unstable = (*fast)->evaluate(K, mode.L);
     ASSERT_FALSE(unstable.ok());
     EXPECT_NE(unstable.error().message.find("not stable"), std::string::npos)
         << unstable.error().message;
+    base += mode.K * mode.L;
   }
 }
 
