@@ -114,6 +114,9 @@ class PlantStation {
   const hal::ActuatorCommand& held_command() const { return command_; }
   bool ecu_answering(Surface s) const { return !silent_[static_cast<std::size_t>(s)]; }
   FlightTruth truth() const;
+  // Per structural mode: the sum of eta_dot^2 over the frames judged so far (truth().frames of
+  // them), for the RMS over any span between two reads.
+  const std::vector<double>& mode_velocity_squares() const { return mode_sq_; }
   const hal::PilotCommand& pilot() const { return pilot_cmd_; }
 
  private:

@@ -1,7 +1,7 @@
 // `midaas fly --aircraft fa18c --config full-stores --gains G.mat|none --seconds T
 //   [--scenario FILE] [--fcs-config fcs.json] [--out run.csv] [--summary run.json]
-//   [--adapt adaptation.json [--adapt-log run.jsonl] [--cycle-latency S] [--adapt-request-at
-//   T]...]`
+//   [--adapt adaptation.json [--adapt-log run.jsonl] [--cycle-latency S]
+//    [--adapt-request-at T]...]`
 // A lockstep flight through the real flight loop (midaas::fcs FlightLoop on a SteppedClock and
 // the platform PeriodicTimer) and the plant node's station over the loopback HAL (real CAN
 // codec, in-process frame bus): bit-for-bit repeatable. Prints per problem mode the truth
@@ -195,11 +195,10 @@ void run(const FlyOptions& o) {
   std::array<std::int64_t, fcs::kSurfaces> saturated_steps{};
   std::array<double, fcs::kSurfaces> previous_command{};
   // Each mode's eta_dot RMS per second of flight (a scenario's span is any run of them), from the
-  // truth's running sums of squares.
+  // station's running sums of squares.
   const auto block_steps = std::max<std::int64_t>(1, std::llround(1.0 / period));
-  std::vector<std::vector<double>> velocity_blocks;  // [mode][second]
-  std::vector<double> velocity_sums;
-  std::int64_t summed_frames = 0;
+  std::vector<std::vector<double>> velocity_blocks(station->mode_velocity_squares().size());
+  std::vector<double> block_start_sums = station->mode_velocity_squares();
   std::vector<double> requests = o.adapt_requests_s;
   std::sort(requests.begin(), requests.end(), std::greater<>());  // the next one at the back
   for (std::int64_t k = 0; k < steps; ++k) {
@@ -234,17 +233,12 @@ void run(const FlyOptions& o) {
     }
     writer.drain(*ring);
     if ((k + 1) % block_steps == 0) {
-      const plant::node::FlightTruth so_far = station->truth();
-      const auto frames = static_cast<double>(so_far.frames);
-      velocity_sums.resize(so_far.mode_velocity_rms.size(), 0.0);
-      velocity_blocks.resize(so_far.mode_velocity_rms.size());
-      for (std::size_t m = 0; m < velocity_sums.size(); ++m) {
-        const double sum = so_far.mode_velocity_rms[m] * so_far.mode_velocity_rms[m] * frames;
-        velocity_blocks[m].push_back(std::sqrt(std::max(0.0, sum - velocity_sums[m]) /
-                                               static_cast<double>(so_far.frames - summed_frames)));
-        velocity_sums[m] = sum;
+      const std::vector<double>& sums = station->mode_velocity_squares();
+      for (std::size_t m = 0; m < sums.size(); ++m) {
+        velocity_blocks[m].push_back(
+            std::sqrt((sums[m] - block_start_sums[m]) / static_cast<double>(block_steps)));
       }
-      summed_frames = so_far.frames;
+      block_start_sums = sums;
     }
   }
   writer.stop();
