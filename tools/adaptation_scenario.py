@@ -21,7 +21,7 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 from adaptation_report import print_cycles  # noqa: E402
-from flight_metrics import band_accel_rms, quiet_spans  # noqa: E402
+from flight_metrics import band_accel_rms, quiet_spans, velocity_per_s  # noqa: E402
 
 TRACKING = os.path.join(HERE, "..", "plant_sim", "node", "scenarios", "tracking_task.json")
 FADE_S = 1.0  # fcs.json gains.fade_time_s
@@ -159,9 +159,8 @@ def main():
 
 
 def span_rms(modes, hz, spans):
-    """The truth's modal-velocity RMS of the mode nearest hz over the whole seconds of spans,
-    from the flight's per-second RMS (midaas fly --summary: all_modes[].eta_dot_rms_per_s)."""
-    m = min(modes, key=lambda x: abs(x["hz"] - hz))["eta_dot_rms_per_s"]
+    """The truth's modal-velocity RMS of the mode nearest hz over the whole seconds of spans."""
+    m = velocity_per_s(modes, hz)
     blocks = [b for t0, t1 in spans for b in m[int(math.ceil(t0)):int(t1)]]
     return math.sqrt(sum(b * b for b in blocks) / len(blocks)) if blocks else float("nan")
 

@@ -36,14 +36,10 @@ def band_accel_rms(csv_file, hz, rate_hz=250.0, width=0.15, span=None):
     return float(np.sqrt(np.mean(filtered ** 2)))
 
 
-def band_accel_blocks(csv_file, hz, block_s=1.0, rate_hz=250.0, width=0.15):
-    """(block start times, RMS per block) of the band-passed accelerometers: the resonant
-    response over a flight."""
-    t, filtered = band_accel(csv_file, hz, rate_hz, width)
-    n = max(1, int(round(block_s * rate_hz)))
-    blocks = len(t) // n
-    rms = [float(np.sqrt(np.mean(filtered[k * n:(k + 1) * n] ** 2))) for k in range(blocks)]
-    return [float(t[k * n]) for k in range(blocks)], rms
+def velocity_per_s(modes, hz):
+    """The truth's modal-velocity RMS per second of the mode nearest hz (`midaas fly --summary`:
+    all_modes[].eta_dot_rms_per_s)."""
+    return min(modes, key=lambda m: abs(m["hz"] - hz))["eta_dot_rms_per_s"]
 
 
 def quiet_spans(csv_file, after=0.0, min_s=2.0):

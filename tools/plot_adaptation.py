@@ -20,7 +20,7 @@ import matplotlib  # noqa: E402
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-from flight_metrics import quiet_spans  # noqa: E402
+from flight_metrics import quiet_spans, velocity_per_s  # noqa: E402
 from plot_flight import channel, load  # noqa: E402
 
 RUNS = (("adaptation off (SAS only)", "tab:gray"), ("adaptation on", "tab:blue"))
@@ -97,7 +97,7 @@ def main():
     for ax, hz in zip(axes[:, 0], targets or [None]):
         if hz is not None:
             for (label, color), run in zip(RUNS, ("off", "on")):
-                rms = min(modes[run], key=lambda m: abs(m["hz"] - hz))["eta_dot_rms_per_s"]
+                rms = velocity_per_s(modes[run], hz)
                 ax.semilogy(np.arange(len(rms)) + 0.5, rms, color=color, lw=0.9, label=label)
             ax.set_ylabel(f"{hz:.2f} Hz eta_dot")
         for b0, b1 in excited:
