@@ -22,11 +22,13 @@
 #include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <thread>
 
 #include "fcs/app/adaptation_link.hpp"
 #include "fcs/app/gain_file.hpp"
 #include "fcs/app/loop_thread.hpp"
+#include "fcs/app/sensor_consistency_setup.hpp"
 #include "fcs/app/service_heartbeat.hpp"
 #include "fcs/app/telemetry_writer.hpp"
 #include "fcs/config/fcs_config.hpp"
@@ -149,6 +151,14 @@ int main(int argc, char** argv) {
       return fail(g.error().message);
     slot->publish(g->set);
   }
+  std::optional<fcs::SensorConsistencyDesign> consistency;
+  if (!c.health.sensor_consistency_models.empty()) {
+    auto d = fcs::read_sensor_consistency_basis(c.health, p);
+    if (!d.ok())
+      return fail(d.error().message);
+    std::fprintf(stderr, "midaas-fcs: %s\n", d->summary.c_str());
+    consistency = std::move(d).value();
+  }
   midaas::hal::can::CanBusConfig can_cfg;
   can_cfg.interface = c.transport.can_interface;
   can_cfg.node_timeout_ns = static_cast<std::int64_t>(c.health.feedback_timeout_s * 1e9);
@@ -214,6 +224,8 @@ int main(int argc, char** argv) {
   if (adaptation)
     ports.excitation = &adaptation->excitation();
   auto loop = std::make_unique<fcs::FlightLoop>(c, ports);
+  if (consistency)
+    loop->use_sensor_consistency(consistency->basis);
   loop->request_sas_only(sas_only);
 
   std::signal(SIGINT, on_signal);

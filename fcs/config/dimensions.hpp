@@ -8,6 +8,9 @@ namespace midaas::fcs {
 
 // Sensor channels a sample can carry (the HAL's SensorSample capacity; checked in loop/).
 inline constexpr std::size_t kMaxSensors = 128;
+// Directions of the sensors' low-band response the consistency check can hold
+// (health/sensor_consistency_monitor.hpp): 32 x kMaxSensors doubles, 32 KB.
+inline constexpr std::size_t kMaxConsistencyRank = 32;
 // Control surfaces driven by actuator ECUs, in model input order.
 inline constexpr std::size_t kSurfaces = 3;
 // Model inputs the loop commands: the surfaces, then the throttle. G rows follow this order.

@@ -1,5 +1,6 @@
 #include "fcs/config/fcs_config.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -94,6 +95,19 @@ class Reader {
     out = node_.at(key).get<std::string>();
   }
 
+  void texts(const char* key, std::vector<std::string>& out) const {
+    if (!node_.contains(key)) {
+      return;
+    }
+    const json& v = node_.at(key);
+    if (!v.is_array() ||
+        !std::all_of(v.begin(), v.end(), [](const json& e) { return e.is_string(); })) {
+      fail(path_ + "." + key, "must be an array of strings");
+      return;
+    }
+    out = v.get<std::vector<std::string>>();
+  }
+
   void fail(const std::string& path, const std::string& what) const {
     if (error_->empty()) {
       *error_ = path + " " + what;
@@ -179,6 +193,13 @@ void read_config(const Reader& root, FcsConfig& c) {
   h.number("actuator_bandwidth_rad_s", hc.actuator_bandwidth_rad_s, 1.0e-3, 1.0e5);
   h.number("actuator_damping", hc.actuator_damping, 0.05, 10.0);
   h.boolean("sas_only_on_fault", hc.sas_only_on_fault);
+  h.texts("sensor_consistency_models", hc.sensor_consistency_models);
+  h.number("sensor_consistency_hz", hc.sensor_consistency_hz, 1.0e-3, 1.0e4);
+  h.number("sensor_consistency_sigma", hc.sensor_consistency_sigma, 0.0, kBig);
+  h.number("sensor_consistency_s", hc.sensor_consistency_s, 0.0, 10.0);
+  if (hc.sensor_consistency_hz >= 0.5 / c.loop.period_s) {
+    root.fail("health.sensor_consistency_hz", "must be below the loop's Nyquist frequency");
+  }
 
   const Reader g = root.child("gains");
   g.number("fade_time_s", c.gains.fade_time_s, 0.0, 1000.0);

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "fcs/config/dimensions.hpp"
 #include "platform/core/result.hpp"
@@ -58,6 +59,14 @@ struct HealthConfig {
   double actuator_bandwidth_rad_s = 75.0;    // natural frequency of the nominal actuator model
   double actuator_damping = 0.7;             // damping ratio of the nominal actuator model
   bool sas_only_on_fault = false;            // true: a surface fault drops all MIDAAS gains
+  // Analytic redundancy between the sensors (health/sensor_consistency_monitor.hpp), designed
+  // on these nominal models, the configurations the aircraft may be in (.mat/.json with A B C D,
+  // Bw Dw if they have them; the first's sensor_noise; paths as given, like gains.gain_file);
+  // none: no check.
+  std::vector<std::string> sensor_consistency_models;
+  double sensor_consistency_hz = 2.0;      // low-pass cut-off: below the structural modes
+  double sensor_consistency_sigma = 30.0;  // flag above this statistic (channel noise units)
+  double sensor_consistency_s = 0.02;      // ... held this long
 };
 
 struct GainConfig {

@@ -12,6 +12,8 @@ inline constexpr std::uint8_t kNotFinite = 1u << 1;      // NaN or inf
 inline constexpr std::uint8_t kOutOfRange = 1u << 2;     // |y| > sensor_abs_limit
 inline constexpr std::uint8_t kSourceInvalid = 1u << 3;  // the sensor unit's validity bit clear
 inline constexpr std::uint8_t kStuck = 1u << 4;          // value repeated for sensor_stuck_s
+// Disagrees with the other channels (a bias): reported, the channel stays in the control laws.
+inline constexpr std::uint8_t kInconsistent = 1u << 5;
 }  // namespace sensor_flag
 
 namespace surface_flag {

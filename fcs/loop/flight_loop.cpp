@@ -16,6 +16,7 @@ FlightLoop::FlightLoop(const FcsConfig& config, const LoopPorts& ports)
   limiter_.configure(config.limits, dt_);
   validator_.configure(config.health, config.loop.sensor_count);
   stuck_.configure(config.health, config.loop.period_s, config.loop.sensor_count);
+  consistency_.configure(config.health, dt_);
   frozen_.configure(config.health, dt_);
   feedback_timeout_.configure(config.health.feedback_timeout_s);
 }
@@ -28,6 +29,7 @@ void FlightLoop::start(std::int64_t now_ns) {
   sas_.reset();
   surface_flags_.fill(0);
   held_.fill(false);
+  consistency_.reset();
   for (auto& s : counters_.first_flag_step) {
     s.store(std::numeric_limits<std::uint64_t>::max(), std::memory_order_relaxed);
   }
@@ -108,6 +110,7 @@ void FlightLoop::step(const platform::PeriodicTimer::Tick& tick) {
   stuck_.apply(sample_.values.data(), count_ok && sample_.sequence != checked_sequence_,
                validated_);
   checked_sequence_ = sample_.sequence;
+  consistency_.apply(validated_);
 
   Stick stick;
   if (ports_.pilot != nullptr && ports_.pilot->latest(pilot_)) {

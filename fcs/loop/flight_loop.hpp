@@ -16,6 +16,7 @@
 #include "fcs/gains/gain_set.hpp"
 #include "fcs/health/feedback_timeout_monitor.hpp"
 #include "fcs/health/frozen_surface_monitor.hpp"
+#include "fcs/health/sensor_consistency_monitor.hpp"
 #include "fcs/health/sensor_validator.hpp"
 #include "fcs/health/stuck_sensor_monitor.hpp"
 #include "fcs/limits/input_limiter.hpp"
@@ -62,6 +63,8 @@ class FlightLoop {
  public:
   FlightLoop(const FcsConfig& config, const LoopPorts& ports);
 
+  // The sensor consistency check's basis (none: no check); before start().
+  void use_sensor_consistency(const SensorConsistencyBasis& basis) { consistency_.use(basis); }
   // Arms the health monitors and the command memory; call once before the first step.
   void start(std::int64_t now_ns);
   // One frame for a timer tick (lockstep callers build the tick themselves or use a timer on a
@@ -92,6 +95,7 @@ class FlightLoop {
   SensorValidator validator_;
   StuckSensorMonitor stuck_;
   std::uint64_t checked_sequence_ = 0;  // the sensor sample the stuck monitor saw last
+  SensorConsistencyMonitor consistency_;
   FrozenSurfaceMonitor frozen_;
   FeedbackTimeoutMonitor feedback_timeout_;
   platform::ComputeTimeStats compute_;

@@ -3,7 +3,7 @@
 if(TARGET midaas::plant_node AND TARGET midaas::hal_loopback)
   add_executable(test_fault_campaign fault_campaign_main.cpp campaign_flight.cpp fault_events.cpp
                                      fault_expectations.cpp fault_schedule.cpp)
-  target_link_libraries(test_fault_campaign PRIVATE midaas::fcs midaas::hal_loopback midaas::hal_can
+  target_link_libraries(test_fault_campaign PRIVATE midaas::fcs midaas::fcs_app midaas::hal_loopback midaas::hal_can
                                                     midaas::plant_node midaas::plant)
   target_include_directories(test_fault_campaign PRIVATE ${PROJECT_SOURCE_DIR})
   midaas_warnings(test_fault_campaign)

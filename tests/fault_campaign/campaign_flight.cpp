@@ -7,6 +7,7 @@
 #include <map>
 #include <memory>
 
+#include "fcs/app/sensor_consistency_setup.hpp"
 #include "fcs/config/fcs_config.hpp"
 #include "fcs/health/channel_flags.hpp"
 #include "fcs/loop/flight_loop.hpp"
@@ -34,8 +35,10 @@ using fcs::TelemetryRecord;
 class CampaignRig {
  public:
   CampaignRig(const fcs::FcsConfig& config, plant::node::PlantStation station,
-              const std::vector<Fault>& faults, CampaignResult& result)
+              const fcs::SensorConsistencyBasis& consistency, const std::vector<Fault>& faults,
+              CampaignResult& result)
       : config_(config),
+        consistency_(consistency),
         station_(std::move(station)),
         result_(result),
         period_ns_(static_cast<std::int64_t>(std::llround(config.loop.period_s * 1e9))),
@@ -60,6 +63,7 @@ class CampaignRig {
     ports.telemetry = ring_.get();
     ports.clock = &clock_;
     loop_ = std::make_unique<fcs::FlightLoop>(config_, ports);
+    loop_->use_sensor_consistency(consistency_);
   }
 
   void fly(std::int64_t steps) {
@@ -235,7 +239,7 @@ class CampaignRig {
       case FaultKind::kSensorStuck:
         return (r.sensor_flags[f.target] & fcs::sensor_flag::kStuck) != 0;
       case FaultKind::kSensorBias:
-        return r.sensor_flags[f.target] != 0;  // any check that ever flags the channel
+        return inconsistent_near(r, f.target);
       case FaultKind::kSurfaceFrozen:
         return rose(r.surface_flags[s], b.record.surface_flags[s], fcs::surface_flag::kFrozen);
       case FaultKind::kGainRefused:
@@ -262,6 +266,57 @@ class CampaignRig {
     moving_steps_[s] = moving ? moving_steps_[s] + 1 : 0;
     const double lag_s = 1.0 / (h.actuator_damping * h.actuator_bandwidth_rad_s);
     return moving_steps_[s] * config_.loop.period_s >= h.frozen_window_s + lag_s - 1e-9;
+  }
+
+  // A bias shows once it is twice the smallest the consistency check flags: on a channel with
+  // less redundancy than that, the nominal model's error (it is not the truth flown) can hide it.
+  bool bias_observable(const Detection& d) const {
+    const double bias = std::fabs(sensor_bias(station_.model(), d.fault.target, d.fault.sign));
+    return bias >= 2.0 * fcs::smallest_flagged_bias(consistency_, config_.health, d.fault.target);
+  }
+
+  // A channel shows stuck only once it has repeated for the stuck check's time.
+  bool stuck_observable(const Detection& d) const {
+    return static_cast<double>(d.fault.duration) * config_.loop.period_s >
+           config_.health.sensor_stuck_s + config_.loop.period_s;
+  }
+
+  // |cos| of the angle between two channels' parity directions: a bias on one gives the other
+  // this share of its statistic.
+  double parity_cosine(std::size_t i, std::size_t j) const {
+    const fcs::SensorConsistencyBasis& b = consistency_;
+    double q = i == j ? 1.0 : 0.0;
+    for (std::size_t c = 0; c < b.rank; ++c)
+      q -= b.basis[c * b.sensors + i] * b.basis[c * b.sensors + j];
+    return std::fabs(q) * b.inv_parity_rms[i] * b.inv_parity_rms[j];
+  }
+
+  // The consistency flag on `channel` or a channel it can hardly be told from (parity
+  // |cos| >= 0.8: wingtip roll rate and heave velocity, for one): the nominal model's error,
+  // not the bias, decides which of those two reads worse.
+  bool inconsistent_near(const TelemetryRecord& r, std::size_t channel) const {
+    for (std::size_t i = 0; i < config_.loop.sensor_count; ++i) {
+      if ((r.sensor_flags[i] & fcs::sensor_flag::kInconsistent) != 0 &&
+          (i == channel || parity_cosine(channel, i) >= 0.8))
+        return true;
+    }
+    return false;
+  }
+
+  // The consistency flag is reported only, but it must not cry wolf: on a channel only while the
+  // campaign makes it or a channel it can hardly be told from (parity |cos| >= 0.8) read wrong or
+  // not at all (a bias; a stuck value before the stuck check flags it; NaN: the partner left
+  // carries the pair's model error alone), or while the low-pass forgets that (0.5 s after).
+  bool misread_by_campaign(std::size_t channel, std::int64_t k) const {
+    const auto settle = static_cast<std::int64_t>(std::ceil(0.5 / config_.loop.period_s));
+    return std::any_of(result_.detections.begin(), result_.detections.end(), [&](const auto& d) {
+      const bool sensor = d.fault.kind == FaultKind::kSensorBias ||
+                          d.fault.kind == FaultKind::kSensorStuck ||
+                          d.fault.kind == FaultKind::kSensorNan;
+      return sensor &&
+             (d.fault.target == channel || parity_cosine(d.fault.target, channel) >= 0.8) &&
+             d.fault.step <= k && k <= d.fault.step + d.fault.duration + settle;
+    });
   }
 
   bool frozen_by_campaign(std::size_t surface, std::int64_t k) const {
@@ -315,6 +370,10 @@ class CampaignRig {
       if (rose && !frozen_by_campaign(i, k))
         fail(k, "surface " + std::to_string(i) + " flagged frozen, none was frozen");
     }
+    for (std::size_t i = 0; i < config_.loop.sensor_count; ++i) {
+      if ((r.sensor_flags[i] & fcs::sensor_flag::kInconsistent) != 0 && !misread_by_campaign(i, k))
+        fail(k, "sensor " + std::to_string(i) + " flagged inconsistent, it read right");
+    }
     for (std::size_t i = 0; i < result_.detections.size(); ++i) {
       Detection& d = result_.detections[i];
       // Evidence counts until the next fault starts, or its bound has run out.
@@ -327,7 +386,9 @@ class CampaignRig {
       const auto b = before_.find(i);
       if (d.observable_step < 0 && b != before_.end() &&
           (d.fault.kind != FaultKind::kSurfaceFrozen ||
-           freeze_observable(d, b->second.record, r, k)))
+           freeze_observable(d, b->second.record, r, k)) &&
+          (d.fault.kind != FaultKind::kSensorBias || bias_observable(d)) &&
+          (d.fault.kind != FaultKind::kSensorStuck || stuck_observable(d)))
         d.observable_step = k;
       if (b != before_.end() && shows(d, b->second, r))
         d.detected_step = k;
@@ -336,6 +397,7 @@ class CampaignRig {
   }
 
   fcs::FcsConfig config_;
+  fcs::SensorConsistencyBasis consistency_;
   plant::node::PlantStation station_;
   CampaignResult& result_;
   std::int64_t period_ns_;
@@ -405,8 +467,24 @@ CampaignResult fly_campaign(const CampaignOptions& o) {
     result.failures.push_back(station.error().message);
     return result;
   }
-  auto rig =
-      std::make_unique<CampaignRig>(config.value(), std::move(station).value(), faults, result);
+  // The consistency check is designed on a nominal model that is not the truth flown (full
+  // stores): the clean aircraft at the same condition. (Clean and asymmetric store together
+  // span 29 directions and flag fewer biases: 508 of 571 over seeds 1-100, against 543.)
+  auto nominal = plant::build_aircraft(aircraft, "clean", "");
+  if (!nominal.ok()) {
+    result.failures.push_back(nominal.error().message);
+    return result;
+  }
+  auto consistency =
+      fcs::sensor_consistency_basis({{nominal->continuous, nominal->gust_disturbances()}},
+                                    nominal->activity_model().sensor_noise, config->health);
+  if (!consistency.ok()) {
+    result.failures.push_back(consistency.error().message);
+    return result;
+  }
+  result.consistency = fcs::describe(consistency.value(), config->health, {});
+  auto rig = std::make_unique<CampaignRig>(config.value(), std::move(station).value(),
+                                           consistency.value(), faults, result);
   rig->fly(result.steps);
   return result;
 }

@@ -35,6 +35,7 @@ struct CampaignResult {
   std::uint64_t commands_withheld = 0;  // steps the ECU had no new valid command
   std::uint64_t good_sets = 0, bad_sets = 0;
   bool flight_stable = false;
+  std::string consistency;  // the sensor consistency check's summary
 };
 
 struct CampaignOptions {

@@ -93,6 +93,7 @@ int main(int argc, char** argv) {
       static_cast<unsigned long long>(r.commands_withheld),
       static_cast<unsigned long long>(r.good_sets), static_cast<unsigned long long>(r.bad_sets),
       r.flight_stable ? "stable" : "NOT stable");
+  std::printf("%s\n", r.consistency.c_str());
   const int missed = report(r);
   for (const Detection& d : r.detections) {
     const auto& e = r.expectations[static_cast<std::size_t>(d.fault.kind)];

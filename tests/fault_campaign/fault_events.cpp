@@ -3,15 +3,11 @@
 #include <algorithm>
 
 namespace midaas::campaign {
-namespace {
 
-// The bias a sensor fault adds: a few times the channel's normal motion, by quantity.
-double bias_for(const plant::AircraftModel& m, std::size_t channel, double sign) {
+double sensor_bias(const plant::AircraftModel& m, std::size_t channel, double sign) {
   const int q = m.channels[channel].quantity_index;
   return sign * (q < 3 ? 0.02 : (q < 6 ? 0.5 : 2.0));  // rad/s, m/s, m/s^2
 }
-
-}  // namespace
 
 void add_plant_events(plant::Scenario& s, const std::vector<Fault>& faults,
                       const plant::AircraftModel& m, double period) {
@@ -31,7 +27,7 @@ void add_plant_events(plant::Scenario& s, const std::vector<Fault>& faults,
                                                       : T::sensor_bias;
         on.channel = m.channels[f.target].name;
         if (f.kind == FaultKind::kSensorBias)
-          on.value = bias_for(m, f.target, f.sign);
+          on.value = sensor_bias(m, f.target, f.sign);
         off.type = T::sensor_restore;
         off.channel = on.channel;
         break;

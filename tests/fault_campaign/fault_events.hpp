@@ -3,6 +3,7 @@
 // a surface freezing) become plant_sim scenario events at their step, each followed by its
 // restore or release.
 
+#include <cstddef>
 #include <vector>
 
 #include "plant_sim/aircraft/aircraft_model.hpp"
@@ -10,6 +11,9 @@
 #include "tests/fault_campaign/fault_schedule.hpp"
 
 namespace midaas::campaign {
+
+// The offset a sensor-bias fault adds to `channel`: a few times its normal motion, by quantity.
+double sensor_bias(const plant::AircraftModel& model, std::size_t channel, double sign);
 
 void add_plant_events(plant::Scenario& scenario, const std::vector<Fault>& faults,
                       const plant::AircraftModel& model, double period_s);

@@ -24,7 +24,10 @@ std::vector<Expectation> expectations(const fcs::FcsConfig& c) {
   set(FaultKind::kSensorNan, {true, 2, "sensor_flags kNotFinite"});
   set(FaultKind::kSensorStuck,
       {true, steps(c.health.sensor_stuck_s) + 2, "sensor_flags kStuck (an exact repeat)"});
-  set(FaultKind::kSensorBias, {false, 2, "none: no analytic redundancy"});
+  // Once the bias is half again the smallest the check flags (campaign_flight.cpp), the
+  // low-pass has risen far enough by this time.
+  set(FaultKind::kSensorBias,
+      {true, steps(0.25), "sensor_flags kInconsistent (analytic redundancy in the low band)"});
   set(FaultKind::kSurfaceFrozen,
       {true, steps(0.1), "surface_flags kFrozen (bound from the command's motion)"});
   set(FaultKind::kGainRefused, {true, 1, "gains_rejected, gain_version kept"});

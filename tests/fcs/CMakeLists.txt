@@ -14,6 +14,10 @@ if(TARGET midaas::fcs_app)
   midaas_gtest(NAME test_fcs_adaptation_status LABEL unit SOURCES adaptation_status_sample_test.cpp
                DEPS midaas::fcs_app)
 endif()
+if(TARGET midaas::fcs_app)
+  midaas_gtest(NAME test_fcs_sensor_consistency LABEL unit SOURCES sensor_consistency_test.cpp
+               DEPS midaas::fcs_app midaas::fcs)
+endif()
 if(TARGET midaas::plant AND TARGET midaas::fcs_app)
   midaas_gtest(NAME test_fcs_closed_loop LABEL unit SOURCES closed_loop_test.cpp
                DEPS midaas::fcs_app midaas::fcs midaas::plant)

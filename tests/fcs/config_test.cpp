@@ -38,6 +38,17 @@ TEST(FcsConfig, ErrorsNameFileAndKey) {
   c = parse_fcs_config(R"({"sas": {"roll_rate_channel": 81}})", "f.json");
   ASSERT_FALSE(c.ok());
   EXPECT_FALSE(load_fcs_config("/nonexistent/fcs.json").ok());
+  c = parse_fcs_config(R"({"health": {"sensor_consistency_models": "a.mat"}})", "f.json");
+  ASSERT_FALSE(c.ok());
+  EXPECT_NE(c.error().message.find("health.sensor_consistency_models must be an array of strings"),
+            std::string::npos);
+  c = parse_fcs_config(R"({"health": {"sensor_consistency_hz": 200}})", "f.json");
+  ASSERT_FALSE(c.ok());
+  EXPECT_NE(c.error().message.find("sensor_consistency_hz must be below the loop's Nyquist"),
+            std::string::npos);
+  c = parse_fcs_config(R"({"health": {"sensor_consistency_models": ["a.mat", "b.mat"]}})", "f");
+  ASSERT_TRUE(c.ok()) << c.error().message;
+  EXPECT_EQ(c->health.sensor_consistency_models, (std::vector<std::string>{"a.mat", "b.mat"}));
 }
 
 }  // namespace

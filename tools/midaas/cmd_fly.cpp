@@ -26,6 +26,7 @@
 
 #include "fcs/app/closed_loop.hpp"
 #include "fcs/app/gain_file.hpp"
+#include "fcs/app/sensor_consistency_setup.hpp"
 #include "fcs/app/telemetry_writer.hpp"
 #include "fcs/config/fcs_config.hpp"
 #include "fcs/loop/flight_loop.hpp"
@@ -172,6 +173,13 @@ void run(const FlyOptions& o) {
     ports.excitation = &adaptation->excitation();
   }
   auto loop = std::make_unique<fcs::FlightLoop>(cfg.value(), ports);
+  if (!cfg->health.sensor_consistency_models.empty()) {
+    auto d = fcs::read_sensor_consistency_basis(cfg->health, p);
+    if (!d.ok())
+      fail(d.error().message);
+    std::printf("%s\n", d->summary.c_str());
+    loop->use_sensor_consistency(d->basis);
+  }
   if (gains) {
     slot->publish(gains->set);
   }
