@@ -22,7 +22,6 @@
 #include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <optional>
 #include <thread>
 
 #include "fcs/app/adaptation_link.hpp"
@@ -151,14 +150,11 @@ int main(int argc, char** argv) {
       return fail(g.error().message);
     slot->publish(g->set);
   }
-  std::optional<fcs::SensorConsistencyDesign> consistency;
-  if (!c.health.sensor_consistency_models.empty()) {
-    auto d = fcs::read_sensor_consistency_basis(c.health, p);
-    if (!d.ok())
-      return fail(d.error().message);
-    std::fprintf(stderr, "midaas-fcs: %s\n", d->summary.c_str());
-    consistency = std::move(d).value();
-  }
+  auto consistency = fcs::configured_sensor_consistency(c.health, p);
+  if (!consistency.ok())
+    return fail(consistency.error().message);
+  if (*consistency)
+    std::fprintf(stderr, "midaas-fcs: %s\n", (*consistency)->summary.c_str());
   midaas::hal::can::CanBusConfig can_cfg;
   can_cfg.interface = c.transport.can_interface;
   can_cfg.node_timeout_ns = static_cast<std::int64_t>(c.health.feedback_timeout_s * 1e9);
@@ -224,8 +220,8 @@ int main(int argc, char** argv) {
   if (adaptation)
     ports.excitation = &adaptation->excitation();
   auto loop = std::make_unique<fcs::FlightLoop>(c, ports);
-  if (consistency)
-    loop->use_sensor_consistency(consistency->basis);
+  if (*consistency)
+    loop->use_sensor_consistency((*consistency)->basis);
   loop->request_sas_only(sas_only);
 
   std::signal(SIGINT, on_signal);

@@ -50,8 +50,10 @@ Result<SensorConsistencyBasis> sensor_consistency_basis(
   return b;
 }
 
-Result<SensorConsistencyDesign> read_sensor_consistency_basis(const HealthConfig& config,
-                                                              std::size_t sensors) {
+Result<std::optional<SensorConsistencyDesign>> configured_sensor_consistency(
+    const HealthConfig& config, std::size_t sensors) {
+  if (config.sensor_consistency_models.empty())
+    return std::optional<SensorConsistencyDesign>();
   std::vector<lti::DisturbedModel> models;
   Eigen::VectorXd noise;
   for (const std::filesystem::path file : config.sensor_consistency_models) {
@@ -86,7 +88,7 @@ Result<SensorConsistencyDesign> read_sensor_consistency_basis(const HealthConfig
   }
   SensorConsistencyDesign design{basis.value(), ""};
   design.summary = describe(design.basis, config, models.front().sys.output_names);
-  return design;
+  return std::optional<SensorConsistencyDesign>(std::move(design));
 }
 
 double smallest_flagged_bias(const SensorConsistencyBasis& basis, const HealthConfig& config,

@@ -4,6 +4,7 @@
 
 #include <Eigen/Dense>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,9 +26,11 @@ struct SensorConsistencyDesign {
   std::string summary;  // describe() with the model's output names
 };
 // The same from the model files in health.sensor_consistency_models, each with `sensors`
-// outputs, the first with its sensor_noise; errors name the file.
-Result<SensorConsistencyDesign> read_sensor_consistency_basis(const HealthConfig& config,
-                                                              std::size_t sensors);
+// outputs, the first with its sensor_noise; none listed: the check is off (nullopt). Errors
+// name the file. Every composition root (midaas-fcs, midaas fly, midaas bench loop) calls this
+// before the loop starts and hands the basis to FlightLoop::use_sensor_consistency.
+Result<std::optional<SensorConsistencyDesign>> configured_sensor_consistency(
+    const HealthConfig& config, std::size_t sensors);
 
 // The smallest bias on `channel` the check flags once the low-pass has settled, in the channel's
 // units (+inf for a channel with no redundancy in the low band).

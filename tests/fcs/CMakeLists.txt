@@ -39,6 +39,13 @@ add_test(NAME fcs_fly_identified_midaas
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fly_identified_midaas.sh $<TARGET_FILE:midaas>
                  ${PROJECT_SOURCE_DIR}/plant_sim/scenarios
                  ${CMAKE_CURRENT_BINARY_DIR}/fly_identified_midaas)
+# The sensor consistency check switched on in the config: a bias flagged, nothing else.
+add_test(NAME fcs_fly_sensor_bias
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fly_sensor_bias.sh $<TARGET_FILE:midaas>
+                 ${PROJECT_SOURCE_DIR}/fcs/config/fcs.json
+                 ${PROJECT_SOURCE_DIR}/plant_sim/node/scenarios/tracking_task.json
+                 ${CMAKE_CURRENT_BINARY_DIR}/fly_sensor_bias)
+set_tests_properties(fcs_fly_sensor_bias PROPERTIES LABELS integration TIMEOUT 60)
 set_tests_properties(fcs_fly_sas_only PROPERTIES LABELS integration TIMEOUT 60)
 set_tests_properties(fcs_fly_identified_midaas PROPERTIES LABELS integration TIMEOUT 120)
 set_tests_properties(fcs_fly_midaas_turbulence PROPERTIES LABELS integration TIMEOUT 120)

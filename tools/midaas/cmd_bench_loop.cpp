@@ -34,6 +34,7 @@
 #include <thread>
 #include <vector>
 
+#include "fcs/app/sensor_consistency_setup.hpp"
 #include "fcs/config/fcs_config.hpp"
 #include "fcs/loop/flight_loop.hpp"
 #include "hal/can/can_actuator_bus.hpp"
@@ -309,6 +310,7 @@ struct SensorPorts {
 };
 
 void run_loop_phase(const BenchLoopOptions& o, const midaas::fcs::FcsConfig& config,
+                    const midaas::fcs::SensorConsistencyBasis& consistency,
                     const SensorPorts& sensor_ports, double seconds, bool& real_time,
                     LoopFigures& f) {
   using namespace midaas;
@@ -323,6 +325,7 @@ void run_loop_phase(const BenchLoopOptions& o, const midaas::fcs::FcsConfig& con
   fcs::LoopPorts ports{&actuators.flight(), sensor_ports.source, &pilot.source(),
                        slot.get(),          ring.get(),          &clock};
   auto loop = std::make_unique<fcs::FlightLoop>(config, ports);
+  loop->use_sensor_consistency(consistency);
   slot->publish(rank_three_gain(config.loop.sensor_count));
 
   const auto steps = static_cast<std::size_t>(std::llround(seconds / config.loop.period_s));
@@ -465,6 +468,7 @@ void run_loop_phase(const BenchLoopOptions& o, const midaas::fcs::FcsConfig& con
 // steps. The difference to the real-time figure is what the cache loses while the loop sleeps
 // and other work runs on its core.
 DurationHistogram warm_compute(const BenchLoopOptions& o, const midaas::fcs::FcsConfig& config,
+                               const midaas::fcs::SensorConsistencyBasis& consistency,
                                std::size_t steps, bool& real_time) {
   using namespace midaas;
   hal::loopback::LoopbackActuatorLink actuators;
@@ -474,6 +478,7 @@ DurationHistogram warm_compute(const BenchLoopOptions& o, const midaas::fcs::Fcs
   fcs::LoopPorts ports{
       &actuators.flight_side(), &sensors.source(), nullptr, slot.get(), nullptr, &clock};
   auto loop = std::make_unique<fcs::FlightLoop>(config, ports);
+  loop->use_sensor_consistency(consistency);
   slot->publish(rank_three_gain(config.loop.sensor_count));
   run_rt(o, o.cpu, o.priority, real_time, [&] {
     hal::SensorSample s;
@@ -544,6 +549,14 @@ void run(const BenchLoopOptions& o) {
   midaas::fcs::FcsConfig config = loaded.value();
   config.loop.period_s = 1.0 / o.rate_hz;
   config.loop.sensor_count = 81;
+  // The loop as configured: with the sensor consistency check when the config names models.
+  auto consistency = midaas::fcs::configured_sensor_consistency(config.health, 81);
+  if (!consistency.ok())
+    fail(consistency.error().message);
+  const midaas::fcs::SensorConsistencyBasis basis =
+      *consistency ? (*consistency)->basis : midaas::fcs::SensorConsistencyBasis{};
+  if (*consistency)
+    std::printf("%s\n", (*consistency)->summary.c_str());
   const double slice = o.seconds / o.rounds;
   const auto period_us = static_cast<std::int64_t>(std::llround(1e6 / o.rate_hz));
   const int ct_seconds = std::max(1, static_cast<int>(std::lround(slice)));
@@ -602,11 +615,11 @@ void run(const BenchLoopOptions& o) {
     });
     if (o.cyclictest && ct.error.empty())
       run_cyclictest(o, ct_seconds, period_us, ct);
-    run_loop_phase(o, config, sensors, slice, real_time, loop);
+    run_loop_phase(o, config, basis, sensors, slice, real_time, loop);
   }
 
   const auto warm_steps = static_cast<std::size_t>(std::min(20000.0, 2.0 * o.seconds * o.rate_hz));
-  const DurationHistogram warm = warm_compute(o, config, warm_steps, real_time);
+  const DurationHistogram warm = warm_compute(o, config, basis, warm_steps, real_time);
 
   if (!real_time)
     std::printf("NOTE: real-time set-up was refused (see warnings): figures are NOT real-time\n");

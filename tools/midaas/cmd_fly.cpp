@@ -173,12 +173,12 @@ void run(const FlyOptions& o) {
     ports.excitation = &adaptation->excitation();
   }
   auto loop = std::make_unique<fcs::FlightLoop>(cfg.value(), ports);
-  if (!cfg->health.sensor_consistency_models.empty()) {
-    auto d = fcs::read_sensor_consistency_basis(cfg->health, p);
-    if (!d.ok())
-      fail(d.error().message);
-    std::printf("%s\n", d->summary.c_str());
-    loop->use_sensor_consistency(d->basis);
+  auto consistency = fcs::configured_sensor_consistency(cfg->health, p);
+  if (!consistency.ok())
+    fail(consistency.error().message);
+  if (*consistency) {
+    std::printf("%s\n", (*consistency)->summary.c_str());
+    loop->use_sensor_consistency((*consistency)->basis);
   }
   if (gains) {
     slot->publish(gains->set);
