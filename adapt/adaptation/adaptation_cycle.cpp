@@ -33,13 +33,10 @@ class Stages {
   Clock::time_point t0_, start_;
 };
 
-void reject(CycleReport& r, CycleOutcome outcome, std::string reason) {
+// The cycle ends here, for this reason; the loop keeps its gains.
+CycleReport& stop(CycleReport& r, CycleOutcome outcome, std::string reason) {
   r.outcome = outcome;
   r.reason = std::move(reason);
-}
-
-CycleReport refuse(CycleReport r, CycleOutcome outcome, std::string reason) {
-  reject(r, outcome, std::move(reason));
   return r;
 }
 
@@ -77,8 +74,10 @@ void design(CycleReport& r, Stages& stages, const IdentifiedModel& model,
   if (!library.disturbances.empty()) {
     auto b = envelope::borrowed_disturbances("adaptation " + library.nominal.front().label,
                                              library.disturbances, model.model);
-    if (!b.ok())
-      return reject(r, CycleOutcome::failed, b.error().message);
+    if (!b.ok()) {
+      stop(r, CycleOutcome::failed, b.error().message);
+      return;
+    }
     w = std::move(b).value();
   }
   // The identified model knows nothing of the sensors' noise: the blends take the library's,
@@ -95,8 +94,10 @@ void design(CycleReport& r, Stages& stages, const IdentifiedModel& model,
   auto d = envelope::design_inside_envelope(model.model, w, library.rigid_outputs,
                                             lti::ActivityModel{}, library.nominal, options);
   stages.done("synthesis");
-  if (!d.ok())
-    return reject(r, CycleOutcome::failed, "synthesis: " + d.error().message);
+  if (!d.ok()) {
+    stop(r, CycleOutcome::failed, "synthesis: " + d.error().message);
+    return;
+  }
   r.checks = d->verdict.checks.size();
   for (const auto& m : d->gains.modes) {
     TargetReport t{m.target.frequency_hz, m.target.damping, std::nan(""), m.status, m.binding};
@@ -111,15 +112,16 @@ void design(CycleReport& r, Stages& stages, const IdentifiedModel& model,
                          synthesis::GoalStatus::left_out, l.reason});
   }
   if (d->gains.modes.empty()) {
-    return reject(r, CycleOutcome::refused, "envelope: no target can gain damping inside it");
+    stop(r, CycleOutcome::refused, "envelope: no target can gain damping inside it");
+    return;
   }
   if (!d->verdict.valid) {
     r.failed_checks = d->verdict.failures();
-    return reject(
-        r, CycleOutcome::refused,
-        "envelope: the set lies outside it on " +
-            std::to_string(std::count(r.failed_checks.begin(), r.failed_checks.end(), '\n')) +
-            " check(s)");
+    stop(r, CycleOutcome::refused,
+         "envelope: the set lies outside it on " +
+             std::to_string(std::count(r.failed_checks.begin(), r.failed_checks.end(), '\n')) +
+             " check(s)");
+    return;
   }
   set.G = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(library.surface_names.size()),
                                 model.model.outputs());
@@ -176,9 +178,9 @@ CycleReport run_cycle(const WindowSnapshot& window, double Ts, std::uint32_t los
   }
   stages.done("data");
   if (!bad.empty())
-    return refuse(std::move(r), CycleOutcome::refused, "data: sensors not usable:" + bad);
+    return stop(r, CycleOutcome::refused, "data: sensors not usable:" + bad);
   if (used.empty())
-    return refuse(std::move(r), CycleOutcome::refused, "data: no healthy surface in the window");
+    return stop(r, CycleOutcome::refused, "data: no healthy surface in the window");
 
   // SSID: the excitation (when there was some) as instruments, the used surfaces' commands in.
   const auto k = static_cast<Eigen::Index>(used.size());
@@ -205,7 +207,7 @@ CycleReport run_cycle(const WindowSnapshot& window, double Ts, std::uint32_t los
   auto id = ssid::identify(ssid::io_of(u, window.y), Ts, io);
   stages.done("ssid");
   if (!id.ok())
-    return refuse(std::move(r), CycleOutcome::refused, "ssid: " + id.error().message);
+    return stop(r, CycleOutcome::refused, "ssid: " + id.error().message);
 
   IdentifiedModel m;
   m.surfaces = used;
@@ -218,8 +220,8 @@ CycleReport run_cycle(const WindowSnapshot& window, double Ts, std::uint32_t los
   auto cont = lti::d2c(discrete);
   stages.done("model");
   if (!cont.ok())
-    return refuse(std::move(r), CycleOutcome::refused,
-                  "model: no continuous equivalent: " + cont.error().message);
+    return stop(r, CycleOutcome::refused,
+                "model: no continuous equivalent: " + cont.error().message);
   m.model = std::move(cont).value();
   for (const lti::ModeRow& row : lti::modal_table(m.model)) {
     if (row.mode_class == lti::ModeClass::structural)
@@ -229,15 +231,15 @@ CycleReport run_cycle(const WindowSnapshot& window, double Ts, std::uint32_t los
 
   // Agreement: the identified model must explain the window it came from.
   if (!fit.ok())
-    return refuse(std::move(r), CycleOutcome::refused, "agreement: " + fit.error().message);
+    return stop(r, CycleOutcome::refused, "agreement: " + fit.error().message);
   m.mean_vaf_percent = fit->mean_vaf;
   r.mean_vaf_percent = fit->mean_vaf;
   stages.done("agreement");
   if (!(fit->mean_vaf >= config.min_mean_vaf_percent)) {
-    return refuse(std::move(r), CycleOutcome::refused,
-                  "agreement: the identified model explains " + std::to_string(fit->mean_vaf) +
-                      " % of the window (mean VAF), below " +
-                      std::to_string(config.min_mean_vaf_percent) + " %");
+    return stop(r, CycleOutcome::refused,
+                "agreement: the identified model explains " + std::to_string(fit->mean_vaf) +
+                    " % of the window (mean VAF), below " +
+                    std::to_string(config.min_mean_vaf_percent) + " %");
   }
   model = m;
   design(r, stages, m, library, config, set);
@@ -260,7 +262,7 @@ CycleReport redesign(const IdentifiedModel& model, std::uint32_t lost, const Des
   r.identified = model.structural;
   r.mean_vaf_percent = model.mean_vaf_percent;
   if (keep.empty())
-    return refuse(std::move(r), CycleOutcome::refused, "data: no healthy surface left");
+    return stop(r, CycleOutcome::refused, "data: no healthy surface left");
   m.model = with_inputs(model.model, keep);
   stages.done("data");
   design(r, stages, m, library, config, set);
