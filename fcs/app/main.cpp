@@ -23,6 +23,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <thread>
+#include <vector>
 
 #include "fcs/app/adaptation_link.hpp"
 #include "fcs/app/gain_file.hpp"
@@ -30,6 +31,7 @@
 #include "fcs/app/sensor_consistency_setup.hpp"
 #include "fcs/app/service_heartbeat.hpp"
 #include "fcs/app/telemetry_writer.hpp"
+#include "fcs/app/timed_requests.hpp"
 #include "fcs/config/fcs_config.hpp"
 #include "fcs/loop/flight_loop.hpp"
 #include "hal/can/can_actuator_bus.hpp"
@@ -98,7 +100,13 @@ int main(int argc, char** argv) {
   app.add_option("--adapt-log", adapt_log, "adaptation run log (JSON lines)");
   app.add_option("--adapt-cpu", adapt_cpu,
                  "core of the adaptation thread (-1: no pin; default: the loop's other core)");
+  std::vector<double> adapt_requests_s;
+  app.add_option("--adapt-request-at", adapt_requests_s,
+                 "with --lockstep: an operator request for a new identification at flight time T "
+                 "s, as SIGUSR1 asks for one (repeatable)");
   CLI11_PARSE(app, argc, argv);
+  if (!adapt_requests_s.empty() && (!lockstep || adapt_path.empty()))
+    return fail("--adapt-request-at needs --lockstep and --adapt (in real time, send SIGUSR1)");
 
   auto cfg = fcs::load_fcs_config(config_path);
   if (!cfg.ok())
@@ -245,6 +253,7 @@ int main(int argc, char** argv) {
     // node's stepped time), so two runs see the same inputs in the same order. The wait is a
     // short sleep: this mode is for repeatable batch runs, not for real-time timing.
     midaas::hal::SensorSample s;
+    fcs::TimedRequests requests(adapt_requests_s);  // only with --adapt (checked above)
     std::uint64_t last_seq = 0;
     int backoff_us = 200;
     bool started = false;
@@ -271,6 +280,8 @@ int main(int argc, char** argv) {
         started = true;
       }
       stepped.set(platform::Nanoseconds(s.publish_time_ns));
+      if (requests.due(static_cast<double>(s.publish_time_ns) * 1e-9))
+        adaptation->thread().request_cycle();
       loop->step(timer.wait_next());
       ++done;
     }

@@ -11,6 +11,8 @@
 // step: the run is repeatable bit for bit.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
+
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -42,11 +44,25 @@ int fail(const std::string& message) {
   return 2;
 }
 
-bool parse_timed(const std::string& text, midaas::plant::Surface& s, double& t) {
-  const auto colon = text.find(':');
-  if (colon == std::string::npos)
+// NAME:TIME_S, split at the last colon.
+bool split_timed(const std::string& text, std::string& name, double& t) {
+  const auto colon = text.rfind(':');
+  if (colon == std::string::npos || colon == 0)
     return false;
-  const std::string name = text.substr(0, colon);
+  name = text.substr(0, colon);
+  try {
+    std::size_t used = 0;
+    t = std::stod(text.substr(colon + 1), &used);
+    return used == text.size() - colon - 1;
+  } catch (...) {
+    return false;
+  }
+}
+
+bool parse_timed(const std::string& text, midaas::plant::Surface& s, double& t) {
+  std::string name;
+  if (!split_timed(text, name, t))
+    return false;
   if (name == "stabilator") {
     s = midaas::plant::Surface::stabilator;
   } else if (name == "aileron") {
@@ -54,11 +70,6 @@ bool parse_timed(const std::string& text, midaas::plant::Surface& s, double& t) 
   } else if (name == "rudder") {
     s = midaas::plant::Surface::rudder;
   } else {
-    return false;
-  }
-  try {
-    t = std::stod(text.substr(colon + 1));
-  } catch (...) {
     return false;
   }
   return true;
@@ -79,7 +90,7 @@ int main(int argc, char** argv) {
   bool dds_loopback = false;
   std::string mode = "realtime";
   double duration = 0.0;
-  std::string freeze, unplug, summary_path;
+  std::string freeze, unplug, stores_change, summary_path;
   plant::node::StationOptions so;
   app.add_option("--scenario", scenario_path, "plant_sim scenario (pilot task, faults)");
   app.add_option("--config", configuration, "aircraft configuration");
@@ -92,6 +103,8 @@ int main(int argc, char** argv) {
   app.add_option("--duration", duration, "seconds of flight, 0 = until SIGINT/SIGTERM");
   app.add_option("--freeze", freeze, "freeze SURFACE:TIME_S (plant_sim fault)");
   app.add_option("--unplug", unplug, "the ECU of SURFACE stops answering at TIME_S");
+  app.add_option("--stores-change", stores_change,
+                 "the stores become CONFIGURATION at TIME_S (a release: CONFIGURATION:TIME_S)");
   app.add_option("--summary", summary_path, "truth summary JSON written at exit");
   app.add_option("--throttle-trim", so.throttle_trim, "lever position of zero thrust increment");
   app.add_option("--roll-rate-per-stick", so.roll_rate_per_stick, "for the tracking error");
@@ -126,6 +139,18 @@ int main(int argc, char** argv) {
     }
     scenario->events.push_back(e);
   }
+  if (!stores_change.empty()) {
+    plant::ScenarioEvent e;
+    e.type = plant::ScenarioEvent::Type::configuration;
+    e.field = "--stores-change";
+    if (!split_timed(stores_change, e.configuration, e.time_s)) {
+      return fail("--stores-change: expected CONFIGURATION:TIME_S, got \"" + stores_change + "\"");
+    }
+    scenario->events.push_back(e);
+  }
+  // The options' events join the scenario's in time order (the runner applies them in order).
+  std::stable_sort(scenario->events.begin(), scenario->events.end(),
+                   [](const auto& a, const auto& b) { return a.time_s < b.time_s; });
   std::vector<plant::node::EcuOutage> outages;
   if (!unplug.empty()) {
     plant::node::EcuOutage o;
@@ -255,6 +280,7 @@ int main(int argc, char** argv) {
     j["commands"] = truth.commands_received;
     j["flex_accel_rms"] = truth.flex_accel_rms;
     j["tracking_rms"] = truth.tracking_rms;
+    j["configuration"] = station->model().configuration;  // at the end: after any release
     j["stable"] = truth.stable;
     j["verdict"] = truth.verdict;
     j["max_body_rate"] = truth.max_body_rate;

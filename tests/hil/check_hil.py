@@ -37,7 +37,7 @@ flights = plan["flights"].split()
 seconds = plan["seconds"]
 plant = {n: load(f"{n}.plant.json") for n in flights}
 fcs = {n: load(f"{n}.fcs.json") for n in flights}
-for n in ["sas", "midaas", "frozen", "unplug", "busoff", "adapt"]:
+for n in ["sas", "midaas", "frozen", "unplug", "busoff", "adapt", "release"]:
     plant.setdefault(n, None)
     fcs.setdefault(n, None)
 print(f"HIL flights ({plan.get('clock', 'realtime')} clock, {seconds} s each, gains "
@@ -55,7 +55,7 @@ for n in flights:
         check(f"{n}: closed loop stable", plant[n]["stable"],
               f"{plant[n]['verdict'] or 'peaks within bounds'}, body rate {plant[n]['max_body_rate']:.3g} rad/s, flex accel {plant[n]['max_flex_accel']:.3g} m/s^2, {steps} fcs steps, "
               f"{fcs[n]['missed_periods']} missed periods")
-        secs = plan.get("adapt_seconds", seconds) if n == "adapt" else seconds
+        secs = plan.get(f"{n}_seconds", seconds) if n in ("adapt", "release") else seconds
         check(f"{n}: the loop kept flying", steps >= 0.95 * secs * 250,
               f"{steps} steps of {secs * 250}, plant {plant[n]['frames']} frames, "
               f"{plant[n]['commands']} commands")
@@ -111,6 +111,37 @@ if fcs["adapt"]:
           status_rc == 0 and first is not None and cycles
           and first.group(1) == cycles[0]["outcome"] and int(first.group(2)) == cycles[0]["version"],
           heard.strip()[:300] or "nothing heard")
+
+
+# --- the stores-release flight: the release discrete asks for a window of the new aircraft ----
+# What the flight computer does with it over vcan + DDS is asserted; whether the envelope lets a
+# set through is the aircraft's and the library's (the lockstep scenario adaptation_stores_release
+# asserts the damping on the truth), and is printed.
+if fcs["release"]:
+    try:
+        with open(f"{work}/release.jsonl") as f:
+            cycles = [e for e in map(json.loads, f) if e["event"] == "cycle"]
+    except (OSError, ValueError) as e:
+        cycles = []
+        check("release: run log readable", False, str(e))
+    adopted = [c for c in cycles if c["outcome"] == "adopt"]
+    after = [c for c in cycles if c["window_end_s"] > 45.0]
+    story = "; ".join(f"cycle {c['cycle']} {c['trigger']}: {c['outcome']} (window to "
+                      f"{c['window_end_s']:.1f} s, set {c['version']}{', ' + c['reason'] if c['reason'] else ''})"
+                      for c in cycles)
+    check("release: the plant released the stores (flies the asymmetric store at the end)",
+          plant["release"] is not None and plant["release"].get("configuration") == "asymmetric-store",
+          str(plant["release"] and plant["release"].get("configuration")))
+    check("release: the release discrete at 45 s starts a window at the ask, and its cycle runs on "
+          "it", bool(after) and after[0]["trigger"] == "operator request"
+          and abs(after[0]["window_end_s"] - 65.0) <= 0.5, story)
+    check("release: every cycle adopts a set or says why not; the loop flies the last one adopted "
+          "(SAS only when none)",
+          bool(cycles) and all(c["outcome"] == "adopt" or c["reason"] for c in cycles)
+          and fcs["release"]["gain_version"] == (adopted[-1]["version"] if adopted else 0),
+          f"loop flies set {fcs['release']['gain_version']}")
+    print(f"release: {len(adopted)} of {len(cycles)} cycles adopted a set, "
+          f"{sum(c['outcome'] == 'adopt' for c in after)} of {len(after)} after the release")
 
 
 # --- the candump capture decodes with the .dbc -------------------------------------------------

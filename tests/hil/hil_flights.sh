@@ -4,11 +4,14 @@
 # 250 Hz. Writes each flight's summaries, telemetry and a candump capture into OUT.
 #   hil_flights.sh BIN_DIR OUT_DIR GAINS.mat|none [SECONDS] [FLIGHT...]
 # With gains "none" (no valid MIDAAS gain file yet) the MIDAAS flight is left out and the fault
-# flights fly SAS only. FLIGHT: sas midaas frozen unplug busoff adapt (default: all that apply;
-# adapt when OUT_DIR/adapt/adaptation.json exists: the flight computer's adaptation thread from
-# SAS only, MIDAAS_HIL_ADAPT_SECONDS (default 40: one window, then the cycle, which the guest
-# computes in ~7 s of wall time while the lockstep flight runs on), its DDS status heard
-# by `midaas status` as a ground station would).
+# flights fly SAS only. FLIGHT: sas midaas frozen unplug busoff adapt release (default: all that
+# apply; adapt when OUT_DIR/adapt/adaptation.json exists: the flight computer's adaptation thread
+# from SAS only, MIDAAS_HIL_ADAPT_SECONDS (default 40: one window, then the cycle, which the
+# guest computes in ~7 s of wall time while the lockstep flight runs on), its DDS status heard
+# by `midaas status` as a ground station would; release when OUT_DIR/release/adaptation.json
+# exists: the same from SAS only, the stores released at 45 s (full stores -> asymmetric store)
+# with the release discrete as an operator request at 45 s, MIDAAS_HIL_RELEASE_SECONDS (default
+# 90: two windows after the release and the cycle's second)).
 # MIDAAS_HIL_CLOCK=lockstep (default): the plant steps when the command for its frame is on the
 #   bus: 250 Hz of simulated time, whatever the guest's speed (in the UML guest a syscall costs
 #   ~0.2 ms on a loaded host, ~20 per frame between the two processes);
@@ -108,11 +111,17 @@ adapt_secs=${MIDAAS_HIL_ADAPT_SECONDS:-40}
 if [ -f "$adapt_config" ] && [ "$#" -eq 0 ]; then
   flights+=(adapt)
 fi
+release_config=$out/release/adaptation.json
+release_secs=${MIDAAS_HIL_RELEASE_SECONDS:-90}
+if [ -f "$release_config" ] && [ "$#" -eq 0 ]; then
+  flights+=(release)
+fi
 # The capture rides on the unplug flight (the outage comes at 5 s), else on the first flight.
 capture_in=${flights[0]}
 for f in "${flights[@]}"; do [ "$f" = unplug ] && capture_in=unplug; done
-printf '{"seconds": %s, "adapt_seconds": %s, "gains": "%s", "clock": "%s", "flights": "%s", "capture": "%s"}\n' \
-  "$secs" "$adapt_secs" "$gains" "$clock" "${flights[*]}" "$capture_in" >"$out/flights.json"
+printf '{"seconds": %s, "adapt_seconds": %s, "release_seconds": %s, "gains": "%s", "clock": "%s", "flights": "%s", "capture": "%s"}\n' \
+  "$secs" "$adapt_secs" "$release_secs" "$gains" "$clock" "${flights[*]}" "$capture_in" \
+  >"$out/flights.json"
 for f in "${flights[@]}"; do
   case $f in
     sas) fly sas "" "--sas-only" ;;
@@ -123,6 +132,11 @@ for f in "${flights[@]}"; do
     adapt)
       fly adapt "" "--adapt $adapt_config --adapt-log $out/adapt.jsonl --adapt-cpu -1" \
         "" "$adapt_secs"
+      ;;
+    release)
+      fly release "--stores-change asymmetric-store:45" \
+        "--adapt $release_config --adapt-log $out/release.jsonl --adapt-cpu -1 --adapt-request-at 45" \
+        "" "$release_secs"
       ;;
     *)
       echo "unknown flight $f"

@@ -33,6 +33,16 @@ for condition in low-q high-q; do
 done
 echo '{"nominal_models": ["full-stores-low-q.mat", "full-stores-high-q.mat"]}' \
   >"$work/adapt/adaptation.json"
+# The stores-release flight's library: both stores configurations at those two conditions.
+mkdir -p "$work/release"
+for config in full-stores asymmetric-store; do
+  for condition in low-q high-q; do
+    "$bin/midaas" model export --aircraft fa18c --config $config --condition $condition \
+      --out "$work/release/$config-$condition.mat" >/dev/null
+  done
+done
+echo '{"nominal_models": ["full-stores-low-q.mat", "full-stores-high-q.mat",
+  "asymmetric-store-low-q.mat", "asymmetric-store-high-q.mat"]}' >"$work/release/adaptation.json"
 # The default set (exit 0: goals met, 5: a safe set short of a goal). No safe set: the SAS-only
 # flights still run and the MIDAAS comparison is reported as not checked.
 gains=$work/G.mat

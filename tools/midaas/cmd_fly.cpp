@@ -18,7 +18,6 @@
 #include <complex>
 #include <cstdio>
 #include <fstream>
-#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -28,6 +27,7 @@
 #include "fcs/app/gain_file.hpp"
 #include "fcs/app/sensor_consistency_setup.hpp"
 #include "fcs/app/telemetry_writer.hpp"
+#include "fcs/app/timed_requests.hpp"
 #include "fcs/config/fcs_config.hpp"
 #include "fcs/loop/flight_loop.hpp"
 #include "hal/loopback/loopback_links.hpp"
@@ -207,14 +207,11 @@ void run(const FlyOptions& o) {
   const auto block_steps = std::max<std::int64_t>(1, std::llround(1.0 / period));
   std::vector<std::vector<double>> velocity_blocks(station->mode_velocity_squares().size());
   std::vector<double> block_start_sums = station->mode_velocity_squares();
-  std::vector<double> requests = o.adapt_requests_s;
-  std::sort(requests.begin(), requests.end(), std::greater<>());  // the next one at the back
+  fcs::TimedRequests requests(o.adapt_requests_s);
   for (std::int64_t k = 0; k < steps; ++k) {
     const std::int64_t t_ns = timer.deadline(timer.next_step()).count();
-    if (adaptation && !requests.empty() && static_cast<double>(t_ns) * 1e-9 >= requests.back()) {
+    if (adaptation && requests.due(static_cast<double>(t_ns) * 1e-9))
       adaptation->link().thread().request_cycle();
-      requests.pop_back();
-    }
     station->publish(sensors.sink(), &pilot.sink(), actuators.plant_side(), t_ns);
     const auto tick = timer.wait_next();
     // Compute time on the host clock: the lockstep clock does not move inside a step.
