@@ -59,10 +59,7 @@ bool split_timed(const std::string& text, std::string& name, double& t) {
   }
 }
 
-bool parse_timed(const std::string& text, midaas::plant::Surface& s, double& t) {
-  std::string name;
-  if (!split_timed(text, name, t))
-    return false;
+bool surface_named(const std::string& name, midaas::plant::Surface& s) {
   if (name == "stabilator") {
     s = midaas::plant::Surface::stabilator;
   } else if (name == "aileron") {
@@ -73,6 +70,11 @@ bool parse_timed(const std::string& text, midaas::plant::Surface& s, double& t) 
     return false;
   }
   return true;
+}
+
+bool parse_timed(const std::string& text, midaas::plant::Surface& s, double& t) {
+  std::string name;
+  return split_timed(text, name, t) && surface_named(name, s);
 }
 
 }  // namespace
@@ -130,22 +132,31 @@ int main(int argc, char** argv) {
   auto scenario = plant::load_scenario(scenario_path);
   if (!scenario.ok())
     return fail(scenario.error().message);
-  if (!freeze.empty()) {
+  // The timed faults and changes the options add, as scenario events.
+  using EventType = plant::ScenarioEvent::Type;
+  struct TimedOption {
+    const char* flag;
+    const std::string& text;
+    EventType type;
+    const char* form;
+  };
+  for (const TimedOption& o :
+       {TimedOption{"--freeze", freeze, EventType::freeze_surface, "SURFACE:TIME_S"},
+        TimedOption{"--stores-change", stores_change, EventType::configuration,
+                    "CONFIGURATION:TIME_S"}}) {
+    if (o.text.empty())
+      continue;
     plant::ScenarioEvent e;
-    e.type = plant::ScenarioEvent::Type::freeze_surface;
-    e.field = "--freeze";
-    if (!parse_timed(freeze, e.surface, e.time_s)) {
-      return fail("--freeze: expected SURFACE:TIME_S, got \"" + freeze + "\"");
-    }
-    scenario->events.push_back(e);
-  }
-  if (!stores_change.empty()) {
-    plant::ScenarioEvent e;
-    e.type = plant::ScenarioEvent::Type::configuration;
-    e.field = "--stores-change";
-    if (!split_timed(stores_change, e.configuration, e.time_s)) {
-      return fail("--stores-change: expected CONFIGURATION:TIME_S, got \"" + stores_change + "\"");
-    }
+    e.type = o.type;
+    e.field = o.flag;
+    std::string name;
+    bool ok = split_timed(o.text, name, e.time_s);
+    if (ok && o.type == EventType::configuration)
+      e.configuration = name;
+    else if (ok)
+      ok = surface_named(name, e.surface);
+    if (!ok)
+      return fail(std::string(o.flag) + ": expected " + o.form + ", got \"" + o.text + "\"");
     scenario->events.push_back(e);
   }
   // The options' events join the scenario's in time order (the runner applies them in order).

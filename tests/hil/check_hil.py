@@ -84,14 +84,19 @@ if plant["sas"] and plant["midaas"]:
           f"versions {fcs['sas']['gain_version']} / {fcs['midaas']['gain_version']}")
 
 
+def cycles_of(name):
+    """The cycle events of a flight's adaptation run log."""
+    try:
+        with open(f"{work}/{name}.jsonl") as f:
+            return [e for e in map(json.loads, f) if e["event"] == "cycle"]
+    except (OSError, ValueError) as e:
+        check(f"{name}: run log readable", False, str(e))
+        return []
+
+
 # --- the adaptation flight: the flight computer adopts its own set; a ground station hears it -
 if fcs["adapt"]:
-    try:
-        with open(f"{work}/adapt.jsonl") as f:
-            cycles = [e for e in map(json.loads, f) if e["event"] == "cycle"]
-    except (OSError, ValueError) as e:
-        cycles = []
-        check("adapt: run log readable", False, str(e))
+    cycles = cycles_of("adapt")
     adopted = [c for c in cycles if c["outcome"] == "adopt"]
     check("adapt: a set adopted from the first window; the loop flies the last one adopted",
           bool(adopted) and adopted[0]["window_end_s"] <= 20.5
@@ -118,12 +123,7 @@ if fcs["adapt"]:
 # set through is the aircraft's and the library's (the lockstep scenario adaptation_stores_release
 # asserts the damping on the truth), and is printed.
 if fcs["release"]:
-    try:
-        with open(f"{work}/release.jsonl") as f:
-            cycles = [e for e in map(json.loads, f) if e["event"] == "cycle"]
-    except (OSError, ValueError) as e:
-        cycles = []
-        check("release: run log readable", False, str(e))
+    cycles = cycles_of("release")
     adopted = [c for c in cycles if c["outcome"] == "adopt"]
     after = [c for c in cycles if c["window_end_s"] > 45.0]
     story = "; ".join(f"cycle {c['cycle']} {c['trigger']}: {c['outcome']} (window to "
