@@ -2,17 +2,18 @@
 // Analytic redundancy between sensor channels: a bias on one channel (a drifted or mis-calibrated
 // unit that still looks valid) is caught because it breaks the agreement the airframe imposes
 // on all of them. Below the structural band the sensors' response to every surface and gust
-// input spans only a few directions (the basis, designed on a nominal model outside the loop:
+// input spans only a few directions (the basis, designed on nominal models outside the loop:
 // fcs/app/sensor_consistency_setup.hpp); that span does not depend on the feedback laws, since
 // every law acts through the same inputs. Each step the noise-scaled sensors are low-passed
 // (second-order Butterworth at sensor_consistency_hz) and projected off the basis: what is left,
 // the parity residual e, is noise and model error on a healthy aircraft. For a bias b on channel
 // j alone, e = b (I - P P') e_j, so the channel with the largest |e_j| / sqrt(q_j)
 // (q_j = 1 - |P_j|^2, the share of channel j outside the span) is the likeliest one; it is
-// flagged kInconsistent when that statistic, in units of the channel's noise, has stayed above
-// sensor_consistency_sigma for sensor_consistency_s.
+// flagged kInconsistent when some statistic, in units of the channel's noise, has stayed above
+// sensor_consistency_sigma for sensor_consistency_s, together with any channel it cannot be told
+// from (a statistic within kTie of the largest).
 //
-// One channel at a time (a single fault), and reported only: the channel stays in the control
+// A single fault at a time, and reported only: the channel stays in the control
 // laws, because a model-based test can take a model error for a bias and dropping a healthy
 // channel would cost more than the bias it guards against. The adaptation thread does not
 // design on a flagged channel. A channel inside the span (q_j near 0) has no redundancy here;
@@ -137,7 +138,7 @@ class SensorConsistencyMonitor {
   std::uint32_t persist_steps_ = 1;
   double b0_ = 0.0, a1_ = 0.0, a2_ = 0.0;  // b1 = 2 b0, b2 = b0
   std::array<double, kMaxSensors> s1_{}, s2_{}, lp_{}, low_{}, implied_{};
-  std::array<std::uint32_t, kMaxSensors> clean_steps_{};  // new samples since last flagged
+  std::array<std::uint32_t, kMaxSensors> clean_steps_{};  // steps since another check flagged it
   std::array<bool, kMaxSensors> excluded_{};              // flagged by another check last step
   std::uint32_t settle_steps_ = 1;
   std::uint32_t pause_steps_ = 0;
