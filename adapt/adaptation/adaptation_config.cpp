@@ -49,7 +49,6 @@ Result<AdaptationConfig> load_adaptation_config(const std::filesystem::path& fil
                                 "excitation_rms_rad",
                                 "excitation_recheck_s",
                                 "min_mean_vaf_percent",
-                                "stuck_sensor_s",
                                 "guard",
                                 "identified_fit_tolerance"};
   for (const auto& [key, value] : j.items()) {
@@ -62,7 +61,6 @@ Result<AdaptationConfig> load_adaptation_config(const std::filesystem::path& fil
         number(j, "excitation_rms_rad", c.excitation_rms_rad, 0.0, 1.0, where),
         number(j, "excitation_recheck_s", c.excitation_recheck_s, 0.0, 3600.0, where),
         number(j, "min_mean_vaf_percent", c.min_mean_vaf_percent, 0.0, 100.0, where),
-        number(j, "stuck_sensor_s", c.stuck_sensor_s, 0.0, 60.0, where),
         number(j, "identified_fit_tolerance", c.identified_fit_tolerance, 0.0, 0.5, where)}) {
     if (!s)
       return s.error();

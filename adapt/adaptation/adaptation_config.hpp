@@ -41,8 +41,6 @@ struct AdaptationConfig {
   double excitation_recheck_s = 60.0;
   // The identified model must explain the window: mean VAF over the sensors, percent.
   double min_mean_vaf_percent = 50.0;
-  // A sensor whose value repeats exactly for this long is stuck (real sensors carry noise).
-  double stuck_sensor_s = 0.25;
   GuardConfig guard;
 };
 

@@ -40,16 +40,6 @@ CycleReport& stop(CycleReport& r, CycleOutcome outcome, std::string reason) {
   return r;
 }
 
-// The longest run of exactly repeated values in column j.
-Eigen::Index longest_repeat(const Eigen::MatrixXd& y, Eigen::Index j) {
-  Eigen::Index best = 1, run = 1;
-  for (Eigen::Index t = 1; t < y.rows(); ++t) {
-    run = y(t, j) == y(t - 1, j) ? run + 1 : 1;
-    best = std::max(best, run);
-  }
-  return best;
-}
-
 // The model with only the inputs in `keep` (columns of B and D, and their names).
 lti::StateSpace with_inputs(const lti::StateSpace& sys, const std::vector<Eigen::Index>& keep) {
   lti::StateSpace s = sys;
@@ -153,9 +143,8 @@ CycleReport run_cycle(const WindowSnapshot& window, double Ts, std::uint32_t los
   Stages stages(r);
   const Eigen::Index p = window.y.cols();
 
-  // Data: a sensor flagged, non-finite or stuck anywhere in the window is never designed on.
-  const auto stuck_samples =
-      std::max<Eigen::Index>(2, static_cast<Eigen::Index>(std::ceil(config.stuck_sensor_s / Ts)));
+  // Data: a sensor flagged (by the loop's health checks: stale, not finite, out of range,
+  // invalid, stuck, inconsistent) or non-finite anywhere in the window is never designed on.
   std::string bad;
   for (Eigen::Index j = 0; j < p; ++j) {
     const std::string& name = library.sensor_names.empty()
@@ -165,10 +154,6 @@ CycleReport run_cycle(const WindowSnapshot& window, double Ts, std::uint32_t los
       r.excluded_sensors.push_back(name);
       bad += " " + name + " (flagged or non-finite in " +
              std::to_string(window.flagged_samples(j)) + " samples)";
-    } else if (config.stuck_sensor_s > 0.0 && longest_repeat(window.y, j) >= stuck_samples) {
-      r.excluded_sensors.push_back(name);
-      bad += " " + name + " (stuck: the same value for " +
-             std::to_string(longest_repeat(window.y, j)) + " samples)";
     }
   }
   std::vector<Eigen::Index> used;

@@ -37,7 +37,6 @@ TEST(AdaptationConfig, ShippedFileStatesTheDefaults) {
   EXPECT_EQ(c->excitation_rms_rad, d.excitation_rms_rad);
   EXPECT_EQ(c->excitation_recheck_s, d.excitation_recheck_s);
   EXPECT_EQ(c->min_mean_vaf_percent, d.min_mean_vaf_percent);
-  EXPECT_EQ(c->stuck_sensor_s, d.stuck_sensor_s);
   EXPECT_EQ(c->guard.block_s, d.guard.block_s);
   EXPECT_EQ(c->guard.growth, d.guard.growth);
   EXPECT_EQ(c->guard.blocks, d.guard.blocks);
