@@ -24,7 +24,7 @@ std::vector<Expectation> expectations(const fcs::FcsConfig& c) {
   set(FaultKind::kSensorNan, {true, 2, "sensor_flags kNotFinite"});
   set(FaultKind::kSensorStuck,
       {true, steps(c.health.sensor_stuck_s) + 2, "sensor_flags kStuck (an exact repeat)"});
-  // Once the bias is half again the smallest the check flags (campaign_flight.cpp), the
+  // A bias counts once it is twice the smallest the check flags (campaign_flight.cpp): the
   // low-pass has risen far enough by this time.
   set(FaultKind::kSensorBias,
       {true, steps(0.25), "sensor_flags kInconsistent (analytic redundancy in the low band)"});
