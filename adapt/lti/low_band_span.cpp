@@ -13,22 +13,15 @@ namespace {
 Result<Eigen::MatrixXd> sampled_response(const DisturbedModel& model,
                                          const Eigen::VectorXd& inv_scale,
                                          const LowBandSpanOptions& options) {
-  const StateSpace& sys = model.sys;
-  const Eigen::Index n = sys.states(), p = sys.outputs(), q = model.disturbances.count();
+  // The disturbances as inputs like the others: the span is of the response to all of them.
+  const StateSpace sys = with_disturbance_inputs(model.sys, model.disturbances);
+  const Eigen::Index n = sys.states(), p = sys.outputs(), m = sys.inputs();
   const double top_hz = options.band_hz * options.overlap;
   if (sys.is_discrete() && top_hz >= 0.5 / sys.Ts) {
     return make_error("low-band span", "band " + std::to_string(options.band_hz) +
                                            " Hz, with its overlap, is past the model's Nyquist "
                                            "frequency");
   }
-  Eigen::MatrixXd Bt = sys.B, Dt = sys.D;
-  if (q > 0) {
-    Bt.conservativeResize(n, sys.inputs() + q);
-    Dt.conservativeResize(p, sys.inputs() + q);
-    Bt.rightCols(q) = model.disturbances.Bw;
-    Dt.rightCols(q) = model.disturbances.Dw;
-  }
-  const Eigen::Index m = Bt.cols();
   Eigen::MatrixXd stacked(p, 2 * m * options.points);
   const Eigen::MatrixXcd I = Eigen::MatrixXcd::Identity(n, n);
   for (int k = 1; k <= options.points; ++k) {
@@ -40,8 +33,8 @@ Result<Eigen::MatrixXd> sampled_response(const DisturbedModel& model,
         inv_scale.asDiagonal() *
         (sys.C.cast<std::complex<double>>() * (s * I - sys.A.cast<std::complex<double>>())
                                                   .partialPivLu()
-                                                  .solve(Bt.cast<std::complex<double>>()) +
-         Dt.cast<std::complex<double>>());
+                                                  .solve(sys.B.cast<std::complex<double>>()) +
+         sys.D.cast<std::complex<double>>());
     if (!H.allFinite()) {
       return make_error("low-band span", "the response is not finite at " +
                                              std::to_string(w / (2.0 * std::numbers::pi)) +
@@ -66,6 +59,7 @@ Result<LowBandSpan> low_band_span(const std::vector<DisturbedModel>& models,
   }
   if (!(options.band_hz > 0.0) || options.points < 1)
     return make_error("low-band span", "the band and the number of points must be positive");
+  const Eigen::VectorXd inv_scale = scale.cwiseInverse();
   std::vector<Eigen::MatrixXd> blocks;
   Eigen::Index columns = 0;
   for (const DisturbedModel& model : models) {
@@ -73,7 +67,7 @@ Result<LowBandSpan> low_band_span(const std::vector<DisturbedModel>& models,
       return make_error("low-band span", "the models have " + std::to_string(p) + " and " +
                                              std::to_string(model.sys.outputs()) + " outputs");
     }
-    auto block = sampled_response(model, scale.cwiseInverse(), options);
+    auto block = sampled_response(model, inv_scale, options);
     if (!block.ok())
       return block.error();
     columns += block.value().cols();

@@ -5,7 +5,8 @@ midaas_library(NAME midaas_fcs_app ALIAS midaas::fcs_app
                SOURCES gain_file.cpp telemetry_writer.cpp closed_loop.cpp loop_thread.cpp adaptation_link.cpp
                        adaptation_status_sample.cpp sensor_consistency_setup.cpp
                        service_heartbeat.cpp
-               DEPS midaas::fcs midaas::adaptation midaas::lti midaas::platform nlohmann_json::nlohmann_json
+               DEPS midaas::fcs midaas::adaptation midaas::envelope midaas::lti midaas::platform
+                    nlohmann_json::nlohmann_json
                     Threads::Threads)
 
 if(TARGET midaas::hal_dds)

@@ -1,8 +1,10 @@
 #include "fcs/app/sensor_consistency_setup.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
+#include "adapt/envelope/nominal_model_file.hpp"
 #include "adapt/lti/model_file.hpp"
 
 namespace midaas::fcs {
@@ -54,40 +56,39 @@ Result<std::optional<SensorConsistencyDesign>> configured_sensor_consistency(
     const HealthConfig& config, std::size_t sensors) {
   if (config.sensor_consistency_models.empty())
     return std::optional<SensorConsistencyDesign>();
+  // Read as the envelope reads its nominal models: each with the first one's outputs (count
+  // and names), its disturbances and declarations, a discrete one made continuous.
+  const std::string where = "health.sensor_consistency_models";
+  const std::string& first = config.sensor_consistency_models.front();
+  auto reference = lti::read_model(first);
+  if (!reference.ok())
+    return make_error(where + " " + first, reference.error().message);
+  if (static_cast<std::size_t>(reference->outputs()) != sensors) {
+    return make_error(where + " " + first, "has " + std::to_string(reference->outputs()) +
+                                               " outputs; the loop has " + std::to_string(sensors) +
+                                               " sensors");
+  }
   std::vector<lti::DisturbedModel> models;
   Eigen::VectorXd noise;
-  for (const std::filesystem::path file : config.sensor_consistency_models) {
-    const auto where = "health.sensor_consistency_models " + file.string();
-    auto sys = lti::read_model(file);
-    if (!sys.ok())
-      return sys.error();
-    if (static_cast<std::size_t>(sys.value().outputs()) != sensors) {
-      return make_error(where, "has " + std::to_string(sys.value().outputs()) +
-                                   " outputs; the loop has " + std::to_string(sensors) +
-                                   " sensors");
-    }
-    auto disturbances = lti::read_disturbances(file, sys.value());
-    if (!disturbances.ok())
-      return disturbances.error();
+  for (const std::string& file : config.sensor_consistency_models) {
+    auto n = envelope::read_nominal_model(where, file, reference.value());
+    if (!n.ok())
+      return n.error();
     if (models.empty()) {
-      auto activity = lti::read_activity_model(file, sys.value(), disturbances.value().count());
-      if (!activity.ok())
-        return activity.error();
-      noise = activity.value().sensor_noise;
+      noise = n->activity.sensor_noise;
       if (noise.size() == 0 || (noise.array() <= 0.0).any()) {
-        return make_error(where,
+        return make_error(where + " " + file,
                           "needs sensor_noise, a positive noise RMS for every sensor "
                           "(the check's statistic is in noise units)");
       }
     }
-    models.push_back({std::move(sys).value(), std::move(disturbances).value()});
+    models.push_back({std::move(n->sys), std::move(n->disturbances)});
   }
   auto basis = sensor_consistency_basis(models, noise, config);
-  if (!basis.ok()) {
-    return make_error("health.sensor_consistency_models", basis.error().message);
-  }
+  if (!basis.ok())
+    return make_error(where, basis.error().message);
   SensorConsistencyDesign design{basis.value(), ""};
-  design.summary = describe(design.basis, config, models.front().sys.output_names);
+  design.summary = describe(design.basis, config, reference->output_names);
   return std::optional<SensorConsistencyDesign>(std::move(design));
 }
 
@@ -110,10 +111,11 @@ std::string describe(const SensorConsistencyBasis& basis, const HealthConfig& co
       missing += " " + (i < names.size() ? names[i] : std::to_string(i));
     }
   }
+  char band[32];
+  std::snprintf(band, sizeof band, "%g", config.sensor_consistency_hz);
   return "sensor consistency: " + std::to_string(basis.rank) + " low-band directions below " +
-         std::to_string(config.sensor_consistency_hz) + " Hz, " + std::to_string(covered) + " of " +
-         std::to_string(basis.sensors) + " channels covered" +
-         (missing.empty() ? "" : "; not covered:" + missing);
+         band + " Hz, " + std::to_string(covered) + " of " + std::to_string(basis.sensors) +
+         " channels covered" + (missing.empty() ? "" : "; not covered:" + missing);
 }
 
 }  // namespace midaas::fcs

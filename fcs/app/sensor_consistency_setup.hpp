@@ -1,6 +1,7 @@
 #pragma once
 // The sensor consistency check's basis (fcs/health/sensor_consistency_monitor.hpp), designed on
-// a nominal model before the loop starts (composition root only: it uses adapt/lti).
+// nominal models before the loop starts (composition root only: it uses adapt/lti and the
+// envelope's model reader).
 
 #include <Eigen/Dense>
 #include <filesystem>
@@ -25,10 +26,11 @@ struct SensorConsistencyDesign {
   SensorConsistencyBasis basis;
   std::string summary;  // describe() with the model's output names
 };
-// The same from the model files in health.sensor_consistency_models, each with `sensors`
-// outputs, the first with its sensor_noise; none listed: the check is off (nullopt). Errors
-// name the file. Every composition root (midaas-fcs, midaas fly, midaas bench loop) calls this
-// before the loop starts and hands the basis to FlightLoop::use_sensor_consistency.
+// The same from the model files in health.sensor_consistency_models, the first with `sensors`
+// outputs and its sensor_noise, the others with its outputs; none listed: the check is off
+// (nullopt). Errors name the file. Every composition root (midaas-fcs, midaas fly, midaas bench
+// loop) calls this before the loop starts and hands the basis to
+// FlightLoop::use_sensor_consistency.
 Result<std::optional<SensorConsistencyDesign>> configured_sensor_consistency(
     const HealthConfig& config, std::size_t sensors);
 
