@@ -291,31 +291,32 @@ class CampaignRig {
     return std::fabs(q) * b.inv_parity_rms[i] * b.inv_parity_rms[j];
   }
 
-  // The consistency flag on `channel` or a channel it can hardly be told from (parity
-  // |cos| >= 0.8: wingtip roll rate and heave velocity, for one): the nominal model's error,
-  // not the bias, decides which of those two reads worse.
+  // The same channel, or one it can hardly be told from (parity |cos| >= 0.8: wingtip roll rate
+  // and heave velocity, the two fin roll rates): the nominal model's error, not the fault,
+  // decides which of the two reads worse.
+  bool partners(std::size_t i, std::size_t j) const { return i == j || parity_cosine(i, j) >= 0.8; }
+
+  // The consistency flag on `channel` or a partner of it.
   bool inconsistent_near(const TelemetryRecord& r, std::size_t channel) const {
     for (std::size_t i = 0; i < config_.loop.sensor_count; ++i) {
-      if ((r.sensor_flags[i] & fcs::sensor_flag::kInconsistent) != 0 &&
-          (i == channel || parity_cosine(channel, i) >= 0.8))
+      if ((r.sensor_flags[i] & fcs::sensor_flag::kInconsistent) != 0 && partners(channel, i))
         return true;
     }
     return false;
   }
 
   // The consistency flag is reported only, but it must not cry wolf: on a channel only while the
-  // campaign makes it or a channel it can hardly be told from (parity |cos| >= 0.8) read wrong or
-  // not at all (a bias; a stuck value before the stuck check flags it; NaN: the partner left
-  // carries the pair's model error alone), or while the low-pass forgets that (0.5 s after).
+  // campaign makes it or a partner read wrong or not at all (a bias; a stuck value before the stuck
+  // check flags it; NaN: the partner left carries the pair's model error alone), or while the
+  // low-pass forgets that (0.5 s after).
   bool misread_by_campaign(std::size_t channel, std::int64_t k) const {
     const auto settle = static_cast<std::int64_t>(std::ceil(0.5 / config_.loop.period_s));
     return std::any_of(result_.detections.begin(), result_.detections.end(), [&](const auto& d) {
       const bool sensor = d.fault.kind == FaultKind::kSensorBias ||
                           d.fault.kind == FaultKind::kSensorStuck ||
                           d.fault.kind == FaultKind::kSensorNan;
-      return sensor &&
-             (d.fault.target == channel || parity_cosine(d.fault.target, channel) >= 0.8) &&
-             d.fault.step <= k && k <= d.fault.step + d.fault.duration + settle;
+      return sensor && partners(d.fault.target, channel) && d.fault.step <= k &&
+             k <= d.fault.step + d.fault.duration + settle;
     });
   }
 
