@@ -11,6 +11,9 @@ inline constexpr std::size_t kMaxSensors = 128;
 // Directions of the sensors' low-band response the consistency check can hold
 // (health/sensor_consistency_monitor.hpp): 32 x kMaxSensors doubles, 32 KB.
 inline constexpr std::size_t kMaxConsistencyRank = 32;
+// Loop steps an actuator's feedback frame may trail its command beyond the one the loop expects
+// (health.frozen_feedback_lag_s; health/frozen_surface_monitor.hpp keeps this many past states).
+inline constexpr std::size_t kMaxFeedbackLagSteps = 8;
 // Control surfaces driven by actuator ECUs, in model input order.
 inline constexpr std::size_t kSurfaces = 3;
 // Model inputs the loop commands: the surfaces, then the throttle. G rows follow this order.

@@ -190,6 +190,7 @@ void read_config(const Reader& root, FcsConfig& c) {
   h.number("frozen_position_threshold", hc.frozen_position_threshold, 0.0, kBig);
   h.number("frozen_rate_threshold", hc.frozen_rate_threshold, 0.0, kBig);
   h.number("frozen_window_s", hc.frozen_window_s, 0.0, 10.0);
+  h.number("frozen_feedback_lag_s", hc.frozen_feedback_lag_s, 0.0, 1.0);
   h.number("actuator_bandwidth_rad_s", hc.actuator_bandwidth_rad_s, 1.0e-3, 1.0e5);
   h.number("actuator_damping", hc.actuator_damping, 0.05, 10.0);
   h.boolean("sas_only_on_fault", hc.sas_only_on_fault);
@@ -197,6 +198,11 @@ void read_config(const Reader& root, FcsConfig& c) {
   h.number("sensor_consistency_hz", hc.sensor_consistency_hz, 1.0e-3, 1.0e4);
   h.number("sensor_consistency_sigma", hc.sensor_consistency_sigma, 0.0, kBig);
   h.number("sensor_consistency_s", hc.sensor_consistency_s, 0.0, 10.0);
+  if (std::ceil(hc.frozen_feedback_lag_s / c.loop.period_s - 1e-9) >
+      static_cast<double>(kMaxFeedbackLagSteps)) {
+    root.fail("health.frozen_feedback_lag_s",
+              "must be at most " + std::to_string(kMaxFeedbackLagSteps) + " loop periods");
+  }
   if (hc.sensor_consistency_hz >= 0.5 / c.loop.period_s) {
     root.fail("health.sensor_consistency_hz", "must be below the loop's Nyquist frequency");
   }

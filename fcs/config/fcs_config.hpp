@@ -56,9 +56,13 @@ struct HealthConfig {
   double frozen_position_threshold = 0.005;  // |model - measured| position
   double frozen_rate_threshold = 0.05;       // |model - measured| rate, per second
   double frozen_window_s = 0.02;             // disagreement must persist this long
-  double actuator_bandwidth_rad_s = 75.0;    // natural frequency of the nominal actuator model
-  double actuator_damping = 0.7;             // damping ratio of the nominal actuator model
-  bool sas_only_on_fault = false;            // true: a surface fault drops all MIDAAS gains
+  // A feedback frame may trail the command by this much more than one step: an ECU samples on
+  // its own clock, so over a bus its frame lands a step late now and then (at most
+  // kMaxFeedbackLagSteps loop periods).
+  double frozen_feedback_lag_s = 0.004;
+  double actuator_bandwidth_rad_s = 75.0;  // natural frequency of the nominal actuator model
+  double actuator_damping = 0.7;           // damping ratio of the nominal actuator model
+  bool sas_only_on_fault = false;          // true: a surface fault drops all MIDAAS gains
   // Analytic redundancy between the sensors (health/sensor_consistency_monitor.hpp), designed
   // on these nominal models, the configurations the aircraft may be in (.mat/.json with A B C D,
   // Bw Dw if they have them; the first's sensor_noise; paths as given, like gains.gain_file);

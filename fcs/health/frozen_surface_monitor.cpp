@@ -1,5 +1,7 @@
 #include "fcs/health/frozen_surface_monitor.hpp"
 
+#include <algorithm>
+
 namespace midaas::fcs {
 namespace {
 
@@ -53,33 +55,46 @@ void FrozenSurfaceMonitor::configure(const HealthConfig& config, double dt_s) {
   if (window_steps_ == 0) {
     window_steps_ = 1;
   }
+  lag_steps_ =
+      std::min(kMaxFeedbackLagSteps,
+               static_cast<std::size_t>(std::ceil(config.frozen_feedback_lag_s / dt_s - 1e-9)));
   discretise(config.actuator_bandwidth_rad_s, config.actuator_damping, dt_s, phi_, gamma_);
   primed_ = false;
   frozen_.fill(false);
   count_.fill(0);
 }
 
+bool FrozenSurfaceMonitor::disagrees(std::size_t i, std::size_t lag, double position,
+                                     double rate) const {
+  const std::size_t k = (newest_ + kHistory - lag) % kHistory;
+  return std::fabs(model_pos_[k][i] - position) > pos_threshold_ &&
+         std::fabs(model_rate_[k][i] - rate) > rate_threshold_;
+}
+
 void FrozenSurfaceMonitor::update(const std::array<double, kSurfaces>& sent,
                                   const std::array<double, kSurfaces>& measured_position,
                                   const std::array<double, kSurfaces>& measured_rate,
                                   const std::array<bool, kSurfaces>& fresh) {
-  if (!primed_) {  // start the model where the surfaces are
-    model_pos_ = measured_position;
-    model_rate_ = measured_rate;
+  if (!primed_) {  // start the model, and its history, where the surfaces are
+    model_pos_.fill(measured_position);
+    model_rate_.fill(measured_rate);
     primed_ = true;
     return;
   }
+  const std::size_t previous = newest_;
+  newest_ = (newest_ + 1) % kHistory;
   for (std::size_t i = 0; i < kSurfaces; ++i) {
-    const double x0 = model_pos_[i];
-    const double x1 = model_rate_[i];
-    model_pos_[i] = phi_[0][0] * x0 + phi_[0][1] * x1 + gamma_[0] * sent[i];
-    model_rate_[i] = phi_[1][0] * x0 + phi_[1][1] * x1 + gamma_[1] * sent[i];
+    const double x0 = model_pos_[previous][i];
+    const double x1 = model_rate_[previous][i];
+    model_pos_[newest_][i] = phi_[0][0] * x0 + phi_[0][1] * x1 + gamma_[0] * sent[i];
+    model_rate_[newest_][i] = phi_[1][0] * x0 + phi_[1][1] * x1 + gamma_[1] * sent[i];
     if (!fresh[i] || frozen_[i]) {
       continue;
     }
-    pos_error_[i] = std::fabs(model_pos_[i] - measured_position[i]);
-    rate_error_[i] = std::fabs(model_rate_[i] - measured_rate[i]);
-    const bool disagree = pos_error_[i] > pos_threshold_ && rate_error_[i] > rate_threshold_;
+    bool disagree = true;
+    for (std::size_t lag = 0; lag <= lag_steps_ && disagree; ++lag) {
+      disagree = disagrees(i, lag, measured_position[i], measured_rate[i]);
+    }
     count_[i] = disagree ? count_[i] + 1 : 0;
     if (count_[i] >= window_steps_) {
       frozen_[i] = true;

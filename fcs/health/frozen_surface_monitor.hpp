@@ -6,6 +6,11 @@
 // thresholds for frozen_window_s without a break, the surface is declared frozen (latched until
 // reset(): a resynthesis or the operator brings it back). Requiring both keeps a command step
 // (large rate error, small position error) or a slow drift (the reverse) from raising it.
+// A measurement that matches the model's state of up to frozen_feedback_lag_s earlier agrees:
+// an ECU samples on its own clock, and a frame a step late from a surface moving at its rate
+// limit is 7 mrad off the model's newest state (a healthy aileron was latched frozen so over
+// vcan). A frozen surface stays away from every recent state: detection takes at most that
+// lag longer.
 
 #include <array>
 #include <cmath>
@@ -34,21 +39,25 @@ class FrozenSurfaceMonitor {
     count_[surface] = 0;
   }
   bool frozen(std::size_t surface) const { return frozen_[surface]; }
-  double position_error(std::size_t surface) const { return pos_error_[surface]; }
-  double rate_error(std::size_t surface) const { return rate_error_[surface]; }
 
  private:
+  static constexpr std::size_t kHistory = kMaxFeedbackLagSteps + 1;
+  // Whether surface i's measurement is off the model's state `lag` steps back, in both position
+  // and rate.
+  bool disagrees(std::size_t i, std::size_t lag, double position, double rate) const;
+
   double pos_threshold_ = 0.0;
   double rate_threshold_ = 0.0;
   std::uint32_t window_steps_ = 1;
+  std::size_t lag_steps_ = 0;
   // x_{k+1} = phi x_k + gamma u_k for x = (position, rate).
   double phi_[2][2] = {{1.0, 0.0}, {0.0, 1.0}};
   double gamma_[2] = {0.0, 0.0};
   bool primed_ = false;
-  std::array<double, kSurfaces> model_pos_{};
-  std::array<double, kSurfaces> model_rate_{};
-  std::array<double, kSurfaces> pos_error_{};
-  std::array<double, kSurfaces> rate_error_{};
+  // The model's states of the last kHistory steps, a ring with the newest at newest_.
+  std::array<std::array<double, kSurfaces>, kHistory> model_pos_{};
+  std::array<std::array<double, kSurfaces>, kHistory> model_rate_{};
+  std::size_t newest_ = 0;
   std::array<std::uint32_t, kSurfaces> count_{};
   std::array<bool, kSurfaces> frozen_{};
 };

@@ -46,6 +46,10 @@ TEST(FcsConfig, ErrorsNameFileAndKey) {
   ASSERT_FALSE(c.ok());
   EXPECT_NE(c.error().message.find("sensor_consistency_hz must be below the loop's Nyquist"),
             std::string::npos);
+  c = parse_fcs_config(R"({"health": {"frozen_feedback_lag_s": 0.04}})", "f.json");
+  ASSERT_FALSE(c.ok());
+  EXPECT_NE(c.error().message.find("frozen_feedback_lag_s must be at most 8 loop periods"),
+            std::string::npos);
   c = parse_fcs_config(R"({"health": {"sensor_consistency_models": ["a.mat", "b.mat"]}})", "f");
   ASSERT_TRUE(c.ok()) << c.error().message;
   EXPECT_EQ(c->health.sensor_consistency_models, (std::vector<std::string>{"a.mat", "b.mat"}));

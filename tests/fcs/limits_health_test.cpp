@@ -151,18 +151,24 @@ TEST(FeedbackTimeoutMonitor, FlagsASilentNodeAndRecovers) {
   EXPECT_TRUE(m.timed_out(1, 100'000'000));
 }
 
-// A second-order actuator (wn, zeta) as the plant has, a little off the monitor's nominal model
-// (68 rad/s, 0.75 against 75, 0.7): no false alarm with the default thresholds.
+// Second-order actuators (wn, zeta) as the plant has, a little off the monitor's nominal model
+// (68 rad/s, 0.75 against 75, 0.7).
+std::array<test::Servo, kSurfaces> actuators_off_nominal() {
+  std::array<test::Servo, kSurfaces> act;
+  for (auto& a : act) {
+    a.wn = 68.0;
+    a.zeta = 0.75;
+  }
+  return act;
+}
+
+// No false alarm with the default thresholds on actuators off the nominal model.
 TEST(FrozenSurfaceMonitor, NoFalseAlarmOnAHealthyActuatorThenDetectsAFreeze) {
   HealthConfig hc;  // defaults: thresholds 0.005 rad / 0.05 rad/s, window 20 ms, model 75 rad/s
   const double dt = 0.004;
   FrozenSurfaceMonitor m;
   m.configure(hc, dt);
-  test::Servo act[kSurfaces];
-  for (auto& a : act) {
-    a.wn = 68.0;
-    a.zeta = 0.75;
-  }
+  std::array<test::Servo, kSurfaces> act = actuators_off_nominal();
   std::array<double, kSurfaces> cmd{};
   std::array<double, kSurfaces> sent{};
   const int freeze_step = 1250;  // t = 5 s
@@ -200,6 +206,66 @@ TEST(FrozenSurfaceMonitor, NoFalseAlarmOnAHealthyActuatorThenDetectsAFreeze) {
   EXPECT_LE((detected - freeze_step) * dt, 0.1);  // within 100 ms
   EXPECT_FALSE(m.frozen(0));
   EXPECT_FALSE(m.frozen(2));
+}
+
+// Over a bus the ECU samples on its own clock: for stretches its frame lands a step late (the
+// loop then sees one frame twice, not fresh, and skips one when it catches up). Commands ramp
+// at the rate limit, back and forth, so the surface is always accelerating or moving at
+// 1.7 rad/s. Returns the step at which each surface was first latched frozen (-1: never).
+std::array<int, kSurfaces> fly_with_late_frames(const HealthConfig& hc, int freeze_step,
+                                                int steps) {
+  const double dt = 0.004;
+  FrozenSurfaceMonitor m;
+  m.configure(hc, dt);
+  std::array<test::Servo, kSurfaces> act = actuators_off_nominal();
+  std::array<double, kSurfaces> sent{};
+  std::array<double, kSurfaces> pos_now{}, rate_now{}, pos_before{}, rate_before{};
+  std::array<int, kSurfaces> detected{-1, -1, -1};
+  long last_frame = -1;
+  for (int k = 0; k < steps; ++k) {
+    const double t = k * dt;
+    if (k == freeze_step) {
+      act[1].frozen = true;
+    }
+    pos_before = pos_now;
+    rate_before = rate_now;
+    for (std::size_t i = 0; i < kSurfaces; ++i) {
+      act[i].step(sent[i], dt);
+      pos_now[i] = act[i].x;
+      rate_now[i] = act[i].v;
+    }
+    const bool late = std::fmod(t, 0.7) > 0.4;  // late 0.3 s of every 0.7
+    const long frame = late ? k - 1 : k;
+    const bool fresh = frame != last_frame;
+    last_frame = frame;
+    m.update(sent, late ? pos_before : pos_now, late ? rate_before : rate_now,
+             {fresh, fresh, fresh});
+    for (std::size_t i = 0; i < kSurfaces; ++i) {
+      if (detected[i] < 0 && m.frozen(i)) {
+        detected[i] = k;
+      }
+      const double want = std::sin(2 * M_PI * (1.3 + 0.4 * i) * t) > 0 ? 0.15 : -0.15;
+      const double step = 1.7 * dt;
+      sent[i] = std::clamp(want, sent[i] - step, sent[i] + step);
+    }
+  }
+  return detected;
+}
+
+TEST(FrozenSurfaceMonitor, AFrameAStepLateIsNoFreeze) {
+  HealthConfig hc;               // defaults: 4 ms of feedback lag allowed
+  const int freeze_step = 1250;  // t = 5 s
+  const std::array<int, kSurfaces> detected = fly_with_late_frames(hc, freeze_step, 2000);
+  EXPECT_EQ(detected[0], -1);
+  EXPECT_EQ(detected[2], -1);
+  ASSERT_GE(detected[1], freeze_step) << "false alarm before the freeze";
+  EXPECT_LE((detected[1] - freeze_step) * 0.004, 0.1);  // within 100 ms
+
+  // The same flight judged against the model's newest state only: the healthy surfaces are
+  // latched frozen, as the aileron was over vcan.
+  hc.frozen_feedback_lag_s = 0.0;
+  const std::array<int, kSurfaces> strict = fly_with_late_frames(hc, freeze_step, freeze_step);
+  EXPECT_TRUE(strict[0] >= 0 || strict[1] >= 0 || strict[2] >= 0);
 }
 
 }  // namespace

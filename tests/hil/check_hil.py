@@ -138,9 +138,6 @@ if fcs["release"]:
     check("release: the release discrete at 45 s starts a window at the ask, and its cycle runs on "
           "it", bool(asked) and 45.0 - 0.5 <= asked[0]["window_end_s"] - 20.0
           and asked[0]["window_end_s"] <= 45.0 + 2 * 20.0 + 0.5, story)
-    flagged = sorted({c["window_end_s"] for c in cycles if c["trigger"] == "surface flagged"})
-    if flagged:
-        print(f"release: NOTE a surface was flagged during the flight (cycles at {flagged} s)")
     check("release: every cycle adopts a set or says why not; the loop flies the last one adopted "
           "(SAS only when none)",
           bool(cycles) and all(c["outcome"] == "adopt" or c["reason"] for c in cycles)
@@ -239,6 +236,15 @@ def fcs_setting(section, key):
 def freeze_time(plant_summary, at):
     return plant_summary["t0_monotonic_ns"] * 1e-9 + at
 
+
+# No surface fails in these flights: a surface latched frozen there is a false alarm (a healthy
+# aileron moving at its rate limit was, once, before the monitor allowed a frame a step late).
+for n in ("sas", "midaas", "adapt", "release"):
+    if fcs[n]:
+        rows = telemetry(n)
+        latched = {c: first_flag(rows, c, 1) for c in ("flags_stab", "flags_ail", "flags_rud")}
+        check(f"{n}: no healthy surface latched frozen", all(t is None for t in latched.values()),
+              ", ".join(f"{c[6:]} at {t:.3f} s" for c, t in latched.items() if t is not None))
 
 if plant["frozen"] and fcs["frozen"]:
     rows = telemetry("frozen")
