@@ -27,6 +27,7 @@
 
 #include "fcs/app/adaptation_link.hpp"
 #include "fcs/app/gain_file.hpp"
+#include "fcs/app/lockstep_pilot_wait.hpp"
 #include "fcs/app/loop_thread.hpp"
 #include "fcs/app/sensor_consistency_setup.hpp"
 #include "fcs/app/service_heartbeat.hpp"
@@ -242,6 +243,7 @@ int main(int argc, char** argv) {
   const std::uint64_t max_steps =
       duration > 0 ? static_cast<std::uint64_t>(duration / c.loop.period_s + 0.5) : 0;
 
+  std::uint64_t pilot_late = 0;  // lockstep steps flown without their frame's stick
   auto body = [&] {
     if (!lockstep) {
       timer.start();
@@ -258,6 +260,7 @@ int main(int argc, char** argv) {
     int backoff_us = 200;
     bool started = false;
     std::uint64_t done = 0;
+    fcs::LockstepPilotWait pilot_of_frame(*pilot.value());
     const auto idle_limit = std::chrono::seconds(5);
     auto last_progress = std::chrono::steady_clock::now();
     while (!g_stop.load() && (max_steps == 0 || done < max_steps)) {
@@ -273,6 +276,8 @@ int main(int argc, char** argv) {
       last_seq = s.sequence;
       backoff_us = 200;
       last_progress = std::chrono::steady_clock::now();
+      if (!pilot_of_frame.arrived(s.sequence))
+        ++pilot_late;
       if (!started) {
         stepped.set(platform::Nanoseconds(s.publish_time_ns));
         timer.start(platform::Nanoseconds(s.publish_time_ns));
@@ -353,6 +358,8 @@ int main(int argc, char** argv) {
                 {"dropped", bs.dropped()}};
     j["surfaces"] = surfaces;
     j["gain_version"] = n.gain_version.load();
+    if (lockstep)
+      j["lockstep_pilot_late"] = pilot_late;
     std::ofstream(summary_path) << j.dump(2) << "\n";
   }
   return 0;

@@ -118,7 +118,8 @@ int main(int argc, char** argv) {
                  "lockstep: seconds without any command before the plant gives up");
   int pilot_every = 1;
   app.add_option("--pilot-every", pilot_every,
-                 "publish the pilot stick every N frames (1 = every frame)");
+                 "realtime: publish the pilot stick every N frames (1 = every frame; lockstep "
+                 "publishes it with every frame, and the flight computer waits for it)");
   const int cost_every = 10;
   std::string pilot_model = "attitude";
   app.add_option("--pilot", pilot_model,
@@ -126,6 +127,10 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"attitude", "open-loop"}));
   app.add_option("--pitch-rate-per-stick", so.pitch_rate_per_stick, "for the tracking error");
   CLI11_PARSE(app, argc, argv);
+  if (mode == "lockstep" && pilot_every != 1)
+    return fail("--pilot-every " + std::to_string(pilot_every) +
+                ": lockstep publishes the pilot stick with every frame (a lockstep flight "
+                "computer waits for the frame's stick, so the flight is repeatable)");
   so.pilot_model = pilot_model == "open-loop" ? plant::node::PilotModel::open_loop
                                               : plant::node::PilotModel::attitude;
 
@@ -248,8 +253,7 @@ int main(int argc, char** argv) {
     auto last_command = std::chrono::steady_clock::now();
     while (!g_stop.load() && (frames < 0 || station->frame() < frames)) {
       const std::int64_t t = station->frame() * period.count();
-      const bool with_pilot = pilot_every <= 1 || station->frame() % pilot_every == 0 || !flying;
-      station->publish(*sensors.value(), with_pilot ? pilot.value().get() : nullptr, ecus, t);
+      station->publish(*sensors.value(), pilot.value().get(), ecus, t);
       const auto begin = std::chrono::steady_clock::now();
       bool got = false;
       while (!g_stop.load() && !(got = station->receive(ecus, t))) {

@@ -122,12 +122,15 @@ void PlantStation::publish(hal::SensorSink& sensors, hal::PilotSink* pilot,
     sample_.values[i] = f.values(i);
     sample_.valid.set(i, f.valid[i] != 0);
   }
-  sensors.publish(sample_);
+  // The pilot's sample first: a lockstep flight computer steps as soon as the sensor sample
+  // lands, and takes the newest pilot sample it holds then (published after, it sometimes came
+  // a frame late, and two lockstep runs flew different stick histories).
   if (pilot != nullptr) {
     pilot_cmd_.sequence = sample_.sequence;
     pilot_cmd_.publish_time_ns = now_ns;
     pilot->publish(pilot_cmd_);
   }
+  sensors.publish(sample_);
   const double t = sim.time();
   for (const EcuOutage& o : outages_) {
     if (t >= o.time_s) {

@@ -27,7 +27,7 @@ clock=${MIDAAS_HIL_CLOCK:-lockstep}
 ncpu=$(nproc)
 rt_plant="" rt_fcs="" fcs_rt_flags="--allow-non-rt --cpu -1"
 if [ "$clock" = lockstep ]; then
-  plant_clock="--mode lockstep --pilot-every 5" fcs_clock="--lockstep" plant_extra=0
+  plant_clock="--mode lockstep" fcs_clock="--lockstep" plant_extra=0
 else
   # The plant runs 3 s longer than the flight computer (its start in the guest takes seconds).
   plant_clock="--mode realtime --pilot-every 5" fcs_clock="" plant_extra=3
