@@ -11,7 +11,8 @@ if(TARGET midaas::plant)
                DEPS midaas::fcs midaas::plant)
 endif()
 if(TARGET midaas::fcs_app)
-  midaas_gtest(NAME test_fcs_adaptation_status LABEL unit SOURCES adaptation_status_sample_test.cpp
+  midaas_gtest(NAME test_fcs_app LABEL unit
+               SOURCES adaptation_status_sample_test.cpp lockstep_pilot_wait_test.cpp
                DEPS midaas::fcs_app)
 endif()
 if(TARGET midaas::fcs_app)
