@@ -109,8 +109,10 @@ Eigen::MatrixXd rigid_output_basis(const Eigen::MatrixXd& r) {
 }
 
 StateSpace with_disturbance_inputs(const StateSpace& sys, const Disturbances& w) {
-  StateSpace out = sys;
   const Eigen::Index m = sys.inputs(), q = w.count();
+  if (q == 0)  // none declared: Bw and Dw may be 0 x 0, not n x 0 (Eigen asserts the shape)
+    return sys;
+  StateSpace out = sys;
   out.B.conservativeResize(Eigen::NoChange, m + q);
   out.B.rightCols(q) = w.Bw;
   out.D.conservativeResize(Eigen::NoChange, m + q);
