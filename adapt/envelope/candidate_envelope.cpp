@@ -121,9 +121,12 @@ Result<CandidateEnvelope> CandidateEnvelope::create(const lti::StateSpace& sys,
   state->options = options;
   const synthesis::ValidationOptions& vo = options.validation;
   if (with_margins) {
-    // A tenth of the verdict's points: enough to place the crossings the verdict then confirms.
-    state->margin_grid = synthesis::log_grid(vo.margin_min_rad_s, vo.margin_max_rad_s,
-                                             std::max(100, vo.margin_points / 10));
+    // The verdict's own grid, so a candidate passed here passes there: on a tenth of its points
+    // a crossing was placed 0.4 dB off and the verdict refused the set the search handed it
+    // (aileron GM 5.59 dB against 6). In the modal form a point costs O(n); the closed loop's
+    // eigenvalue problem per input costs more.
+    state->margin_grid =
+        synthesis::log_grid(vo.margin_min_rad_s, vo.margin_max_rad_s, vo.margin_points);
   }
   auto add = [&](const lti::StateSpace& s, const lti::Disturbances& w, const lti::ActivityModel& a,
                  const std::string& label) -> Status {
