@@ -76,6 +76,64 @@ TEST(PartialSet, AModeThatCannotGainDampingSafelyIsLeftOutAndTheOthersAreDesigne
   EXPECT_GT(g->G.norm(), 0.0);
 }
 
+double abs_cos(const Eigen::RowVectorXd& a, const Eigen::RowVectorXd& b) {
+  return std::abs(a.dot(b)) / (a.norm() * b.norm());
+}
+
+// The judge refuses every candidate whose blend is nearer the goal design's family than the other
+// family's: the target, once left out, is now designed on the other family. With 16 sensors the
+// fit and the modal filter of the 5.6 Hz mode differ by 8 degrees (with 24 they coincide).
+TEST(PartialSet, ATargetRefusedOnOneBlendFamilyIsSearchedOnTheOther) {
+  test::SyntheticSpec spec;
+  spec.sensors = 16;
+  const lti::StateSpace sys = test::make_aeroelastic_model(spec);
+  SynthesisOptions o = four_targets();
+  o.targets.frequencies_hz = {5.6};
+  auto plain = synthesis::synthesize(sys, o);
+  ASSERT_TRUE(plain.ok()) << plain.error().message;
+  ASSERT_EQ(plain->modes.size(), 1u);
+  const synthesis::BlendRule refused = plain->modes[0].design.blend;
+  const synthesis::BlendRule other = refused == synthesis::BlendRule::fit
+                                         ? synthesis::BlendRule::modal_filter
+                                         : synthesis::BlendRule::fit;
+  SynthesisOptions on_other = o;
+  on_other.blend_rule = other;
+  auto alternative = synthesis::synthesize(sys, on_other);
+  ASSERT_TRUE(alternative.ok()) << alternative.error().message;
+  const Eigen::RowVectorXd L_refused = plain->modes[0].L;
+  const Eigen::RowVectorXd L_other = alternative->modes[0].L;
+  ASSERT_LT(abs_cos(L_refused, L_other), 0.995) << "the two families blend alike here";
+  const synthesis::CandidateJudge judge(
+      [&](const synthesis::PartialSet& set, const std::vector<TrackedMode>&) {
+        return abs_cos(set.L, L_refused) > abs_cos(set.L, L_other)
+                   ? CandidateJudgement{false, "the goal family's blend"}
+                   : CandidateJudgement{true, ""};
+      });
+  auto g = synthesis::synthesize(sys, o, {}, {}, judge);
+  ASSERT_TRUE(g.ok()) << g.error().message;
+  ASSERT_EQ(g->modes.size(), 1u) << (g->left_out.empty() ? "" : g->left_out[0].reason);
+  EXPECT_EQ(g->modes[0].design.blend, other);
+  EXPECT_GT(synthesis::damping_of(g->modes[0].design.pole_closed),
+            g->modes[0].target.damping + o.min_damping_gain);
+}
+
+// A design the judge calls safe that gains less than min_damping_gain is no design, even when it
+// is the goal's own (a stalled K/L iteration can hand one back that gains nothing).
+TEST(PartialSet, ASafeDesignGainingTooLittleIsLeftOut) {
+  const lti::StateSpace sys = test::make_aeroelastic_model({});
+  SynthesisOptions o = four_targets();
+  o.targets.frequencies_hz = {5.6};
+  o.min_damping_gain = 0.5;  // more than any design here gains
+  auto g = synthesis::synthesize(
+      sys, o, {}, {},
+      [](const Eigen::MatrixXd&, const std::vector<TrackedMode>&) { return CandidateJudgement{}; });
+  ASSERT_TRUE(g.ok()) << g.error().message;
+  EXPECT_TRUE(g->modes.empty());
+  ASSERT_EQ(g->left_out.size(), 1u);
+  EXPECT_NE(g->left_out[0].reason.find("less than 0.5"), std::string::npos)
+      << g->left_out[0].reason;
+}
+
 TEST(PartialSet, WithoutAJudgeTheGoalAloneIsDesigned) {
   const lti::StateSpace sys = test::make_aeroelastic_model({});
   auto plain = synthesis::synthesize(sys, four_targets());

@@ -161,8 +161,21 @@ class TargetSearch {
 std::optional<JudgedDesign> best_safe_design(const TargetSearch& search, JudgedDesign goal,
                                              cd pole_now, const SynthesisOptions& options,
                                              std::string& why) {
-  if (goal.judgement.safe)
+  // A safe design that gains less than min_damping_gain is no design (a stalled K/L iteration
+  // can hand one back that gains nothing).
+  const auto gains_enough = [&](const JudgedDesign& d) {
+    const double gain = damping_of(d.design.pole_closed) - damping_of(pole_now);
+    if (gain > options.min_damping_gain)
+      return true;
+    why += (why.empty() ? "" : "; ") + std::string("the safe design gains ") + fmt(gain, 2) +
+           " of damping, less than " + fmt(options.min_damping_gain, 2);
+    return false;
+  };
+  if (goal.judgement.safe) {
+    if (!gains_enough(goal))
+      return std::nullopt;
     return goal;
+  }
   why = goal.judgement.binding;
   if (options.rho)  // a rho the caller fixed is not changed: the design is safe there or not at all
     return std::nullopt;
@@ -191,7 +204,7 @@ std::optional<JudgedDesign> best_safe_design(const TargetSearch& search, JudgedD
       unsafe = mid;
     }
   }
-  if (!(damping_of(safe->design.pole_closed) > damping_of(pole_now) + options.min_damping_gain))
+  if (!gains_enough(*safe))
     return std::nullopt;
   return safe;
 }
@@ -262,18 +275,34 @@ Result<Sweep> design_sweep(const SweepProblem& problem, const std::vector<double
     mg.binding = goal->design.shortfall;
     if (problem.judge) {
       std::string why;
-      const bool goal_safe = goal->judgement.safe;
+      const BlendRule family = goal->design.blend;
+      bool searched = !goal->judgement.safe;  // the search, not the goal's design, chose it
       auto safe = best_safe_design(search, std::move(goal.value()), tracked[i], options, why);
+      if (!safe && options.blend_rule == BlendRule::automatic) {
+        // Nothing safe on the goal design's blend family: the other family searched the same way
+        // (the fit and the modal filter leak different modes and noise into the surfaces).
+        auto other = search.at(options.rho,
+                               family == BlendRule::fit ? BlendRule::modal_filter : BlendRule::fit);
+        if (other.ok()) {
+          searched = !other->judgement.safe;
+          mg.status = other->design.goal_met ? GoalStatus::met : GoalStatus::best_safe;
+          mg.binding = other->design.shortfall;
+          std::string other_why;
+          safe = best_safe_design(search, std::move(other.value()), tracked[i], options, other_why);
+          if (safe)
+            why = other_why;
+        }
+      }
       if (!safe) {
         out.left_out.push_back({targets[i], "no damping gain inside the envelope: " + why});
         left_out[i] = true;
         continue;
       }
       mg.design = std::move(safe->design);
-      if (!goal_safe) {
+      if (searched) {
         mg.status = GoalStatus::best_safe;
         mg.binding = why;
-        mg.design.rho_automatic = true;  // the search chose it
+        mg.design.rho_automatic = true;
       }
     } else {
       mg.design = std::move(goal->design);
