@@ -121,10 +121,10 @@ Result<CandidateEnvelope> CandidateEnvelope::create(const lti::StateSpace& sys,
   state->options = options;
   const synthesis::ValidationOptions& vo = options.validation;
   if (with_margins) {
-    // The verdict's own grid, so a candidate passed here passes there: on a tenth of its points
-    // a crossing was placed 0.4 dB off and the verdict refused the set the search handed it
-    // (aileron GM 5.59 dB against 6). In the modal form a point costs O(n); the closed loop's
-    // eigenvalue problem per input costs more.
+    // The verdict's own grid, on every model, so a candidate passed here passes there: on a tenth
+    // of its points a crossing was placed 0.4 dB off and the verdict refused the set the search
+    // handed it (aileron GM 5.59 dB against 6). In the modal form a point costs O(n); the closed
+    // loop's eigenvalue problem per input costs more.
     state->margin_grid =
         synthesis::log_grid(vo.margin_min_rad_s, vo.margin_max_rad_s, vo.margin_points);
   }
@@ -201,7 +201,7 @@ void CandidateEnvelope::judge_model(CandidateJudgement& j, const State& state, c
   j.spill_margin = std::min(j.spill_margin, spill.worst_margin);
   if (spill.worst_margin < 0.0)
     fail("spill-over" + m.label + " " + spill.worst);
-  if (tracked && !state.margin_grid.empty()) {
+  if (!state.margin_grid.empty()) {  // on every model, as the verdict (envelope_on) checks them
     for (Eigen::Index k = 0; k < G.rows(); ++k) {
       if (G.row(k).norm() == 0.0)
         continue;

@@ -110,7 +110,7 @@ Eigen::MatrixXd rigid_output_basis(const Eigen::MatrixXd& r) {
 
 StateSpace with_disturbance_inputs(const StateSpace& sys, const Disturbances& w) {
   const Eigen::Index m = sys.inputs(), q = w.count();
-  if (q == 0)  // none declared: Bw and Dw may be 0 x 0, not n x 0 (Eigen asserts the shape)
+  if (w.Bw.cols() == 0 && w.Dw.cols() == 0)  // none declared: both may be 0 x 0, not n x 0
     return sys;
   StateSpace out = sys;
   out.B.conservativeResize(Eigen::NoChange, m + q);

@@ -2,8 +2,10 @@
 // A lockstep flight computer's wait for the pilot's sample of the frame it is about to step. A
 // lockstep plant node publishes the stick with every frame, before the sensors, but the DDS
 // listener may hand it over a little after the sensor sample: stepping without it made the stick
-// history depend on thread timing (two HIL runs flew different flights from the 20th step). The
-// wait is bounded, and a source that never sent a stick is not waited for.
+// history depend on thread timing (two HIL runs flew different flights from the 20th step).
+// The wait is bounded, below the plant's own wait for the command (200 ms), and after a wait
+// that timed out there is no other until a newer stick lands, so a stalled or absent pilot stream
+// costs one wait, not one per step. Every step flown without its frame's stick is counted.
 
 #include <algorithm>
 #include <chrono>
@@ -16,30 +18,42 @@ namespace midaas::fcs {
 
 class LockstepPilotWait {
  public:
+  static constexpr std::chrono::milliseconds kLimit{100};
+
   explicit LockstepPilotWait(hal::PilotSource& pilot) : pilot_(pilot) {}
 
-  // Waits until the newest pilot sample is that of frame `sequence` or later; false when it did
-  // not come within kLimit (the step then flies the last stick). True at once while no pilot
-  // sample has arrived at all.
+  // Waits until the newest pilot sample is that of frame `sequence` (from 1) or later; false when
+  // it did not come within kLimit, or, after such a miss, while no newer sample has landed (the
+  // step then flies the last stick, or a centred one).
   bool arrived(std::uint64_t sequence) {
     hal::PilotCommand p;
-    if (!pilot_.latest(p))
+    std::uint64_t newest = pilot_.latest(p) ? p.sequence : 0;
+    if (newest >= sequence) {
+      stalled_ = false;
       return true;
+    }
+    if (stalled_ && newest == stalled_at_)
+      return false;
     const auto deadline = std::chrono::steady_clock::now() + kLimit;
     int backoff_us = 50;
-    while (p.sequence < sequence) {
-      if (std::chrono::steady_clock::now() > deadline)
+    while (newest < sequence) {
+      if (std::chrono::steady_clock::now() > deadline) {
+        stalled_ = true;
+        stalled_at_ = newest;
         return false;
+      }
       std::this_thread::sleep_for(std::chrono::microseconds(backoff_us));
       backoff_us = std::min(2 * backoff_us, 1000);
-      pilot_.latest(p);
+      newest = pilot_.latest(p) ? p.sequence : 0;
     }
+    stalled_ = false;
     return true;
   }
 
  private:
-  static constexpr std::chrono::milliseconds kLimit{200};
   hal::PilotSource& pilot_;
+  bool stalled_ = false;
+  std::uint64_t stalled_at_ = 0;  // the newest sequence when the last wait timed out (0: none)
 };
 
 }  // namespace midaas::fcs

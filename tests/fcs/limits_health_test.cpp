@@ -165,6 +165,7 @@ std::array<test::Servo, kSurfaces> actuators_off_nominal() {
 // No false alarm with the default thresholds on actuators off the nominal model.
 TEST(FrozenSurfaceMonitor, NoFalseAlarmOnAHealthyActuatorThenDetectsAFreeze) {
   HealthConfig hc;  // defaults: thresholds 0.005 rad / 0.05 rad/s, window 20 ms, model 75 rad/s
+  hc.frozen_feedback_lag_s = 0.0;  // frames on time: judged on the model's newest state alone
   const double dt = 0.004;
   FrozenSurfaceMonitor m;
   m.configure(hc, dt);

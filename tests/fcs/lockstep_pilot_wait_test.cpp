@@ -1,5 +1,5 @@
-// A lockstep flight computer's wait for its frame's stick: no wait without a pilot stream, a wait
-// that ends when the frame's sample lands, and a bounded one when it never does.
+// A lockstep flight computer's wait for its frame's stick: a wait that ends when the frame's
+// sample lands, a bounded one when it does not, and none again until a newer sample comes.
 #include "fcs/app/lockstep_pilot_wait.hpp"
 
 #include <gtest/gtest.h>
@@ -7,6 +7,8 @@
 #include <atomic>
 #include <chrono>
 #include <thread>
+#include <tuple>
+#include <utility>
 
 namespace midaas::fcs {
 namespace {
@@ -31,12 +33,11 @@ class SettablePilot : public hal::PilotSource {
 
 using Clock = std::chrono::steady_clock;
 
-TEST(LockstepPilotWait, NoPilotStreamIsNotWaitedFor) {
-  SettablePilot pilot;
-  LockstepPilotWait wait(pilot);
+// How long arrived(sequence) took, and what it said.
+std::pair<bool, Clock::duration> timed(LockstepPilotWait& wait, std::uint64_t sequence) {
   const auto t0 = Clock::now();
-  EXPECT_TRUE(wait.arrived(7));
-  EXPECT_LT(Clock::now() - t0, std::chrono::milliseconds(100));
+  const bool ok = wait.arrived(sequence);
+  return {ok, Clock::now() - t0};
 }
 
 TEST(LockstepPilotWait, WaitsForTheFramesStick) {
@@ -55,15 +56,32 @@ TEST(LockstepPilotWait, WaitsForTheFramesStick) {
   listener.join();
 }
 
-TEST(LockstepPilotWait, GivesUpOnAStickThatNeverComes) {
+TEST(LockstepPilotWait, AStalledStreamCostsOneWaitUntilANewerStickLands) {
   SettablePilot pilot;
   pilot.set(6);
   LockstepPilotWait wait(pilot);
-  const auto t0 = Clock::now();
-  EXPECT_FALSE(wait.arrived(7));
-  const auto waited = Clock::now() - t0;
-  EXPECT_GE(waited, std::chrono::milliseconds(200));
+  auto [ok, waited] = timed(wait, 7);
+  EXPECT_FALSE(ok);
+  EXPECT_GE(waited, LockstepPilotWait::kLimit);
   EXPECT_LT(waited, std::chrono::seconds(5));
+  std::tie(ok, waited) = timed(wait, 8);  // still 6: no wait again
+  EXPECT_FALSE(ok);
+  EXPECT_LT(waited, LockstepPilotWait::kLimit);
+  pilot.set(9);
+  EXPECT_TRUE(wait.arrived(9));
+}
+
+TEST(LockstepPilotWait, NoPilotStreamCostsOneWaitAndIsCounted) {
+  SettablePilot pilot;
+  LockstepPilotWait wait(pilot);
+  auto [ok, waited] = timed(wait, 1);
+  EXPECT_FALSE(ok);
+  EXPECT_GE(waited, LockstepPilotWait::kLimit);
+  std::tie(ok, waited) = timed(wait, 2);
+  EXPECT_FALSE(ok);
+  EXPECT_LT(waited, LockstepPilotWait::kLimit);
+  pilot.set(3);
+  EXPECT_TRUE(wait.arrived(3));
 }
 
 }  // namespace

@@ -237,14 +237,22 @@ def freeze_time(plant_summary, at):
     return plant_summary["t0_monotonic_ns"] * 1e-9 + at
 
 
-# No surface fails in these flights: a surface latched frozen there is a false alarm (a healthy
-# aileron moving at its rate limit was, once, before the monitor allowed a frame a step late).
+# No surface fails in these flights: any surface flag there is a false alarm (a healthy aileron
+# moving at its rate limit was latched frozen, once, before the monitor allowed a frame a step
+# late; a lockstep flight's feedback timeout runs on the stepped clock, so host stalls raise none).
 for n in ("sas", "midaas", "adapt", "release"):
     if fcs[n]:
         rows = telemetry(n)
-        latched = {c: first_flag(rows, c, 1) for c in ("flags_stab", "flags_ail", "flags_rud")}
-        check(f"{n}: no healthy surface latched frozen", all(t is None for t in latched.values()),
-              ", ".join(f"{c[6:]} at {t:.3f} s" for c, t in latched.items() if t is not None))
+        flagged = {c: first_flag(rows, c, 0xFF) for c in ("flags_stab", "flags_ail", "flags_rud")}
+        check(f"{n}: no healthy surface flagged", all(t is None for t in flagged.values()),
+              ", ".join(f"{c[6:]} at {t:.3f} s" for c, t in flagged.items() if t is not None))
+# Lockstep flights are repeatable only when every step had its frame's stick.
+if plan.get("clock", "realtime") == "lockstep":
+    for n in flights:
+        if fcs[n]:
+            late = fcs[n].get("lockstep_pilot_late")
+            check(f"{n}: every lockstep step flew its frame's stick", late == 0,
+                  f"{late} steps without it")
 
 if plant["frozen"] and fcs["frozen"]:
     rows = telemetry("frozen")

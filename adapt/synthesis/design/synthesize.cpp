@@ -100,7 +100,7 @@ class TargetSearch {
   const std::vector<cd>& track() const { return track_; }
 
   // At the automatic rho for the goal (rho unset) or at a given rho; with `blend`, that rule
-  // only (the search stays on the goal design's family).
+  // only (the caller picks the family).
   Result<JudgedDesign> at(std::optional<double> rho,
                           std::optional<BlendRule> blend = std::nullopt) const {
     SynthesisOptions o = options_;
@@ -289,8 +289,9 @@ Result<Sweep> design_sweep(const SweepProblem& problem, const std::vector<double
           mg.binding = other->design.shortfall;
           std::string other_why;
           safe = best_safe_design(search, std::move(other.value()), tracked[i], options, other_why);
-          if (safe)
-            why = other_why;
+          why = safe ? other_why : why + "; on the other blend family: " + other_why;
+        } else {
+          why += "; on the other blend family: " + other.error().message;
         }
       }
       if (!safe) {
