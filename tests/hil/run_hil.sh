@@ -57,8 +57,8 @@ secs=${MIDAAS_HIL_SECONDS:-8}
 if [ "$mode" = uml ]; then
   # 768M: with the adaptation thread midaas-fcs locks ~270 MB (mlockall: every thread stack,
   # OpenBLAS buffer and cycle workspace resident); the default 384M guest kills it. The flights
-  # take ~205 s in the guest (2026-12-21): the limit leaves twice that.
-  "$root/tools/uml-run" --mem 768M --timeout 420 -- "$here/hil_flights.sh" "$bin" "$work" "$gains" "$secs"
+  # take ~205 s in the guest on an idle host (2026-12-21), twice that with a build beside them.
+  "$root/tools/uml-run" --mem 768M --timeout 600 -- "$here/hil_flights.sh" "$bin" "$work" "$gains" "$secs"
 else
   "$here/hil_flights.sh" "$bin" "$work" "$gains" "$secs"
 fi
