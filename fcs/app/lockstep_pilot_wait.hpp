@@ -19,6 +19,9 @@ namespace midaas::fcs {
 class LockstepPilotWait {
  public:
   static constexpr std::chrono::milliseconds kLimit{100};
+  // Before the first stick: DDS discovery matches the pilot topic on its own, and until the
+  // first command the plant republishes frame 0 only every 200 ms.
+  static constexpr std::chrono::milliseconds kFirstLimit{1000};
 
   explicit LockstepPilotWait(hal::PilotSource& pilot) : pilot_(pilot) {}
 
@@ -34,7 +37,8 @@ class LockstepPilotWait {
     }
     if (stalled_ && newest == stalled_at_)
       return false;
-    const auto deadline = std::chrono::steady_clock::now() + kLimit;
+    const auto deadline =
+        std::chrono::steady_clock::now() + (newest > 0 || stalled_ ? kLimit : kFirstLimit);
     int backoff_us = 50;
     while (newest < sequence) {
       if (std::chrono::steady_clock::now() > deadline) {

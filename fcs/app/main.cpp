@@ -276,8 +276,10 @@ int main(int argc, char** argv) {
       last_seq = s.sequence;
       backoff_us = 200;
       last_progress = std::chrono::steady_clock::now();
-      if (!pilot_of_frame.arrived(s.sequence))
-        ++pilot_late;
+      if (!pilot_of_frame.arrived(s.sequence) && pilot_late++ == 0) {
+        std::fprintf(stderr, "midaas-fcs: lockstep frame %llu flew without its stick\n",
+                     static_cast<unsigned long long>(s.sequence));
+      }
       if (!started) {
         stepped.set(platform::Nanoseconds(s.publish_time_ns));
         timer.start(platform::Nanoseconds(s.publish_time_ns));

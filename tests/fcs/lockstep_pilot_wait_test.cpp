@@ -1,5 +1,6 @@
 // A lockstep flight computer's wait for its frame's stick: a wait that ends when the frame's
-// sample lands, a bounded one when it does not, and none again until a newer sample comes.
+// sample lands, a bounded one when it does not (longer before the first stick), and none again
+// until a newer sample comes.
 #include "fcs/app/lockstep_pilot_wait.hpp"
 
 #include <gtest/gtest.h>
@@ -71,12 +72,12 @@ TEST(LockstepPilotWait, AStalledStreamCostsOneWaitUntilANewerStickLands) {
   EXPECT_TRUE(wait.arrived(9));
 }
 
-TEST(LockstepPilotWait, NoPilotStreamCostsOneWaitAndIsCounted) {
+TEST(LockstepPilotWait, NoPilotStreamCostsOneLongerWaitAndIsCounted) {
   SettablePilot pilot;
   LockstepPilotWait wait(pilot);
   auto [ok, waited] = timed(wait, 1);
   EXPECT_FALSE(ok);
-  EXPECT_GE(waited, LockstepPilotWait::kLimit);
+  EXPECT_GE(waited, LockstepPilotWait::kFirstLimit);
   std::tie(ok, waited) = timed(wait, 2);
   EXPECT_FALSE(ok);
   EXPECT_LT(waited, LockstepPilotWait::kLimit);
