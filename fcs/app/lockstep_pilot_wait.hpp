@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
+#include <optional>
 #include <thread>
 
 #include "hal/api/sample_link.hpp"
@@ -32,17 +33,16 @@ class LockstepPilotWait {
     hal::PilotCommand p;
     std::uint64_t newest = pilot_.latest(p) ? p.sequence : 0;
     if (newest >= sequence) {
-      stalled_ = false;
+      stalled_at_.reset();
       return true;
     }
-    if (stalled_ && newest == stalled_at_)
+    if (stalled_at_ == newest)
       return false;
     const auto deadline =
-        std::chrono::steady_clock::now() + (newest > 0 || stalled_ ? kLimit : kFirstLimit);
+        std::chrono::steady_clock::now() + (newest > 0 || stalled_at_ ? kLimit : kFirstLimit);
     int backoff_us = 50;
     while (newest < sequence) {
       if (std::chrono::steady_clock::now() > deadline) {
-        stalled_ = true;
         stalled_at_ = newest;
         return false;
       }
@@ -50,14 +50,14 @@ class LockstepPilotWait {
       backoff_us = std::min(2 * backoff_us, 1000);
       newest = pilot_.latest(p) ? p.sequence : 0;
     }
-    stalled_ = false;
+    stalled_at_.reset();
     return true;
   }
 
  private:
   hal::PilotSource& pilot_;
-  bool stalled_ = false;
-  std::uint64_t stalled_at_ = 0;  // the newest sequence when the last wait timed out (0: none)
+  // The newest sequence (0: none yet) when the last wait timed out; unset since a stick came.
+  std::optional<std::uint64_t> stalled_at_;
 };
 
 }  // namespace midaas::fcs

@@ -198,8 +198,7 @@ void read_config(const Reader& root, FcsConfig& c) {
   h.number("sensor_consistency_hz", hc.sensor_consistency_hz, 1.0e-3, 1.0e4);
   h.number("sensor_consistency_sigma", hc.sensor_consistency_sigma, 0.0, kBig);
   h.number("sensor_consistency_s", hc.sensor_consistency_s, 0.0, 10.0);
-  if (std::ceil(hc.frozen_feedback_lag_s / c.loop.period_s - 1e-9) >
-      static_cast<double>(kMaxFeedbackLagSteps)) {
+  if (steps_covering(hc.frozen_feedback_lag_s, c.loop.period_s) > kMaxFeedbackLagSteps) {
     root.fail("health.frozen_feedback_lag_s",
               "must be at most " + std::to_string(kMaxFeedbackLagSteps) + " loop periods");
   }

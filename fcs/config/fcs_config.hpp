@@ -2,7 +2,9 @@
 // Every number a user tunes in the flight computer, read from one JSON file
 // (fcs/config/fcs.json documents each default). Loaded before start(); the loop only reads it.
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -111,6 +113,12 @@ struct FcsConfig {
   ExcitationConfig excitation;
   TransportConfig transport;
 };
+
+// The loop steps that cover `seconds` (rounded up; a quotient a rounding error above a whole
+// number counts as that number): how the health checks turn their durations into steps.
+inline std::size_t steps_covering(double seconds, double period_s) {
+  return static_cast<std::size_t>(std::max(0.0, std::ceil(seconds / period_s - 1e-9)));
+}
 
 // Reads and validates a config file; a missing key keeps its default, a wrong type or an
 // impossible value is an error naming the file and the key.

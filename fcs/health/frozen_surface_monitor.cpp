@@ -51,13 +51,9 @@ void discretise(double wn, double zeta, double dt, double phi[2][2], double gamm
 void FrozenSurfaceMonitor::configure(const HealthConfig& config, double dt_s) {
   pos_threshold_ = config.frozen_position_threshold;
   rate_threshold_ = config.frozen_rate_threshold;
-  window_steps_ = static_cast<std::uint32_t>(std::ceil(config.frozen_window_s / dt_s - 1e-9));
-  if (window_steps_ == 0) {
-    window_steps_ = 1;
-  }
-  lag_steps_ =
-      std::min(kMaxFeedbackLagSteps,
-               static_cast<std::size_t>(std::ceil(config.frozen_feedback_lag_s / dt_s - 1e-9)));
+  window_steps_ = static_cast<std::uint32_t>(
+      std::max<std::size_t>(1, steps_covering(config.frozen_window_s, dt_s)));
+  lag_steps_ = std::min(kMaxFeedbackLagSteps, steps_covering(config.frozen_feedback_lag_s, dt_s));
   discretise(config.actuator_bandwidth_rad_s, config.actuator_damping, dt_s, phi_, gamma_);
   primed_ = false;
   frozen_.fill(false);

@@ -271,12 +271,11 @@ Result<Sweep> design_sweep(const SweepProblem& problem, const std::vector<double
     }
     ModeGain mg;
     mg.target = targets[i];
-    mg.status = goal->design.goal_met ? GoalStatus::met : GoalStatus::best_safe;
-    mg.binding = goal->design.shortfall;
+    bool searched = false;  // the search chose it, not a goal design judged safe as it is
+    std::string why;
     if (problem.judge) {
-      std::string why;
       const BlendRule family = goal->design.blend;
-      bool searched = !goal->judgement.safe;  // the search, not the goal's design, chose it
+      searched = !goal->judgement.safe;
       auto safe = best_safe_design(search, std::move(goal.value()), tracked[i], options, why);
       if (!safe && options.blend_rule == BlendRule::automatic) {
         // Nothing safe on the goal design's blend family: the other family searched the same way
@@ -285,8 +284,6 @@ Result<Sweep> design_sweep(const SweepProblem& problem, const std::vector<double
                                family == BlendRule::fit ? BlendRule::modal_filter : BlendRule::fit);
         if (other.ok()) {
           searched = !other->judgement.safe;
-          mg.status = other->design.goal_met ? GoalStatus::met : GoalStatus::best_safe;
-          mg.binding = other->design.shortfall;
           std::string other_why;
           safe = best_safe_design(search, std::move(other.value()), tracked[i], options, other_why);
           why = safe ? other_why : why + "; on the other blend family: " + other_why;
@@ -300,13 +297,16 @@ Result<Sweep> design_sweep(const SweepProblem& problem, const std::vector<double
         continue;
       }
       mg.design = std::move(safe->design);
-      if (searched) {
-        mg.status = GoalStatus::best_safe;
-        mg.binding = why;
-        mg.design.rho_automatic = true;
-      }
     } else {
       mg.design = std::move(goal->design);
+    }
+    if (searched) {
+      mg.status = GoalStatus::best_safe;
+      mg.binding = why;
+      mg.design.rho_automatic = true;
+    } else {
+      mg.status = mg.design.goal_met ? GoalStatus::met : GoalStatus::best_safe;
+      mg.binding = mg.design.shortfall;
     }
     mg.K = Eigen::VectorXd::Zero(model.B.cols());
     for (size_t j = 0; j < problem.inputs.size(); ++j)
