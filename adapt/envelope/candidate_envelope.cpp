@@ -221,6 +221,7 @@ void CandidateEnvelope::judge_model(CandidateJudgement& j, const State& state, c
       return fail("surface activity" + m.label + ": " + figures.error().message);
     const ActivityMargin a = activity_share(*figures, vo.activity_sigmas);
     j.activity_share = std::max(j.activity_share, a.worst_share);
+    j.activity_bound = vo.activity_authority_share;
     if (a.worst_share > vo.activity_authority_share) {
       fail("surface activity" + m.label + " (" + a.binding + " " + fmt(100.0 * a.worst_share) +
            " % of authority)");

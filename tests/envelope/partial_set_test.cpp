@@ -4,6 +4,7 @@
 // actuators keeps the set's activity within the bound.
 #include <gtest/gtest.h>
 
+#include <iostream>
 #include <numbers>
 
 #include "adapt/envelope/candidate_envelope.hpp"
@@ -132,6 +133,61 @@ TEST(PartialSet, ASafeDesignGainingTooLittleIsLeftOut) {
   ASSERT_EQ(g->left_out.size(), 1u);
   EXPECT_NE(g->left_out[0].reason.find("less than 0.5"), std::string::npos)
       << g->left_out[0].reason;
+}
+
+// Damping falls as rho rises along a family, so a refused design that already gains too little
+// ends the search: every safe one would gain less still.
+TEST(PartialSet, ARefusedDesignGainingTooLittleEndsTheSearch) {
+  const lti::StateSpace sys = test::make_aeroelastic_model({});
+  SynthesisOptions o = four_targets();
+  o.targets.frequencies_hz = {5.6};
+  o.min_damping_gain = 0.5;  // more than any design here gains
+  int calls = 0;
+  auto g = synthesis::synthesize(sys, o, {}, {},
+                                 [&](const Eigen::MatrixXd&, const std::vector<TrackedMode>&) {
+                                   ++calls;
+                                   return CandidateJudgement{false, "refused by the test"};
+                                 });
+  ASSERT_TRUE(g.ok()) << g.error().message;
+  ASSERT_EQ(g->left_out.size(), 1u);
+  EXPECT_NE(g->left_out[0].reason.find("not yet safe gains only"), std::string::npos)
+      << g->left_out[0].reason;
+  EXPECT_EQ(calls, 2) << "the goal design of each blend family, nothing more";
+}
+
+// With the activity figure beside the verdict, the search interpolates where the bound is met
+// instead of bisecting: fewer candidates, the same best damping to within safe_rho_ratio.
+TEST(PartialSet, TheSafeBoundaryIsInterpolatedOnTheBindingFigure) {
+  const lti::StateSpace sys = test::make_aeroelastic_model({});
+  SynthesisOptions o = four_targets();
+  o.targets.frequencies_hz = {5.6};
+  auto unbounded = synthesis::synthesize(sys, o);
+  ASSERT_TRUE(unbounded.ok()) << unbounded.error().message;
+  const double bound = 0.3 * unbounded->G.norm();
+  const auto run = [&](bool with_figure, int& calls) {
+    return synthesis::synthesize(
+        sys, o, {}, {}, [&](const Eigen::MatrixXd& G, const std::vector<TrackedMode>&) {
+          ++calls;
+          CandidateJudgement j{G.norm() <= bound, G.norm() <= bound ? "" : "activity"};
+          if (with_figure) {  // an activity share proportional to the gain, bounded at 0.25
+            j.activity_share = 0.25 * G.norm() / bound;
+            j.activity_bound = 0.25;
+          }
+          return j;
+        });
+  };
+  int bisected = 0, interpolated = 0;
+  auto b = run(false, bisected);
+  auto i = run(true, interpolated);
+  ASSERT_TRUE(b.ok() && i.ok());
+  ASSERT_EQ(b->modes.size(), 1u);
+  ASSERT_EQ(i->modes.size(), 1u);
+  EXPECT_LE(i->G.norm(), bound);
+  std::cout << "candidates judged: " << bisected << " bisecting, " << interpolated
+            << " interpolating\n";
+  EXPECT_LT(interpolated, bisected);
+  EXPECT_LE(i->modes[0].design.rho / b->modes[0].design.rho, o.safe_rho_ratio);
+  EXPECT_GE(i->modes[0].design.rho / b->modes[0].design.rho, 1.0 / o.safe_rho_ratio);
 }
 
 TEST(PartialSet, WithoutAJudgeTheGoalAloneIsDesigned) {

@@ -20,8 +20,9 @@ struct CandidateJudgement {
   bool safe = true;
   std::string binding;  // the first bound that fails: "spill-over 12.6 Hz: ...", ...
   // The margins behind the verdict (worst over the models judged), for the trade-off fronts:
-  double spill_margin = std::numeric_limits<double>::infinity();  // zeta - required, >= 0 inside
-  double activity_share = 0.0;  // share of the authority used (bound: activity_authority_share)
+  double spill_margin = std::numeric_limits<double>::infinity();    // zeta - required, >= 0 inside
+  double activity_share = 0.0;                                      // share of the authority used
+  double activity_bound = std::numeric_limits<double>::infinity();  // the share allowed
 };
 
 // A candidate partial set as the search builds it (m x p over the model's own inputs and

@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <optional>
 #include <sstream>
 #include <string>
 
+#include "adapt/synthesis/design/crossing_search.hpp"
 #include "adapt/synthesis/model/canonical_basis.hpp"
 #include "adapt/synthesis/model/closed_loop.hpp"
 #include "adapt/synthesis/model/eigenbasis.hpp"
@@ -153,23 +155,61 @@ class TargetSearch {
   mutable std::optional<PreparedMode> prepared_;
 };
 
+// The figure of the bound that binds a search for the best safe design, for interpolating where
+// it is met: the surface activity (log of its share over the bound), the spill-over margin, or,
+// for the bounds without one here (stability, loop margins), the verdict alone.
+enum class BoundFigure { activity, spill_over, verdict };
+
+BoundFigure binding_figure(const CandidateJudgement& unsafe) {
+  if (unsafe.activity_share > unsafe.activity_bound)
+    return BoundFigure::activity;
+  if (unsafe.spill_margin < 0.0 && std::isfinite(unsafe.spill_margin))
+    return BoundFigure::spill_over;
+  return BoundFigure::verdict;
+}
+
+// How far a judged design lies outside the envelope on `figure`: > 0 unsafe, < 0 safe (the
+// verdict decides the sign whatever the figure says).
+double figure_outside(BoundFigure figure, const CandidateJudgement& j) {
+  constexpr double kTiny = 1e-12;
+  double v = j.safe ? -1.0 : 1.0;
+  if (figure == BoundFigure::activity && j.activity_share > 0.0 && std::isfinite(j.activity_bound))
+    v = std::log(j.activity_share / j.activity_bound);
+  else if (figure == BoundFigure::spill_over && std::isfinite(j.spill_margin))
+    v = -j.spill_margin;
+  return j.safe ? std::min(v, -kTiny) : std::max(v, kTiny);
+}
+constexpr double kFailedOutside =
+    1.0;  // a candidate whose design failed: unsafe, by how much unknown
+
 // Target i's design with the most damping up to the goal that the judge calls safe: the goal's
 // design if safe; else rho raised by decades until safe, then the bracket narrowed on log rho to
-// safe_rho_ratio (damping falls and the envelope's margins grow as rho rises along one design
-// family); with a fixed rho, that design or none. Unset when no design gains damping safely; `why`
-// then says what binds.
+// safe_rho_ratio, interpolating the binding bound (damping falls and the envelope's margins grow
+// as rho rises along one design family); with a fixed rho, that design or none. Unset when no
+// design gains damping safely; `why` then says what binds.
 std::optional<JudgedDesign> best_safe_design(const TargetSearch& search, JudgedDesign goal,
                                              cd pole_now, const SynthesisOptions& options,
                                              std::string& why) {
+  const auto gain_of = [&](const JudgedDesign& d) {
+    return damping_of(d.design.pole_closed) - damping_of(pole_now);
+  };
   // A safe design that gains less than min_damping_gain is no design (a stalled K/L iteration
   // can hand one back that gains nothing).
   const auto gains_enough = [&](const JudgedDesign& d) {
-    const double gain = damping_of(d.design.pole_closed) - damping_of(pole_now);
-    if (gain > options.min_damping_gain)
+    if (gain_of(d) > options.min_damping_gain)
       return true;
-    why += (why.empty() ? "" : "; ") + std::string("the safe design gains ") + fmt(gain, 2) +
+    why += (why.empty() ? "" : "; ") + std::string("the safe design gains ") + fmt(gain_of(d), 2) +
            " of damping, less than " + fmt(options.min_damping_gain, 2);
     return false;
+  };
+  // Every safe design lies at a larger rho than an unsafe one, so gains less: once an unsafe
+  // design gains too little, the search is over.
+  const auto gains_too_little_unsafe = [&](const JudgedDesign& d) {
+    if (gain_of(d) > options.min_damping_gain)
+      return false;
+    why += "; a design that is not yet safe gains only " + fmt(gain_of(d), 2) +
+           " of damping, less than " + fmt(options.min_damping_gain, 2);
+    return true;
   };
   if (goal.judgement.safe) {
     if (!gains_enough(goal))
@@ -177,33 +217,60 @@ std::optional<JudgedDesign> best_safe_design(const TargetSearch& search, JudgedD
     return goal;
   }
   why = goal.judgement.binding;
-  if (options.rho)  // a rho the caller fixed is not changed: the design is safe there or not at all
+  if (options.rho || gains_too_little_unsafe(goal))  // a rho the caller fixed is not changed
     return std::nullopt;
-  double unsafe = goal.design.rho;
+  // The unsafe designs so far, the last one nearest the boundary (judgement unset: it failed).
+  std::vector<std::pair<double, std::optional<CandidateJudgement>>> unsafe{
+      {goal.design.rho, goal.judgement}};
   std::optional<JudgedDesign> safe;
-  for (double rho = unsafe * 10.0; rho <= options.rho_max; rho *= 10.0) {
+  for (double rho = goal.design.rho * 10.0; rho <= options.rho_max; rho *= 10.0) {
     auto d = search.at(rho, goal.design.blend);
     if (d.ok() && d->judgement.safe) {
       safe = std::move(d.value());
       break;
     }
-    if (d.ok())
+    if (d.ok()) {
       why = d->judgement.binding;
-    unsafe = rho;
+      if (gains_too_little_unsafe(*d))
+        return std::nullopt;
+    }
+    unsafe.emplace_back(rho, d.ok() ? std::optional(d->judgement) : std::nullopt);
   }
   if (!safe)
     return std::nullopt;
-  while (safe->design.rho / unsafe > options.safe_rho_ratio) {
-    const double mid = std::sqrt(safe->design.rho * unsafe);
-    auto d = search.at(mid, goal.design.blend);
-    if (d.ok() && d->judgement.safe) {
-      safe = std::move(d.value());
-    } else {
-      if (d.ok())
+  // The bracket narrowed like the goal's crossing (crossing_search.hpp), on how far each
+  // candidate is outside the bound that binds nearest the boundary.
+  const auto& [unsafe_rho, unsafe_judgement] = unsafe.back();
+  const BoundFigure figure =
+      unsafe_judgement ? binding_figure(*unsafe_judgement) : BoundFigure::verdict;
+  const auto outside = [&](const std::optional<CandidateJudgement>& j) {
+    return j ? figure_outside(figure, *j) : kFailedOutside;
+  };
+  std::optional<CrossingSample> prior;
+  if (unsafe.size() > 1)
+    prior =
+        CrossingSample{unsafe[unsafe.size() - 2].first, outside(unsafe[unsafe.size() - 2].second)};
+  bool too_little = false;
+  auto narrowed = narrow_crossing(
+      {{unsafe_rho, outside(unsafe_judgement)}, {safe->design.rho, outside(safe->judgement)}},
+      prior, options.safe_rho_ratio, [&](double rho) -> Result<double> {
+        auto d = search.at(rho, goal.design.blend);
+        if (!d.ok())
+          return kFailedOutside;  // a design that fails counts as unsafe
+        const double v = outside(d->judgement);
+        if (d->judgement.safe) {
+          safe = std::move(d.value());
+          return v;
+        }
         why = d->judgement.binding;
-      unsafe = mid;
-    }
-  }
+        if (gains_too_little_unsafe(*d)) {
+          too_little = true;
+          return make_error("best safe design", why);
+        }
+        return v;
+      });
+  if (too_little || !narrowed.ok())
+    return std::nullopt;
   if (!gains_enough(*safe))
     return std::nullopt;
   return safe;
@@ -257,6 +324,13 @@ Result<Sweep> design_sweep(const SweepProblem& problem, const std::vector<double
   out.G = Eigen::MatrixXd::Zero(model.B.cols(), model.C.rows());
   for (size_t i = 0; i < targets.size(); ++i) {
     const auto t0 = Clock::now();
+    // A target left out took its time too (a search that ends empty is often the longest).
+    const auto leave_out = [&](std::string reason) {
+      out.left_out.push_back({targets[i], std::move(reason)});
+      left_out[i] = true;
+      times.push_back({"design mode " + fmt(targets[i].frequency_hz, 3) + " Hz (left out)" + label,
+                       seconds_since(t0)});
+    };
     SynthesisOptions mode_options = options;
     mode_options.damping_margin = margins[i];
     const TargetSearch search(problem, current, out.G, tracked, others_now, i, mode_options,
@@ -265,8 +339,7 @@ Result<Sweep> design_sweep(const SweepProblem& problem, const std::vector<double
     if (!goal.ok()) {
       if (!problem.judge)
         return goal.error();
-      out.left_out.push_back({targets[i], goal.error().message});
-      left_out[i] = true;
+      leave_out(goal.error().message);
       continue;
     }
     ModeGain mg;
@@ -292,8 +365,7 @@ Result<Sweep> design_sweep(const SweepProblem& problem, const std::vector<double
         }
       }
       if (!safe) {
-        out.left_out.push_back({targets[i], "no damping gain inside the envelope: " + why});
-        left_out[i] = true;
+        leave_out("no damping gain inside the envelope: " + why);
         continue;
       }
       mg.design = std::move(safe->design);
