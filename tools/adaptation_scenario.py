@@ -50,10 +50,10 @@ def fail(message):
     sys.exit(1)
 
 
-def main():
-    midaas, scenario_file, work = sys.argv[1:4]
-    with open(scenario_file) as f:
-        sc = json.load(f)
+def prepare(midaas, sc, work, seed=None):
+    """What a scenario's flight needs in WORK: the nominal library it carries (exported), its
+    adaptation config and the plant's scenario (the tracking task with the scenario's events and
+    pilot segments). Returns the operator requests as flight computer flags."""
     os.makedirs(work, exist_ok=True)
     library = []
     for configuration, condition in sc["library"]:
@@ -68,15 +68,22 @@ def main():
         plant = json.load(f)
     plant["events"] = sc.get("events", [])
     plant["pilot"] = sc.get("pilot_segments", plant["pilot"])
-    if len(sys.argv) > 4:
-        plant["seed"] = int(sys.argv[4])
+    if seed is not None:
+        plant["seed"] = seed
     with open(os.path.join(work, "plant.json"), "w") as f:
         json.dump(plant, f)
+    return [a for t in sc.get("adaptation_requests_s", []) for a in ("--adapt-request-at", str(t))]
+
+
+def main():
+    midaas, scenario_file, work = sys.argv[1:4]
+    with open(scenario_file) as f:
+        sc = json.load(f)
+    requests = prepare(midaas, sc, work, int(sys.argv[4]) if len(sys.argv) > 4 else None)
     log, summary, csv = (os.path.join(work, n) for n in ("run.jsonl", "summary.json", "run.csv"))
     flight = [midaas, "fly", "--config", sc["truth"]["configuration"], "--condition",
               sc["truth"]["condition"], "--gains", "none", "--seconds", str(sc["seconds"]),
               "--scenario", os.path.join(work, "plant.json")]
-    requests = [a for t in sc.get("adaptation_requests_s", []) for a in ("--adapt-request-at", str(t))]
     off_summary, off_csv = os.path.join(work, "off_summary.json"), os.path.join(work, "off.csv")
     off = subprocess.run(flight + ["--summary", off_summary, "--out", off_csv],
                          capture_output=True, text=True)

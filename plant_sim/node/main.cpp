@@ -3,7 +3,8 @@
 //
 //   midaas-plant [--scenario FILE] [--config full-stores] [--condition C] [--can vcan0]
 //                [--dds-domain 0] [--dds-loopback] [--mode realtime|lockstep] [--duration S]
-//                [--freeze SURFACE:T] [--unplug SURFACE:T] [--summary out.json]
+//                [--freeze SURFACE:T] [--unplug SURFACE:T] [--sensor-nan CHANNEL:T]
+//                [--stores-change CONFIGURATION:T] [--summary out.json]
 //                [--throttle-trim 0.5] [--roll-rate-per-stick 1] [--pitch-rate-per-stick 0.3]
 //
 // realtime: CLOCK_MONOTONIC frames at the scenario rate; each frame applies the newest command,
@@ -92,7 +93,7 @@ int main(int argc, char** argv) {
   bool dds_loopback = false;
   std::string mode = "realtime";
   double duration = 0.0;
-  std::string freeze, unplug, stores_change, summary_path;
+  std::string freeze, unplug, stores_change, sensor_nan, summary_path;
   plant::node::StationOptions so;
   app.add_option("--scenario", scenario_path, "plant_sim scenario (pilot task, faults)");
   app.add_option("--config", configuration, "aircraft configuration");
@@ -107,6 +108,8 @@ int main(int argc, char** argv) {
   app.add_option("--unplug", unplug, "the ECU of SURFACE stops answering at TIME_S");
   app.add_option("--stores-change", stores_change,
                  "the stores become CONFIGURATION at TIME_S (a release: CONFIGURATION:TIME_S)");
+  app.add_option("--sensor-nan", sensor_nan,
+                 "sensor CHANNEL reads NaN from TIME_S on (CHANNEL:TIME_S, plant_sim fault)");
   app.add_option("--summary", summary_path, "truth summary JSON written at exit");
   app.add_option("--throttle-trim", so.throttle_trim, "lever position of zero thrust increment");
   app.add_option("--roll-rate-per-stick", so.roll_rate_per_stick, "for the tracking error");
@@ -148,7 +151,8 @@ int main(int argc, char** argv) {
   for (const TimedOption& o :
        {TimedOption{"--freeze", freeze, EventType::freeze_surface, "SURFACE:TIME_S"},
         TimedOption{"--stores-change", stores_change, EventType::configuration,
-                    "CONFIGURATION:TIME_S"}}) {
+                    "CONFIGURATION:TIME_S"},
+        TimedOption{"--sensor-nan", sensor_nan, EventType::sensor_nan, "CHANNEL:TIME_S"}}) {
     if (o.text.empty())
       continue;
     plant::ScenarioEvent e;
@@ -158,6 +162,8 @@ int main(int argc, char** argv) {
     bool ok = split_timed(o.text, name, e.time_s);
     if (ok && o.type == EventType::configuration)
       e.configuration = name;
+    else if (ok && o.type == EventType::sensor_nan)
+      e.channel = name;  // the runner names an unknown one
     else if (ok)
       ok = surface_named(name, e.surface);
     if (!ok)

@@ -12,7 +12,7 @@ if(TARGET midaas-fcs AND TARGET midaas-plant)
     add_test(NAME fcs_hil_${mode}
              COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_hil.sh ${mode} ${CMAKE_BINARY_DIR}/bin
                      ${CMAKE_BINARY_DIR}/hil_${mode})
-    set_tests_properties(fcs_hil_${mode} PROPERTIES LABELS hil TIMEOUT 660 RUN_SERIAL TRUE
+    set_tests_properties(fcs_hil_${mode} PROPERTIES LABELS hil TIMEOUT 960 RUN_SERIAL TRUE
                          SKIP_RETURN_CODE 77)
   endforeach()
   option(MIDAAS_HIL_REALTIME "Register the HIL flights on the real-time clock (not passing)" OFF)

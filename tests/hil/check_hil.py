@@ -37,7 +37,8 @@ flights = plan["flights"].split()
 seconds = plan["seconds"]
 plant = {n: load(f"{n}.plant.json") for n in flights}
 fcs = {n: load(f"{n}.fcs.json") for n in flights}
-for n in ["sas", "midaas", "frozen", "unplug", "busoff", "adapt", "release"]:
+for n in ["sas", "midaas", "frozen", "unplug", "busoff", "adapt", "adapt_frozen", "bad_sensor",
+          "release"]:
     plant.setdefault(n, None)
     fcs.setdefault(n, None)
 print(f"HIL flights ({plan.get('clock', 'realtime')} clock, {seconds} s each, gains "
@@ -55,7 +56,7 @@ for n in flights:
         check(f"{n}: closed loop stable", plant[n]["stable"],
               f"{plant[n]['verdict'] or 'peaks within bounds'}, body rate {plant[n]['max_body_rate']:.3g} rad/s, flex accel {plant[n]['max_flex_accel']:.3g} m/s^2, {steps} fcs steps, "
               f"{fcs[n]['missed_periods']} missed periods")
-        secs = plan.get(f"{n}_seconds", seconds) if n in ("adapt", "release") else seconds
+        secs = plan.get(f"{n}_seconds", seconds)
         check(f"{n}: the loop kept flying", steps >= 0.95 * secs * 250,
               f"{steps} steps of {secs * 250}, plant {plant[n]['frames']} frames, "
               f"{plant[n]['commands']} commands")
@@ -94,6 +95,22 @@ def cycles_of(name):
         return []
 
 
+def story_of(cycles):
+    """Each cycle on one line: trigger, outcome, window, set, the surfaces designed with, reason."""
+    return "; ".join(f"cycle {c['cycle']} {c['trigger']}: {c['outcome']} (window to "
+                     f"{c['window_end_s']:.1f} s, set {c['version']}, surfaces "
+                     f"{'/'.join(s[:3] for s in c['surfaces'])}"
+                     f"{', ' + c['reason'][:120] if c['reason'] else ''})" for c in cycles)
+
+
+def check_flies_last_adopted(name, cycles):
+    adopted = [c for c in cycles if c["outcome"] == "adopt"]
+    check(f"{name}: the loop flies the last set adopted (SAS only when none)",
+          fcs[name]["gain_version"] == (adopted[-1]["version"] if adopted else 0),
+          f"loop flies set {fcs[name]['gain_version']}")
+    return adopted
+
+
 # --- the adaptation flight: the flight computer adopts its own set; a ground station hears it -
 if fcs["adapt"]:
     cycles = cycles_of("adapt")
@@ -124,11 +141,8 @@ if fcs["adapt"]:
 # asserts the damping on the truth), and is printed.
 if fcs["release"]:
     cycles = cycles_of("release")
-    adopted = [c for c in cycles if c["outcome"] == "adopt"]
     after = [c for c in cycles if c["window_end_s"] > 45.0]
-    story = "; ".join(f"cycle {c['cycle']} {c['trigger']}: {c['outcome']} (window to "
-                      f"{c['window_end_s']:.1f} s, set {c['version']}{', ' + c['reason'] if c['reason'] else ''})"
-                      for c in cycles)
+    story = story_of(cycles)
     check("release: the plant released the stores (flies the asymmetric store at the end)",
           plant["release"] is not None and plant["release"].get("configuration") == "asymmetric-store",
           str(plant["release"] and plant["release"].get("configuration")))
@@ -138,11 +152,9 @@ if fcs["release"]:
     check("release: the release discrete at 45 s starts a window at the ask, and its cycle runs on "
           "it", bool(asked) and 45.0 - 0.5 <= asked[0]["window_end_s"] - 20.0
           and asked[0]["window_end_s"] <= 45.0 + 2 * 20.0 + 0.5, story)
-    check("release: every cycle adopts a set or says why not; the loop flies the last one adopted "
-          "(SAS only when none)",
-          bool(cycles) and all(c["outcome"] == "adopt" or c["reason"] for c in cycles)
-          and fcs["release"]["gain_version"] == (adopted[-1]["version"] if adopted else 0),
-          f"loop flies set {fcs['release']['gain_version']}")
+    check("release: every cycle adopts a set or says why not",
+          bool(cycles) and all(c["outcome"] == "adopt" or c["reason"] for c in cycles), story)
+    adopted = check_flies_last_adopted("release", cycles)
     print(f"release: {len(adopted)} of {len(cycles)} cycles adopted a set, "
           f"{sum(c['outcome'] == 'adopt' for c in after)} of {len(after)} after the release")
 
@@ -240,7 +252,7 @@ def freeze_time(plant_summary, at):
 # No surface fails in these flights: any surface flag there is a false alarm (a healthy aileron
 # moving at its rate limit was latched frozen, once, before the monitor allowed a frame a step
 # late; a lockstep flight's feedback timeout runs on the stepped clock, so host stalls raise none).
-for n in ("sas", "midaas", "adapt", "release"):
+for n in ("sas", "midaas", "adapt", "bad_sensor", "release"):
     if fcs[n]:
         rows = telemetry(n)
         flagged = {c: first_flag(rows, c, 0xFF) for c in ("flags_stab", "flags_ail", "flags_rud")}
@@ -254,16 +266,21 @@ if plan.get("clock", "realtime") == "lockstep":
             check(f"{n}: every lockstep step flew its frame's stick", late == 0,
                   f"{late} steps without it")
 
-if plant["frozen"] and fcs["frozen"]:
-    rows = telemetry("frozen")
+def check_frozen_aileron(name, at, within_s):
+    """The aileron frozen at `at` s: flagged after the freeze within `within_s`, nothing else."""
+    rows = telemetry(name)
     t_flag = first_flag(rows, "flags_ail", 1)
-    t_freeze = freeze_time(plant["frozen"], 5.0)
+    t_freeze = freeze_time(plant[name], at)
     # Not before the freeze: a flag raised earlier is a false alarm, not a detection.
-    ok = t_flag is not None and t_freeze < t_flag <= t_freeze + 0.1  # measured 36-44 ms
-    check("frozen aileron detected after the freeze, within 100 ms", ok,
+    ok = t_flag is not None and t_freeze < t_flag <= t_freeze + within_s
+    check(f"{name}: frozen aileron detected after the freeze, within {1000 * within_s:.0f} ms", ok,
           "not detected" if t_flag is None else f"{1000 * (t_flag - t_freeze):.1f} ms after the freeze")
     others = first_flag(rows, "flags_stab", 0xFF) is None and first_flag(rows, "flags_rud", 0xFF) is None
-    check("only the frozen surface is flagged", others, "")
+    check(f"{name}: only the frozen surface is flagged", others, "")
+
+
+if plant["frozen"] and fcs["frozen"]:
+    check_frozen_aileron("frozen", 5.0, 0.1)  # a roll doublet moves it: measured 36-44 ms
 
 if plant["unplug"] and fcs["unplug"]:
     rows = telemetry("unplug")
@@ -291,8 +308,8 @@ if fcs["busoff"]:
     except OSError as e:
         injector = str(e)
     # The injector sends bus-off after the number of command frames its log states (250 Hz).
-    plan = re.search(r"bus-off after (\d+) command frames", injector)
-    t_due = int(plan.group(1)) / 250 if plan else None
+    due = re.search(r"bus-off after (\d+) command frames", injector)
+    t_due = int(due.group(1)) / 250 if due else None
     check("bus-off detected and reported within 100 ms",
           bus["bus_off_events"] >= 1 and t_off is not None and t_due is not None
           and t_due <= t_off <= t_due + 0.1,
@@ -301,6 +318,34 @@ if fcs["busoff"]:
           f"{'never' if t_off is None else f'{t_off:.3f} s'} (injector: {injector})")
     check("bus recovers after the restart", bus["restarts"] >= 1 and bus["state"] == "error-active",
           f"restarts {bus['restarts']}, final state {bus['state']}")
+
+# --- the adaptation flights with a fault (issue 12's scenarios 3 and 5 over vcan + DDS) -------
+# The aileron frozen at 26 s, after the first window, while the excitation moves it: the thread
+# designs again on the model it holds, without the aileron; that cycle adopts a set or says why
+# not, and the loop flies the last set adopted. (The damping the remaining surfaces reach on the
+# truth is asserted by the lockstep scenario adaptation_frozen_aileron.)
+if plant["adapt_frozen"] and fcs["adapt_frozen"]:
+    # Only the excitation's 0.01 rad RMS moves it away from where it froze: measured 84 ms.
+    check_frozen_aileron("adapt_frozen", 26.0, 0.25)
+    cycles = cycles_of("adapt_frozen")
+    redesigns = [c for c in cycles if c["trigger"] == "surface flagged"]
+    check("adapt_frozen: the flagged aileron starts a design without it, which adopts a set or "
+          "says why not",
+          bool(redesigns) and all("aileron_cmd" not in c["surfaces"] for c in redesigns)
+          and all(c["outcome"] == "adopt" or c["reason"] for c in redesigns), story_of(cycles))
+    check_flies_last_adopted("adapt_frozen", cycles)
+
+# The left wing-tip accelerometer reads NaN from 10 s, inside the first window: every window
+# holding it is refused naming it, or leaves it out; no set is built on it.
+if plant["bad_sensor"] and fcs["bad_sensor"]:
+    cycles = cycles_of("bad_sensor")
+    holding = [c for c in cycles if c["window_end_s"] > 10.0]
+    check("bad_sensor: every window holding the NaN sensor is refused naming it, or leaves it out",
+          bool(holding) and all(("wingtip_l_az" in c["reason"] and c["outcome"] != "adopt")
+                                or "wingtip_l_az" in c["excluded_sensors"] for c in holding),
+          story_of(cycles))
+    check_flies_last_adopted("bad_sensor", cycles)
+
 
 passed = sum(results)
 failed = len(results) - passed

@@ -4,11 +4,20 @@
 # 250 Hz. Writes each flight's summaries, telemetry and a candump capture into OUT.
 #   hil_flights.sh BIN_DIR OUT_DIR GAINS.mat|none [SECONDS] [FLIGHT...]
 # With gains "none" (no valid MIDAAS gain file yet) the MIDAAS flight is left out and the fault
-# flights fly SAS only. FLIGHT: sas midaas frozen unplug busoff adapt release (default: all that
-# apply; adapt when OUT_DIR/adapt/adaptation.json exists: the flight computer's adaptation thread
-# from SAS only, MIDAAS_HIL_ADAPT_SECONDS (default 40: one window, then the cycle, which the
-# guest computes in ~7 s of wall time while the lockstep flight runs on), its DDS status heard
-# by `midaas status` as a ground station would; release when OUT_DIR/release/adaptation.json
+# flights fly SAS only. FLIGHT: sas midaas frozen unplug busoff adapt adapt_frozen bad_sensor
+# release (default: all that apply; adapt when OUT_DIR/adapt/adaptation.json exists: the flight
+# computer's adaptation thread from SAS only, MIDAAS_HIL_ADAPT_SECONDS (default 40: one window,
+# then the cycle, which the guest computes in ~7 s of wall time while the lockstep flight runs
+# on), its DDS status heard by `midaas status` as a ground station would; adapt_frozen with the
+# same config (issue 12's scenario 3): pitch tracking only, the aileron frozen at 26 s, after the
+# first window and while the excitation still moves every surface, 34 s (the thread designs again
+# without it; with the aileron frozen nothing holds the bank: flown with the roll task as well it
+# drifted past the plant's 1.2 rad bound 6.6 s after the freeze); bad_sensor (scenario 5): the
+# left wing-tip accelerometer
+# reads NaN from 10 s, inside the first window, for 25 s (no set is built on it);
+# scenario (only when named): an adaptation scenario that tools/hil_scenario.py prepared in
+# OUT_DIR/scenario (plant_flags, fcs_flags, seconds, the library and the adaptation config);
+# release when OUT_DIR/release/adaptation.json
 # exists: the same from SAS only, the stores released at 45 s (full stores -> asymmetric store)
 # with the release discrete as an operator request at 45 s, MIDAAS_HIL_RELEASE_SECONDS (default
 # 90: two windows after the release and the cycle's second)).
@@ -108,8 +117,9 @@ else
 fi
 adapt_config=$out/adapt/adaptation.json
 adapt_secs=${MIDAAS_HIL_ADAPT_SECONDS:-40}
+adapt_frozen_secs=34 bad_sensor_secs=25
 if [ -f "$adapt_config" ] && [ "$#" -eq 0 ]; then
-  flights+=(adapt)
+  flights+=(adapt adapt_frozen bad_sensor)
 fi
 release_config=$out/release/adaptation.json
 release_secs=${MIDAAS_HIL_RELEASE_SECONDS:-90}
@@ -119,9 +129,9 @@ fi
 # The capture rides on the unplug flight (the outage comes at 5 s), else on the first flight.
 capture_in=${flights[0]}
 for f in "${flights[@]}"; do [ "$f" = unplug ] && capture_in=unplug; done
-printf '{"seconds": %s, "adapt_seconds": %s, "release_seconds": %s, "gains": "%s", "clock": "%s", "flights": "%s", "capture": "%s"}\n' \
-  "$secs" "$adapt_secs" "$release_secs" "$gains" "$clock" "${flights[*]}" "$capture_in" \
-  >"$out/flights.json"
+printf '{"seconds": %s, "adapt_seconds": %s, "adapt_frozen_seconds": %s, "bad_sensor_seconds": %s, "release_seconds": %s, "gains": "%s", "clock": "%s", "flights": "%s", "capture": "%s"}\n' \
+  "$secs" "$adapt_secs" "$adapt_frozen_secs" "$bad_sensor_secs" "$release_secs" "$gains" "$clock" \
+  "${flights[*]}" "$capture_in" >"$out/flights.json"
 for f in "${flights[@]}"; do
   case $f in
     sas) fly sas "" "--sas-only" ;;
@@ -129,9 +139,25 @@ for f in "${flights[@]}"; do
     frozen) fly frozen "--freeze aileron:5.0 --scenario $scenarios/tracking_task_surface_exercise.json" "$g" ;;
     unplug) fly unplug "--unplug rudder:5.0" "$g" ;;
     busoff) fly busoff "" "$g" "python3 $here/can_inject.py vcan0 250 5.0 2.0" ;;
-    adapt)
-      fly adapt "" "--adapt $adapt_config --adapt-log $out/adapt.jsonl --adapt-cpu -1" \
-        "" "$adapt_secs"
+    adapt | adapt_frozen | bad_sensor)
+      fault="" length=$adapt_secs
+      if [ "$f" = adapt_frozen ]; then
+        fault="--freeze aileron:26 --scenario $scenarios/pitch_tracking_task.json"
+        length=$adapt_frozen_secs
+      fi
+      [ "$f" = bad_sensor ] && fault="--sensor-nan wingtip_l_az:10" length=$bad_sensor_secs
+      fly "$f" "$fault" "--adapt $adapt_config --adapt-log $out/$f.jsonl --adapt-cpu -1" \
+        "" "$length"
+      ;;
+    scenario)
+      d=$out/scenario
+      if [ ! -f "$d/plant_flags" ] || [ ! -f "$d/fcs_flags" ] || [ ! -f "$d/seconds" ]; then
+        echo "scenario: $d holds no prepared scenario (tools/hil_scenario.py prepares it)"
+        exit 2
+      fi
+      fly scenario "$(cat "$d/plant_flags")" \
+        "--adapt $d/adaptation.json --adapt-log $out/scenario.jsonl --adapt-cpu -1 $(cat "$d/fcs_flags")" \
+        "" "$(cat "$d/seconds")"
       ;;
     release)
       fly release "--stores-change asymmetric-store:45" \

@@ -56,9 +56,10 @@ fi
 secs=${MIDAAS_HIL_SECONDS:-8}
 if [ "$mode" = uml ]; then
   # 768M: with the adaptation thread midaas-fcs locks ~270 MB (mlockall: every thread stack,
-  # OpenBLAS buffer and cycle workspace resident); the default 384M guest kills it. The flights
-  # take ~205 s in the guest on an idle host (2026-12-21), twice that with a build beside them.
-  "$root/tools/uml-run" --mem 768M --timeout 600 -- "$here/hil_flights.sh" "$bin" "$work" "$gains" "$secs"
+  # OpenBLAS buffer and cycle workspace resident); the default 384M guest kills it. The nine
+  # flights take ~5 min in the guest on an idle host (288 s on 2026-12-21), twice that with a
+  # build beside them.
+  "$root/tools/uml-run" --mem 768M --timeout 900 -- "$here/hil_flights.sh" "$bin" "$work" "$gains" "$secs"
 else
   "$here/hil_flights.sh" "$bin" "$work" "$gains" "$secs"
 fi

@@ -3,11 +3,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <numbers>
 #include <optional>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "adapt/synthesis/design/crossing_search.hpp"
 #include "adapt/synthesis/model/canonical_basis.hpp"
@@ -155,9 +156,10 @@ class TargetSearch {
   mutable std::optional<PreparedMode> prepared_;
 };
 
-// The figure of the bound that binds a search for the best safe design, for interpolating where
-// it is met: the surface activity (log of its share over the bound), the spill-over margin, or,
-// for the bounds without one here (stability, loop margins), the verdict alone.
+// The figure a search for the best safe design interpolates to find where the envelope is met: the
+// surface activity (log of its share over the bound) when the unsafe end fails it, else the
+// spill-over margin when that fails, else (stability, loop margins have no figure here) the
+// verdict alone. Only the interpolation depends on the choice: the verdict decides the sign.
 enum class BoundFigure { activity, spill_over, verdict };
 
 BoundFigure binding_figure(const CandidateJudgement& unsafe) {
@@ -179,8 +181,8 @@ double figure_outside(BoundFigure figure, const CandidateJudgement& j) {
     v = -j.spill_margin;
   return j.safe ? std::min(v, -kTiny) : std::max(v, kTiny);
 }
-constexpr double kFailedOutside =
-    1.0;  // a candidate whose design failed: unsafe, by how much unknown
+// A candidate whose design failed: unsafe, by how much unknown.
+constexpr double kFailedOutside = 1.0;
 
 // Target i's design with the most damping up to the goal that the judge calls safe: the goal's
 // design if safe; else rho raised by decades until safe, then the bracket narrowed on log rho to
@@ -203,9 +205,10 @@ std::optional<JudgedDesign> best_safe_design(const TargetSearch& search, JudgedD
     return false;
   };
   // Every safe design lies at a larger rho than an unsafe one, so gains less: once an unsafe
-  // design gains too little, the search is over.
+  // design whose K/L iteration converged gains too little, the search is over (a stalled one
+  // proves nothing about the designs beyond it).
   const auto gains_too_little_unsafe = [&](const JudgedDesign& d) {
-    if (gain_of(d) > options.min_damping_gain)
+    if (!d.design.kl_converged || gain_of(d) > options.min_damping_gain)
       return false;
     why += "; a design that is not yet safe gains only " + fmt(gain_of(d), 2) +
            " of damping, less than " + fmt(options.min_damping_gain, 2);
@@ -269,8 +272,10 @@ std::optional<JudgedDesign> best_safe_design(const TargetSearch& search, JudgedD
         }
         return v;
       });
-  if (too_little || !narrowed.ok())
+  if (too_little)
     return std::nullopt;
+  if (!narrowed.ok())  // the safe design in hand stands; the bracket did not close
+    why += "; " + narrowed.error().message;
   if (!gains_enough(*safe))
     return std::nullopt;
   return safe;
