@@ -242,6 +242,37 @@ TEST(Synthesis, ExplicitFrequenciesPickNearestStructuralMode) {
   EXPECT_DOUBLE_EQ((*targets)[1].requested_hz, 10.3);
 }
 
+// The synthesis ranks the modes by the couplings its canonical basis was built from; the targets
+// are the ones select_targets finds from an eigenbasis of the model itself, in either rule.
+TEST(Synthesis, TargetsFromTheCanonicalBasisAreThoseOfTheModel) {
+  test::SyntheticSpec spec;
+  spec.sensors = 16;
+  const lti::StateSpace sys = test::make_aeroelastic_model(spec);
+  for (StateBasis rule : {StateBasis::modal_inputs, StateBasis::modal_balanced}) {
+    SynthesisOptions o;
+    o.targets.band_max_hz = 20.0;
+    o.targets.damping_threshold = 0.05;
+    o.targets.min_relative_peak = 0.2;  // some modes are left below it: the ranking decides
+    o.state_basis = rule;
+    auto own = select_targets(sys, o);
+    auto gains = synthesize(sys, o);
+    ASSERT_TRUE(own.ok() && gains.ok());
+    std::vector<TargetMode> used;
+    for (const ModeGain& m : gains->modes)
+      used.push_back(m.target);
+    for (const LeftOutMode& m : gains->left_out)
+      used.push_back(m.target);
+    std::sort(used.begin(), used.end(), [](const TargetMode& a, const TargetMode& b) {
+      return a.frequency_hz < b.frequency_hz;
+    });
+    ASSERT_EQ(used.size(), own->size());
+    for (size_t k = 0; k < used.size(); ++k) {
+      EXPECT_NEAR(std::abs(used[k].pole - (*own)[k].pole), 0.0, 1e-9 * std::abs((*own)[k].pole));
+      EXPECT_NEAR(used[k].peak, (*own)[k].peak, 1e-9 * (*own)[k].peak);
+    }
+  }
+}
+
 TEST(Synthesis, SignCycleIsDetectedAndConverges) {
   // Poorly isolated target: one sensor sees the 6.5 Hz mode 20 times more than the 6 Hz target,
   // and the input pushes the two modes in opposite senses. The LQR damps the dominant mode, so

@@ -54,15 +54,12 @@ struct SweepProblem {
   const CandidateJudge& judge;
 };
 
-// The structural poles of the open loop that are not targets.
-std::vector<cd> other_structural_poles(const lti::StateSpace& sys,
+// The structural poles of the open loop (`poles`) that are not targets.
+std::vector<cd> other_structural_poles(const Eigen::VectorXcd& poles,
                                        const std::vector<TargetMode>& targets,
                                        const SynthesisOptions& options) {
   std::vector<cd> out;
-  auto poles = eigenvalues_of(sys.A);
-  if (!poles.ok())
-    return out;
-  for (cd p : structural_poles(poles.value(), options)) {
+  for (cd p : structural_poles(poles, options)) {
     const bool target = std::any_of(targets.begin(), targets.end(), [&](const TargetMode& t) {
       return std::abs(t.pole - p) <= 1e-6 * std::abs(p);
     });
@@ -400,9 +397,12 @@ Result<Sweep> design_sweep(const SweepProblem& problem, const std::vector<double
       return next.error();
     current = std::move(next.value());
     // The rank-one tracking is accurate to a fraction of the gap to the neighbours; anchoring on
-    // the closed loop's poles keeps the next closure's tracking from drifting.
-    if (auto s = snap_to_poles(current, options.rigid_max_rad_s, tracked, others_now); !s.ok())
-      return s.error();
+    // the closed loop's poles keeps the next closure's tracking from drifting (after the last
+    // closure there is none: its tracking is what the judge judged).
+    if (i + 1 < targets.size()) {
+      if (auto s = snap_to_poles(current, options.rigid_max_rad_s, tracked, others_now); !s.ok())
+        return s.error();
+    }
     out.G += mg.K * mg.L;
     out.modes.push_back(std::move(mg));
     times.push_back(
@@ -486,14 +486,12 @@ std::vector<cd> structural_poles(const Eigen::VectorXcd& poles, const SynthesisO
   return out;
 }
 
-Result<std::vector<TargetMode>> select_targets(const lti::StateSpace& sys,
-                                               const SynthesisOptions& options) {
-  auto basis = compute_eigenbasis(sys.A);
-  if (!basis.ok())
-    return make_error("target selection", basis.error().message);
-  auto used = synthesis_inputs(sys, options);
-  if (!used.ok())
-    return used.error();
+namespace {
+
+// The targets of `sys` among its non-rigid modes' couplings (the sensor rows scaled by sys's own
+// [C, D]).
+Result<std::vector<TargetMode>> targets_of(const lti::StateSpace& sys, const ModalCouplings& modes,
+                                           const SynthesisOptions& options) {
   // Modal peak: the mode's resonant contribution to the sensor response from the synthesis
   // inputs, ||Cn x|| ||y Bu|| / |Re lambda|, with the sensor rows of [C, D] normalised (unit-free,
   // as in the blend) and x y scale-free. A mode the sensors barely see or the surfaces barely
@@ -503,23 +501,20 @@ Result<std::vector<TargetMode>> select_targets(const lti::StateSpace& sys,
     const double r = std::sqrt(sys.C.row(i).squaredNorm() + sys.D.row(i).squaredNorm());
     row_scale(i) = r > 0.0 ? 1.0 / r : 0.0;
   }
-  const Eigen::MatrixXcd Cn = (row_scale.asDiagonal() * sys.C).cast<cd>();
-  Eigen::MatrixXcd Bu(sys.B.rows(), static_cast<Eigen::Index>(used->size()));
-  for (size_t j = 0; j < used->size(); ++j)
-    Bu.col(static_cast<Eigen::Index>(j)) = sys.B.col((*used)[j]).cast<cd>();
   struct Candidate {
     cd pole;
     double f, zeta, peak;
   };
   std::vector<Candidate> structural;
-  for (Eigen::Index i = 0; i < basis->lambda.size(); ++i) {
-    const cd p = basis->lambda(i);
+  for (Eigen::Index i = 0; i < modes.poles.size(); ++i) {
+    const cd p = modes.poles(i);
     if (p.imag() <= 0.0 || std::abs(p) < options.rigid_max_rad_s)
       continue;
     const double f = std::abs(p) / (2.0 * std::numbers::pi);
     if (f > options.structural_max_hz)
       continue;
-    const double residue = (Cn * basis->X.col(i)).norm() * (basis->Y.row(i) * Bu).norm();
+    const double residue =
+        (row_scale.asDiagonal() * modes.Cx.col(i)).norm() * modes.yB.row(i).norm();
     const double decay = std::max(std::abs(p.real()), 1e-12 * std::abs(p));
     structural.push_back({p, f, damping_of(p), residue / decay});
   }
@@ -579,6 +574,22 @@ Result<std::vector<TargetMode>> select_targets(const lti::StateSpace& sys,
     return a.frequency_hz < b.frequency_hz;
   });
   return out;
+}
+
+}  // namespace
+
+Result<std::vector<TargetMode>> select_targets(const lti::StateSpace& sys,
+                                               const SynthesisOptions& options) {
+  auto basis = compute_eigenbasis(sys.A);
+  if (!basis.ok())
+    return make_error("target selection", basis.error().message);
+  auto used = synthesis_inputs(sys, options);
+  if (!used.ok())
+    return used.error();
+  Eigen::MatrixXcd Bu(sys.B.rows(), static_cast<Eigen::Index>(used->size()));
+  for (size_t j = 0; j < used->size(); ++j)
+    Bu.col(static_cast<Eigen::Index>(j)) = sys.B.col((*used)[j]).cast<cd>();
+  return targets_of(sys, {basis->lambda, sys.C.cast<cd>() * basis->X, basis->Y * Bu}, options);
 }
 
 const char* goal_status_name(GoalStatus s) {
@@ -661,7 +672,10 @@ Result<Prepared> prepare(const lti::StateSpace& sys, const SynthesisOptions& opt
       return split.error();
     p.split = std::move(split).value();
   }
-  auto targets = select_targets(sys, options);  // poles do not depend on the basis
+  // The canonical basis was built from the modes' couplings: the targets come from them (poles
+  // and residues do not depend on the basis), else from an eigenbasis of the model.
+  Result<std::vector<TargetMode>> targets =
+      p.canonical ? targets_of(sys, p.canonical->modes, options) : select_targets(sys, options);
   if (!targets.ok())
     return targets.error();
   p.targets = std::move(targets).value();
@@ -675,7 +689,7 @@ SweepProblem sweep_problem(const Prepared& pre, const lti::StateSpace& sys,
           pre.split,
           pre.inputs,
           pre.targets,
-          other_structural_poles(pre.model(), pre.targets, options),
+          other_structural_poles(pre.split.nonrigid_poles, pre.targets, options),
           sys.inputs(),
           judge};
 }

@@ -242,6 +242,7 @@ Result<CanonicalModel> canonical_basis(const lti::StateSpace& sys,
   }
 
   CanonicalModel out;
+  out.modes = {eb->lambda, Cx, yB};
   out.T.resize(n, n);
   out.T << split->V * M, P * R;
   out.T_inv.resize(n, n);

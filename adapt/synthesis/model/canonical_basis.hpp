@@ -27,8 +27,18 @@ namespace midaas::synthesis {
 // rows normalised by each sensor's residue norm over the eigenspaces (unit-free and basis-free).
 enum class StateBasis { model, modal_inputs, modal_balanced };
 
+// The non-rigid modes' poles and their couplings to the sensors (C x_j, every output) and to the
+// synthesis inputs (y_j B), y_j x_j = 1: the modal residues C x_j y_j B, the same in every state
+// basis (what target selection ranks modes by).
+struct ModalCouplings {
+  Eigen::VectorXcd poles;
+  Eigen::MatrixXcd Cx;  // outputs x modes
+  Eigen::MatrixXcd yB;  // modes x synthesis inputs
+};
+
 struct CanonicalModel {
   lti::StateSpace sys;    // (T^-1 A T, T^-1 B, C T, D), names and Ts kept
+  ModalCouplings modes;   // of the non-rigid block, as the basis was built from them
   RigidBodySplit split;   // V = [I; 0], W = [0; I] in these coordinates
   Eigen::MatrixXd T;      // x_model = T x_canonical
   Eigen::MatrixXd T_inv;  // x_canonical = T_inv x_model
