@@ -68,20 +68,22 @@ bool agree(const std::vector<synthesis::SurfaceActivityFigure>& a,
 
 }  // namespace
 
-// A judge's current base: the targets before, its first candidate with the dense figures, and
-// the base's rank-one path once trusted.
+// A judge's current base on one model: the targets before, its first candidate with the dense
+// figures, and the base's rank-one path once trusted.
 struct CandidateEnvelope::OnBase {
   std::mutex lock;  // the copies of one judge share it
   Eigen::MatrixXd base;
-  int candidates = 0;
-  synthesis::PartialSet first;
-  ActivityFigures first_figures = std::vector<synthesis::SurfaceActivityFigure>{};
+  // The base's first candidate whose dense figures exist (an unstable one has none) and those
+  // figures: what the rank-one path must reproduce before it is trusted.
+  std::optional<synthesis::PartialSet> reference;
+  std::vector<synthesis::SurfaceActivityFigure> reference_figures;
+  bool fast_tried = false;  // the path is built (and checked) once per base
   std::optional<RankOneActivity> fast;
 };
 
-// The design model's activity for `set`: densely for a base's first candidate (a target whose
-// goal design is safe has no other); at the second the base's rank-one path is built and used
-// from then on if it gives the first candidate's dense figures again.
+// A model's activity for `set` (over its inputs): densely until a candidate on the base has dense
+// figures (a target whose goal design is safe has no other candidate); at the next one the base's
+// rank-one path is built and used from then on if it gives that candidate's figures again.
 CandidateEnvelope::ActivityFigures CandidateEnvelope::activity_on_base(
     OnBase& on_base, const SurfaceActivity& activity, const synthesis::PartialSet& set,
     const SynthesisOptions& options) {
@@ -89,24 +91,26 @@ CandidateEnvelope::ActivityFigures CandidateEnvelope::activity_on_base(
   if (on_base.base.rows() != set.before.rows() || on_base.base.cols() != set.before.cols() ||
       on_base.base != set.before) {
     on_base.base = set.before;
-    on_base.candidates = 0;
+    on_base.reference.reset();
+    on_base.fast_tried = false;
     on_base.fast.reset();
   }
-  if (++on_base.candidates == 2 && on_base.first_figures.ok()) {
+  if (on_base.reference && !on_base.fast_tried) {
+    on_base.fast_tried = true;
     auto fast =
         RankOneActivity::create(activity, set.before, options.lqr.max_eigenvector_condition);
     if (fast.ok() && *fast) {
-      auto check = (*fast)->evaluate(on_base.first.K, on_base.first.L);
-      if (check.ok() && agree(*check, *on_base.first_figures))
+      auto check = (*fast)->evaluate(on_base.reference->K, on_base.reference->L);
+      if (check.ok() && agree(*check, on_base.reference_figures))
         on_base.fast = std::move(*fast);
     }
   }
   if (on_base.fast)
     return on_base.fast->evaluate(set.K, set.L);
   ActivityFigures dense = activity.evaluate(set.gain());
-  if (on_base.candidates == 1) {
-    on_base.first = set;
-    on_base.first_figures = dense;
+  if (!on_base.reference && dense.ok()) {
+    on_base.reference = set;
+    on_base.reference_figures = *dense;
   }
   return dense;
 }
@@ -232,25 +236,35 @@ void CandidateEnvelope::judge_model(CandidateJudgement& j, const State& state, c
 CandidateJudgement CandidateEnvelope::judge_all(const State& state,
                                                 const synthesis::PartialSet& set,
                                                 const std::vector<TrackedMode>& structural,
-                                                OnBase* on_base) {
+                                                std::vector<OnBase>* on_bases) {
   const Eigen::MatrixXd G = set.gain();
   if (!G.allFinite())
     return {false, "the candidate gain has NaN or Inf entries"};
   CandidateJudgement j;
-  for (const Model& m : state.models) {
+  for (size_t i = 0; i < state.models.size(); ++i) {
+    const Model& m = state.models[i];
     const bool design = m.rows.empty();
-    Eigen::MatrixXd Gm = G;
+    // The candidate over this model's inputs (a nominal model's by name): still the base plus
+    // a rank-one K L, so each model keeps a base of its own.
+    synthesis::PartialSet on_model = set;
     if (!design) {
-      Gm = Eigen::MatrixXd::Zero(m.sys.inputs(), G.cols());
-      for (size_t k = 0; k < m.rows.size(); ++k)
-        Gm.row(m.rows[k]) = G.row(static_cast<Eigen::Index>(k));
+      on_model.before = Eigen::MatrixXd::Zero(m.sys.inputs(), set.before.cols());
+      on_model.K = Eigen::VectorXd::Zero(m.sys.inputs());
+      for (size_t k = 0; k < m.rows.size(); ++k) {
+        on_model.before.row(m.rows[k]) = set.before.row(static_cast<Eigen::Index>(k));
+        on_model.K(m.rows[k]) = set.K(static_cast<Eigen::Index>(k));
+      }
     }
     const double rigid = design ? state.options.validation.rigid_pole_tolerance
                                 : state.options.validation.nominal_rigid_pole_tolerance;
     std::function<ActivityFigures()> activity;
-    if (design && m.activity && on_base)
-      activity = [&] { return activity_on_base(*on_base, *m.activity, set, state.options); };
-    judge_model(j, state, m, Gm, design ? &structural : nullptr, rigid, activity);
+    if (m.activity && on_bases) {
+      activity = [&] {
+        return activity_on_base((*on_bases)[i], *m.activity, on_model, state.options);
+      };
+    }
+    judge_model(j, state, m, design ? G : on_model.gain(), design ? &structural : nullptr, rigid,
+                activity);
   }
   return j;
 }
@@ -264,9 +278,9 @@ CandidateJudgement CandidateEnvelope::operator()(const Eigen::MatrixXd& G,
 
 synthesis::CandidateJudge CandidateEnvelope::judge() const {
   return synthesis::CandidateJudge(
-      [state = state_, on_base = std::make_shared<OnBase>()](
+      [state = state_, on_bases = std::make_shared<std::vector<OnBase>>(state_->models.size())](
           const synthesis::PartialSet& set, const std::vector<TrackedMode>& structural) {
-        return judge_all(*state, set, structural, on_base.get());
+        return judge_all(*state, set, structural, on_bases.get());
       });
 }
 

@@ -35,7 +35,7 @@ class CandidateEnvelope {
 
   // A judge sharing this object's state (valid however this object is moved or destroyed). From
   // the second candidate on one base (the targets before, fixed while one target is searched) it
-  // judges the design model's surface activity by that base's rank-one path
+  // judges each model's surface activity by that base's rank-one path on the model
   // (rank_one_activity.hpp), once that path has reproduced the first candidate's dense figures.
   synthesis::CandidateJudge judge() const;
 
@@ -53,7 +53,7 @@ class CandidateEnvelope {
     std::vector<double> margin_grid;  // empty: margins not judged
     std::vector<Model> models;        // the design model first
   };
-  struct OnBase;  // a judge's rank-one activity path on its current base
+  struct OnBase;  // a judge's rank-one activity path on its current base, one per model
   using ActivityFigures = Result<std::vector<synthesis::SurfaceActivityFigure>>;
   static void judge_model(synthesis::CandidateJudgement& judgement, const State& state,
                           const Model& m, const Eigen::MatrixXd& G,
@@ -64,7 +64,7 @@ class CandidateEnvelope {
                                           const SynthesisOptions& options);
   static synthesis::CandidateJudgement judge_all(
       const State& state, const synthesis::PartialSet& set,
-      const std::vector<synthesis::TrackedMode>& structural, OnBase* on_base);
+      const std::vector<synthesis::TrackedMode>& structural, std::vector<OnBase>* on_bases);
 
   // Shared with the judges handed out, so a judge stays valid when this object moves.
   std::shared_ptr<const State> state_;

@@ -1,9 +1,11 @@
 // The envelope on the reference aircraft (plant_sim): its declared activity model reproduces the
-// MIL-F-8785C turbulence; the search's rank-one activity path gives the dense solve's figures.
+// MIL-F-8785C turbulence; the search's rank-one activity path gives the dense solve's figures, on
+// the design model and on a nominal model alike.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
+#include "adapt/envelope/candidate_envelope.hpp"
 #include "adapt/envelope/rank_one_activity.hpp"
 #include "adapt/lti/lyapunov.hpp"
 #include "adapt/synthesis/design/synthesize.hpp"
@@ -77,6 +79,43 @@ TEST(AircraftEnvelope, TheRankOneActivityPathGivesTheDenseFigures) {
     EXPECT_NE(unstable.error().message.find("not stable"), std::string::npos)
         << unstable.error().message;
     base += mode.K * mode.L;
+  }
+}
+
+// The search's judge keeps a rank-one path per model and base, built once a candidate on the base
+// has dense figures (the first is often unstable on some model: it has none). Over one base's
+// candidates, the first unstable, the judge gives the dense judge's activity on the design model
+// and on a nominal model (the same airframe with its inputs in another order, mapped by name).
+TEST(AircraftEnvelope, TheJudgesRankOnePathsGiveTheDenseActivityOnEveryModel) {
+  const plant::AircraftModel& aircraft = plant::reference_aircraft();
+  const lti::StateSpace& sys = aircraft.continuous;
+  synthesis::SynthesisOptions o;
+  o.targets.frequencies_hz = {5.6};
+  auto g = synthesis::synthesize(sys, o);
+  ASSERT_TRUE(g.ok()) << g.error().message;
+  ASSERT_EQ(g->modes.size(), 1u);
+  lti::StateSpace permuted = sys;
+  const std::vector<Eigen::Index> order{2, 0, 3, 1};
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    permuted.B.col(static_cast<Eigen::Index>(k)) = sys.B.col(order[k]);
+    permuted.D.col(static_cast<Eigen::Index>(k)) = sys.D.col(order[k]);
+    permuted.input_names[k] = sys.input_names[static_cast<std::size_t>(order[k])];
+  }
+  auto envelope = CandidateEnvelope::create(
+      sys, aircraft.gust_disturbances(), aircraft.activity_model(),
+      {{permuted, aircraft.gust_disturbances(), aircraft.activity_model(), "permuted"}}, o);
+  ASSERT_TRUE(envelope.ok()) << envelope.error().message;
+  const synthesis::CandidateJudge judge = envelope->judge();
+  const Eigen::MatrixXd none = Eigen::MatrixXd::Zero(sys.inputs(), sys.outputs());
+  const auto& mode = g->modes[0];
+  for (double scale : {-1e3, 0.25, 0.5, 1.0, 2.0}) {
+    SCOPED_TRACE("K scaled by " + std::to_string(scale));
+    const synthesis::PartialSet set{none, scale * mode.K, mode.L};
+    const synthesis::CandidateJudgement quick = judge(set, {});
+    const synthesis::CandidateJudgement dense = (*envelope)(set.gain(), {});
+    EXPECT_EQ(quick.safe, dense.safe) << quick.binding << " / " << dense.binding;
+    EXPECT_EQ(quick.binding, dense.binding);
+    EXPECT_NEAR(quick.activity_share, dense.activity_share, 1e-8);
   }
 }
 
