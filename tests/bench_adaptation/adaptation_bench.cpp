@@ -12,8 +12,8 @@
 
 #include "adapt/adaptation/adaptation_cycle.hpp"
 #include "platform/core/blas_threads.hpp"
-#include "platform/rt/resident_heap.hpp"
 #include "tests/support/reference_adaptation.hpp"
+#include "tests/support/resident_benchmark_main.hpp"
 
 namespace {
 
@@ -48,13 +48,5 @@ BENCHMARK(BM_AdaptationCycle)->Unit(benchmark::kMillisecond)->Iterations(3);
 }  // namespace
 
 int main(int argc, char** argv) {
-  // As in the flight computer, whose memory lock keeps the heap resident (its adaptation thread
-  // runs these cycles): freed blocks are reused, not returned and faulted in again.
-  midaas::platform::keep_heap_resident();
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv))
-    return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
+  return midaas::test::run_benchmarks_with_resident_heap(argc, argv);
 }

@@ -18,7 +18,7 @@
 #include "adapt/envelope/validation.hpp"
 #include "adapt/synthesis/design/synthesize.hpp"
 #include "plant_sim/aircraft/reference_aircraft.hpp"
-#include "platform/rt/resident_heap.hpp"
+#include "tests/support/resident_benchmark_main.hpp"
 
 namespace {
 
@@ -174,13 +174,5 @@ BENCHMARK(BM_ValidationDefaultTargetsFixedRho)->Unit(benchmark::kMillisecond);
 
 int main(int argc, char** argv) {
   setenv("OPENBLAS_NUM_THREADS", "1", 0);  // before the first BLAS call
-  // As in the flight computer, whose memory lock keeps the heap resident (its adaptation thread
-  // runs these syntheses): freed blocks are reused, not returned and faulted in again.
-  midaas::platform::keep_heap_resident();
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv))
-    return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
+  return midaas::test::run_benchmarks_with_resident_heap(argc, argv);
 }

@@ -11,6 +11,7 @@
 #include "adapt/synthesis/design/synthesize.hpp"
 #include "plant_sim/aircraft/reference_aircraft.hpp"
 #include "plant_sim/aircraft/turbulence.hpp"
+#include "tests/support/reordered_inputs.hpp"
 
 namespace midaas::envelope {
 namespace {
@@ -94,13 +95,7 @@ TEST(AircraftEnvelope, TheJudgesRankOnePathsGiveTheDenseActivityOnEveryModel) {
   auto g = synthesis::synthesize(sys, o);
   ASSERT_TRUE(g.ok()) << g.error().message;
   ASSERT_EQ(g->modes.size(), 1u);
-  lti::StateSpace permuted = sys;
-  const std::vector<Eigen::Index> order{2, 0, 3, 1};
-  for (std::size_t k = 0; k < order.size(); ++k) {
-    permuted.B.col(static_cast<Eigen::Index>(k)) = sys.B.col(order[k]);
-    permuted.D.col(static_cast<Eigen::Index>(k)) = sys.D.col(order[k]);
-    permuted.input_names[k] = sys.input_names[static_cast<std::size_t>(order[k])];
-  }
+  const lti::StateSpace permuted = test::with_inputs_reordered(sys, {2, 0, 3, 1});
   auto envelope = CandidateEnvelope::create(
       sys, aircraft.gust_disturbances(), aircraft.activity_model(),
       {{permuted, aircraft.gust_disturbances(), aircraft.activity_model(), "permuted"}}, o);

@@ -11,6 +11,7 @@
 #include "adapt/envelope/safe_design.hpp"
 #include "adapt/envelope/validation.hpp"
 #include "adapt/synthesis/design/synthesize.hpp"
+#include "tests/support/reordered_inputs.hpp"
 #include "tests/synthesis/synthetic_models.hpp"
 
 namespace midaas::envelope {
@@ -268,13 +269,7 @@ TEST(PartialSet, TheJudgeAlsoJudgesEachNominalModelByInputName) {
   const CandidateJudgement refused = verdict_of(reversed);
   EXPECT_FALSE(refused.safe);
   EXPECT_NE(refused.binding.find("on nominal"), std::string::npos) << refused.binding;
-  lti::StateSpace permuted = sys;
-  const std::vector<Eigen::Index> order{2, 0, 3, 1};
-  for (std::size_t k = 0; k < order.size(); ++k) {
-    permuted.B.col(static_cast<Eigen::Index>(k)) = sys.B.col(order[k]);
-    permuted.D.col(static_cast<Eigen::Index>(k)) = sys.D.col(order[k]);
-    permuted.input_names[k] = sys.input_names[static_cast<std::size_t>(order[k])];
-  }
+  const lti::StateSpace permuted = test::with_inputs_reordered(sys, {2, 0, 3, 1});
   const CandidateJudgement same = verdict_of(permuted);
   const CandidateJudgement alone = verdict_of(sys);
   EXPECT_EQ(same.safe, alone.safe) << same.binding;
