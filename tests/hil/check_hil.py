@@ -266,6 +266,7 @@ if plan.get("clock", "realtime") == "lockstep":
             check(f"{n}: every lockstep step flew its frame's stick", late == 0,
                   f"{late} steps without it")
 
+
 def check_frozen_aileron(name, at, within_s):
     """The aileron frozen at `at` s: flagged after the freeze within `within_s`, nothing else."""
     rows = telemetry(name)

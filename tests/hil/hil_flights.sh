@@ -13,9 +13,8 @@
 # first window and while the excitation still moves every surface, 34 s (the thread designs again
 # without it; with the aileron frozen nothing holds the bank: flown with the roll task as well it
 # drifted past the plant's 1.2 rad bound 6.6 s after the freeze); bad_sensor (scenario 5): the
-# left wing-tip accelerometer
-# reads NaN from 10 s, inside the first window, for 25 s (no set is built on it);
-# scenario (only when named): an adaptation scenario that tools/hil_scenario.py prepared in
+# left wing-tip accelerometer reads NaN from 10 s, inside the first window, for 25 s (no set is
+# built on it); scenario (only when named): an adaptation scenario that tools/hil_scenario.py prepared in
 # OUT_DIR/scenario (plant_flags, fcs_flags, seconds, the library and the adaptation config);
 # release when OUT_DIR/release/adaptation.json
 # exists: the same from SAS only, the stores released at 45 s (full stores -> asymmetric store)
@@ -140,12 +139,14 @@ for f in "${flights[@]}"; do
     unplug) fly unplug "--unplug rudder:5.0" "$g" ;;
     busoff) fly busoff "" "$g" "python3 $here/can_inject.py vcan0 250 5.0 2.0" ;;
     adapt | adapt_frozen | bad_sensor)
-      fault="" length=$adapt_secs
-      if [ "$f" = adapt_frozen ]; then
-        fault="--freeze aileron:26 --scenario $scenarios/pitch_tracking_task.json"
-        length=$adapt_frozen_secs
-      fi
-      [ "$f" = bad_sensor ] && fault="--sensor-nan wingtip_l_az:10" length=$bad_sensor_secs
+      case $f in
+        adapt) fault="" length=$adapt_secs ;;
+        adapt_frozen)
+          fault="--freeze aileron:26 --scenario $scenarios/pitch_tracking_task.json"
+          length=$adapt_frozen_secs
+          ;;
+        bad_sensor) fault="--sensor-nan wingtip_l_az:10" length=$bad_sensor_secs ;;
+      esac
       fly "$f" "$fault" "--adapt $adapt_config --adapt-log $out/$f.jsonl --adapt-cpu -1" \
         "" "$length"
       ;;

@@ -219,9 +219,11 @@ std::optional<JudgedDesign> best_safe_design(const TargetSearch& search, JudgedD
   why = goal.judgement.binding;
   if (options.rho || gains_too_little_unsafe(goal))  // a rho the caller fixed is not changed
     return std::nullopt;
-  // The unsafe designs so far, the last one nearest the boundary (judgement unset: it failed).
-  std::vector<std::pair<double, std::optional<CandidateJudgement>>> unsafe{
-      {goal.design.rho, goal.judgement}};
+  // The two unsafe samples nearest the boundary, at rho and its judgement (unset: the design
+  // failed): the narrowing's bracket end and the sample before it.
+  using UnsafeSample = std::pair<double, std::optional<CandidateJudgement>>;
+  UnsafeSample last{goal.design.rho, goal.judgement};
+  std::optional<UnsafeSample> before_last;
   std::optional<JudgedDesign> safe;
   for (double rho = goal.design.rho * 10.0; rho <= options.rho_max; rho *= 10.0) {
     auto d = search.at(rho, goal.design.blend);
@@ -234,22 +236,22 @@ std::optional<JudgedDesign> best_safe_design(const TargetSearch& search, JudgedD
       if (gains_too_little_unsafe(*d))
         return std::nullopt;
     }
-    unsafe.emplace_back(rho, d.ok() ? std::optional(d->judgement) : std::nullopt);
+    before_last = std::move(last);
+    last = {rho, d.ok() ? std::optional(d->judgement) : std::nullopt};
   }
   if (!safe)
     return std::nullopt;
   // The bracket narrowed like the goal's crossing (crossing_search.hpp), on how far each
   // candidate is outside the bound that binds nearest the boundary.
-  const auto& [unsafe_rho, unsafe_judgement] = unsafe.back();
+  const auto& [unsafe_rho, unsafe_judgement] = last;
   const BoundFigure figure =
       unsafe_judgement ? binding_figure(*unsafe_judgement) : BoundFigure::verdict;
   const auto outside = [&](const std::optional<CandidateJudgement>& j) {
     return j ? figure_outside(figure, *j) : kFailedOutside;
   };
   std::optional<CrossingSample> prior;
-  if (unsafe.size() > 1)
-    prior =
-        CrossingSample{unsafe[unsafe.size() - 2].first, outside(unsafe[unsafe.size() - 2].second)};
+  if (before_last)
+    prior = CrossingSample{before_last->first, outside(before_last->second)};
   bool too_little = false;
   auto narrowed = narrow_crossing(
       {{unsafe_rho, outside(unsafe_judgement)}, {safe->design.rho, outside(safe->judgement)}},
