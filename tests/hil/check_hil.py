@@ -321,13 +321,14 @@ if fcs["busoff"]:
           f"restarts {bus['restarts']}, final state {bus['state']}")
 
 # --- the adaptation flights with a fault (issue 12's scenarios 3 and 5 over vcan + DDS) -------
-# The aileron frozen at 26 s, after the first window, while the excitation moves it: the thread
+# The aileron frozen at 26 s, after the first window, as a roll doublet moves it: the thread
 # designs again on the model it holds, without the aileron; that cycle adopts a set or says why
 # not, and the loop flies the last set adopted. (The damping the remaining surfaces reach on the
 # truth is asserted by the lockstep scenario adaptation_frozen_aileron.)
 if plant["adapt_frozen"] and fcs["adapt_frozen"]:
-    # Only the excitation's 0.01 rad RMS moves it away from where it froze: measured 84 ms.
-    check_frozen_aileron("adapt_frozen", 26.0, 0.25)
+    # Not the excitation alone: whether it is still on at 26 s depends on how fast the first cycle
+    # ran (CI: off, flagged 288 ms after the freeze; here: on, 84 ms).
+    check_frozen_aileron("adapt_frozen", 26.0, 0.1)
     cycles = cycles_of("adapt_frozen")
     redesigns = [c for c in cycles if c["trigger"] == "surface flagged"]
     check("adapt_frozen: the flagged aileron starts a design without it, which adopts a set or "

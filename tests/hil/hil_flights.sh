@@ -10,7 +10,7 @@
 # then the cycle, which the guest computes in ~7 s of wall time while the lockstep flight runs
 # on), its DDS status heard by `midaas status` as a ground station would; adapt_frozen with the
 # same config (issue 12's scenario 3): pitch tracking only, the aileron frozen at 26 s, after the
-# first window and while the excitation still moves every surface, 34 s (the thread designs again
+# first window, as a roll doublet moves it (the excitation may have paused by then), 34 s (the thread designs again
 # without it; with the aileron frozen nothing holds the bank: flown with the roll task as well it
 # drifted past the plant's 1.2 rad bound 6.6 s after the freeze); bad_sensor (scenario 5): the
 # left wing-tip accelerometer reads NaN from 10 s, inside the first window, for 25 s (no set is
