@@ -123,18 +123,6 @@ void design(CycleReport& r, Stages& stages, const IdentifiedModel& model,
 
 }  // namespace
 
-const char* outcome_name(CycleOutcome o) {
-  switch (o) {
-    case CycleOutcome::adopt:
-      return "adopt";
-    case CycleOutcome::refused:
-      return "refused";
-    case CycleOutcome::failed:
-      return "failed";
-  }
-  return "?";
-}
-
 CycleReport run_cycle(const WindowSnapshot& window, double Ts, std::uint32_t lost,
                       const DesignLibrary& library, const AdaptationConfig& config,
                       PublishedSet& set, std::optional<IdentifiedModel>& model) {

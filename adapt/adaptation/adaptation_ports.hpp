@@ -3,7 +3,7 @@
 // (fcs/app): the loop's gain slot, its excitation level, and a status sink (run log, ground
 // station). All are called from the feeder's thread (the telemetry drain), one at a time.
 
-#include "adapt/adaptation/adaptation_cycle.hpp"
+#include "adapt/adaptation/cycle_report.hpp"
 
 namespace midaas::adaptation {
 

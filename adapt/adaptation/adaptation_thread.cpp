@@ -22,10 +22,10 @@ std::string describe(const AdaptationCounts& n) {
          std::to_string(n.rollbacks) + " rollbacks";
 }
 
-AdaptationThread::AdaptationThread(AdaptationConfig config, DesignLibrary library,
+AdaptationThread::AdaptationThread(AdaptationConfig config, std::unique_ptr<CycleRunner> runner,
                                    const ThreadOptions& options, const AdaptationPorts& ports)
     : config_(std::move(config)),
-      library_(std::move(library)),
+      runner_(std::move(runner)),
       options_(options),
       ports_(ports),
       window_(samples_of(config_.window_s, options.loop_period_s), options.surfaces,
@@ -97,9 +97,9 @@ void AdaptationThread::body() {
     std::optional<IdentifiedModel> model;
     CycleReport report;
     if (job == Job::cycle) {
-      report = run_cycle(snapshot_, options_.loop_period_s, lost, library_, config_, set, model);
+      report = runner_->cycle(snapshot_, options_.loop_period_s, lost, set, model);
     } else {
-      report = redesign(*held, lost, library_, config_, set);
+      report = runner_->redesign(*held, lost, set);
     }
     lock.lock();
     result_ = std::move(report);

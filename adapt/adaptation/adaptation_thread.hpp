@@ -22,9 +22,8 @@
 #include <thread>
 
 #include "adapt/adaptation/adaptation_config.hpp"
-#include "adapt/adaptation/adaptation_cycle.hpp"
 #include "adapt/adaptation/adaptation_ports.hpp"
-#include "adapt/adaptation/design_library.hpp"
+#include "adapt/adaptation/cycle_runner.hpp"
 #include "adapt/adaptation/excitation_schedule.hpp"
 #include "adapt/adaptation/flexible_response_monitor.hpp"
 #include "adapt/adaptation/loop_data_window.hpp"
@@ -48,8 +47,9 @@ std::string describe(const AdaptationCounts& counts);
 
 class AdaptationThread {
  public:
-  AdaptationThread(AdaptationConfig config, DesignLibrary library, const ThreadOptions& options,
-                   const AdaptationPorts& ports);
+  // `runner` does the cycles' work on the thread (LibraryCycleRunner in the flight computer).
+  AdaptationThread(AdaptationConfig config, std::unique_ptr<CycleRunner> runner,
+                   const ThreadOptions& options, const AdaptationPorts& ports);
   ~AdaptationThread();
   AdaptationThread(const AdaptationThread&) = delete;
   AdaptationThread& operator=(const AdaptationThread&) = delete;
@@ -74,7 +74,7 @@ class AdaptationThread {
   void publish(PublishedSet set);
 
   AdaptationConfig config_;
-  DesignLibrary library_;
+  std::unique_ptr<CycleRunner> runner_;
   ThreadOptions options_;
   AdaptationPorts ports_;
 

@@ -4,8 +4,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "adapt/adaptation/adaptation_cycle.hpp"
 #include "adapt/adaptation/adaptation_ports.hpp"
+#include "adapt/adaptation/cycle_report.hpp"
 
 namespace midaas::adaptation {
 

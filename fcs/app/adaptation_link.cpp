@@ -4,6 +4,7 @@
 #include <cstring>
 #include <span>
 
+#include "adapt/adaptation/adaptation_cycle.hpp"
 #include "adapt/adaptation/report_json.hpp"
 #include "fcs/app/adaptation_status_sample.hpp"
 
@@ -42,8 +43,10 @@ Result<std::unique_ptr<AdaptationLink>> AdaptationLink::create(const Options& op
   // A zero budget: the loop never excites, the windows are the aircraft's own motion.
   ports.excitation = fcs.excitation.max_rms_rad > 0.0 ? link.get() : nullptr;
   ports.status = link.get();
-  link->thread_ = std::make_unique<adaptation::AdaptationThread>(
-      std::move(config).value(), std::move(library).value(), o, ports);
+  auto runner =
+      std::make_unique<adaptation::LibraryCycleRunner>(std::move(library).value(), config.value());
+  link->thread_ = std::make_unique<adaptation::AdaptationThread>(std::move(config).value(),
+                                                                 std::move(runner), o, ports);
   return link;
 }
 

@@ -5,8 +5,8 @@
 
 #include <cstdint>
 
-#include "adapt/adaptation/adaptation_cycle.hpp"
 #include "adapt/adaptation/adaptation_ports.hpp"
+#include "adapt/adaptation/cycle_report.hpp"
 #include "hal/api/adaptation_status.hpp"
 
 namespace midaas::fcs {

@@ -1,9 +1,12 @@
-# The adaptation thread: its window, monitor and config (unit); the flight computer's own
-# adaptation in lockstep flights of the reference aircraft (label adaptation).
+# The adaptation thread's window, monitor, guard, schedule and config (unit); the flight
+# computer's own adaptation in lockstep flights of the reference aircraft (label adaptation).
 midaas_gtest(NAME test_adaptation LABEL unit
              SOURCES loop_data_window_test.cpp adaptation_config_test.cpp swap_guard_test.cpp
                      excitation_schedule_test.cpp
              DEPS midaas::adaptation)
+# The thread alone, on a scripted cycle runner (no numerics: the tsan preset builds it cheaply).
+midaas_gtest(NAME test_adaptation_thread LABEL unit SOURCES adaptation_thread_test.cpp
+             DEPS midaas::adaptation_thread)
 # Issue 12's scenarios, each a lockstep flight of the flight computer with its adaptation thread
 # on a truth its nominal library does not hold (tools/adaptation_scenario.py prints the table and
 # checks).

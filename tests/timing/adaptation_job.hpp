@@ -19,6 +19,7 @@
 #include <thread>
 #include <vector>
 
+#include "adapt/adaptation/adaptation_cycle.hpp"
 #include "adapt/adaptation/adaptation_thread.hpp"
 #include "platform/core/blas_threads.hpp"
 #include "tests/support/reference_adaptation.hpp"
@@ -39,8 +40,9 @@ class AdaptationJob final : public adaptation::GainPublisher {
     o.cpu = cpu;
     adaptation::AdaptationPorts ports;
     ports.gains = this;
-    thread_ =
-        std::make_unique<adaptation::AdaptationThread>(r.config, std::move(*r.library), o, ports);
+    thread_ = std::make_unique<adaptation::AdaptationThread>(
+        r.config, std::make_unique<adaptation::LibraryCycleRunner>(std::move(*r.library), r.config),
+        o, ports);
     started_ = thread_->start().ok();
     feeder_ = std::thread([this, cpu] { feed(cpu); });
   }
