@@ -24,21 +24,6 @@ from adaptation_report import print_cycles  # noqa: E402
 from adaptation_scenario import prepare  # noqa: E402
 
 
-def vcan_native():
-    try:
-        probe = subprocess.run(["ip", "link", "add", "dev", "midaas_hil_probe", "type", "vcan"],
-                               capture_output=True)
-    except FileNotFoundError:  # no iproute2: no native vcan either
-        return False
-    if probe.returncode != 0:
-        return False
-    subprocess.run(["ip", "link", "del", "dev", "midaas_hil_probe"], check=True)
-    if subprocess.run(["ip", "link", "show", "vcan0"], capture_output=True).returncode != 0:
-        subprocess.run(["ip", "link", "add", "dev", "vcan0", "type", "vcan"], check=True)
-        subprocess.run(["ip", "link", "set", "up", "vcan0"], check=True)
-    return True
-
-
 def main():
     if len(sys.argv) < 2:
         print(__doc__)
@@ -68,7 +53,7 @@ def main():
                str(sc["seconds"]), "scenario"]
     # The guest runs the lockstep flight at about the simulated rate, half that beside a build.
     timeout = 3 * sc["seconds"] + 120
-    if vcan_native():
+    if subprocess.run([os.path.join(HERE, "vcan-native"), "--up"]).returncode == 0:
         where, command = "natively", flights
     else:
         where = "in the UML guest"

@@ -13,15 +13,9 @@ mode=$1 bin=$2 work=$3
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 rm -rf "$work" && mkdir -p "$work"
-if [ "$mode" = native ]; then
-  if ! ip link add dev midaas_hil_probe type vcan 2>/dev/null; then
-    echo "SKIPPED: this kernel cannot create a vcan interface (no AF_CAN/vcan); the UML variant fcs_hil_uml covers it"
-    exit 77
-  fi
-  ip link del dev midaas_hil_probe
-  if ! ip link show vcan0 >/dev/null 2>&1; then
-    ip link add dev vcan0 type vcan && ip link set up vcan0
-  fi
+if [ "$mode" = native ] && ! "$root/tools/vcan-native" --up; then
+  echo "SKIPPED: this kernel cannot create a vcan interface (no AF_CAN/vcan); the UML variant fcs_hil_uml covers it"
+  exit 77
 fi
 "$bin/midaas" model export --aircraft fa18c --config full-stores --out "$work/model.mat" >/dev/null
 # The adaptation flight's nominal library: full stores at 25,000 ft M 0.6 and 5,000 ft M 0.85
