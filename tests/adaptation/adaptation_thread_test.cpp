@@ -1,12 +1,14 @@
 // The adaptation thread's scheduling and hand-over, with a scripted CycleRunner in place of the
 // numerics: when a cycle runs and on what, that only an adopted set reaches the loop and at the
 // lockstep latency, the redesign on the held model when a surface is flagged, operator requests
-// from another thread, stop() while a cycle runs, and a feeder that never waits without
-// lockstep. Built alone (midaas::adaptation_thread), so tools/test --preset tsan runs it too.
+// from another thread, the guard's roll-back and its ask for a new cycle, stop() while a cycle
+// runs, and a feeder that never waits without lockstep. Built alone (midaas::adaptation_thread),
+// so tools/test --preset tsan runs it too.
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <cstdint>
 #include <memory>
@@ -112,7 +114,10 @@ class Recorder final : public GainPublisher, public StatusSink {
     std::lock_guard lock(mutex_);
     reports_.push_back(r);
   }
-  void rollback(const GuardEvent&) override {}
+  void rollback(const GuardEvent& e) override {
+    std::lock_guard lock(mutex_);
+    rollbacks_.push_back(e);
+  }
   std::vector<PublishedSet> sets() const {
     std::lock_guard lock(mutex_);
     return sets_;
@@ -121,18 +126,26 @@ class Recorder final : public GainPublisher, public StatusSink {
     std::lock_guard lock(mutex_);
     return reports_;
   }
+  std::vector<GuardEvent> rollbacks() const {
+    std::lock_guard lock(mutex_);
+    return rollbacks_;
+  }
 
  private:
   mutable std::mutex mutex_;
   std::vector<PublishedSet> sets_;
   std::vector<CycleReport> reports_;
+  std::vector<GuardEvent> rollbacks_;
 };
 
 // A thread on a 0.2 s window of 3 surfaces and 4 sensors, no excitation (the windows are the
-// aircraft's own motion), fed a quiet, steady response (the guard never acts).
+// aircraft's own motion), fed a 10 Hz response of `amplitude` on every sensor (steady: the guard
+// acts only when a test changes it).
 struct Rig {
-  explicit Rig(std::uint64_t publish_after, std::vector<CycleOutcome> script = {}) {
+  explicit Rig(std::uint64_t publish_after, std::vector<CycleOutcome> script = {},
+               const GuardConfig& guard = {}) {
     AdaptationConfig config;
+    config.guard = guard;
     config.window_s = static_cast<double>(kWindow) * kPeriod;
     config.excitation_rms_rad = 0.0;
     ThreadOptions o;
@@ -153,8 +166,11 @@ struct Rig {
     std::vector<double> zeros(kSurfaces, 0.0), y(kSensors, 0.0);
     const std::vector<std::uint8_t> valid(kSensors, 0);
     for (; fed < until; ++fed) {
-      for (Eigen::Index j = 0; j < kSensors; ++j)
-        y[static_cast<std::size_t>(j)] = 1e-3 * static_cast<double>(j + 1);
+      for (Eigen::Index j = 0; j < kSensors; ++j) {
+        y[static_cast<std::size_t>(j)] =
+            amplitude * std::sin(2.0 * M_PI * 10.0 * static_cast<double>(fed) * kPeriod +
+                                 static_cast<double>(j));
+      }
       LoopSample s;
       s.time_ns = (fed + 1) * 4'000'000;
       s.excitation = zeros;
@@ -170,7 +186,19 @@ struct Rig {
   ScriptedRunner* runner = nullptr;
   std::unique_ptr<AdaptationThread> thread;
   std::int64_t fed = 0;
+  double amplitude = 1e-3;
 };
+
+// Blocks of 10 samples, settled after 2, watched for 4 more.
+GuardConfig quick_guard() {
+  GuardConfig g;
+  g.block_s = 10 * kPeriod;
+  g.settle_s = 20 * kPeriod;
+  g.watch_s = 40 * kPeriod;
+  g.growth = 1.5;
+  g.blocks = 2;
+  return g;
+}
 
 TEST(AdaptationThread, AFullWindowRunsACycleWhoseSetReachesTheLoopAtTheLockstepLatency) {
   Rig rig(5);
@@ -296,6 +324,43 @@ TEST(AdaptationThread, StopWaitsForARunningCycleAndNoCycleRunsAfter) {
   EXPECT_TRUE(stopped.load());
   rig.feed_to(3 * kWindow);  // two more full windows: the thread is gone
   EXPECT_EQ(rig.runner->calls().size(), 1u);
+}
+
+TEST(AdaptationThread, AResponseGrowingWhileTheGuardWatchesRollsTheSwapBack) {
+  Rig rig(5, {CycleOutcome::adopt, CycleOutcome::refused}, quick_guard());
+  rig.feed_to(kWindow + 5);  // set 1 handed over at sample 55
+  ASSERT_EQ(rig.recorder.sets().size(), 1u);
+  rig.feed_to(kWindow + 5 + 30);  // settled, steady
+  EXPECT_TRUE(rig.recorder.rollbacks().empty()) << "rolled back with nothing grown";
+  rig.amplitude *= 4.0;
+  rig.feed_to(kWindow + 5 + 60);  // two grown blocks inside the watch
+  const auto rollbacks = rig.recorder.rollbacks();
+  ASSERT_EQ(rollbacks.size(), 1u);
+  EXPECT_EQ(rollbacks[0].from_version, 1u);
+  EXPECT_EQ(rollbacks[0].to_version, 0u);
+  const auto sets = rig.recorder.sets();
+  ASSERT_EQ(sets.size(), 2u);
+  EXPECT_EQ(sets[1].version, 2u) << "the set rolled back to is published under a new version";
+  EXPECT_TRUE(sets[1].G.isZero()) << "SAS only: there was no set before";
+  EXPECT_EQ(rig.thread->counts().rollbacks, 1u);
+}
+
+TEST(AdaptationThread, AResponseGrowingAfterTheWatchAsksForANewCycle) {
+  Rig rig(
+      5, {CycleOutcome::adopt, CycleOutcome::refused, CycleOutcome::refused, CycleOutcome::refused},
+      quick_guard());
+  rig.feed_to(kWindow + 5);
+  rig.feed_to(kWindow + 5 + 80);  // settled and watched: trusted
+  rig.amplitude *= 4.0;
+  rig.feed_to(4 * kWindow + 5);
+  EXPECT_TRUE(rig.recorder.rollbacks().empty()) << "growth after the watch is not the swap's";
+  const auto reports = rig.recorder.reports();
+  ASSERT_GE(reports.size(), 2u);
+  bool asked = false;
+  for (std::size_t i = 1; i < reports.size(); ++i)
+    asked = asked || reports[i].trigger == "flexible response grew";
+  EXPECT_TRUE(asked) << "no cycle was asked for by the growth";
+  EXPECT_EQ(rig.recorder.sets().size(), 1u);
 }
 
 // The feeder, an operator and a monitoring thread at once, cycles running asynchronously: every
