@@ -10,14 +10,14 @@
 # then the cycle, which the guest computes in ~7 s of wall time while the lockstep flight runs
 # on), its DDS status heard by `midaas status` as a ground station would; adapt_frozen with the
 # same config (issue 12's scenario 3): pitch tracking only, the aileron frozen at 26 s, after the
-# first window, as a roll doublet moves it (the excitation may have paused by then), 34 s (the thread designs again
-# without it; with the aileron frozen nothing holds the bank: flown with the roll task as well it
-# drifted past the plant's 1.2 rad bound 6.6 s after the freeze); bad_sensor (scenario 5): the
-# left wing-tip accelerometer reads NaN from 10 s, inside the first window, for 25 s (no set is
-# built on it); scenario (only when named): an adaptation scenario that tools/hil_scenario.py prepared in
-# OUT_DIR/scenario (plant_flags, fcs_flags, seconds, the library and the adaptation config);
-# release when OUT_DIR/release/adaptation.json
-# exists: the same from SAS only, the stores released at 45 s (full stores -> asymmetric store)
+# first window, as a roll doublet moves it (the excitation may have paused by then), 34 s (the
+# thread designs again without it; with the aileron frozen nothing holds the bank: flown with the
+# roll task as well it drifted past the plant's 1.2 rad bound 6.6 s after the freeze); bad_sensor
+# (scenario 5): the left wing-tip accelerometer reads NaN from 10 s, inside the first window, for
+# 25 s (no set is built on it); scenario (only when named): an adaptation scenario that
+# tools/hil_scenario.py prepared in OUT_DIR/scenario (plant_flags, fcs_flags, seconds, the
+# library and the adaptation config); release when OUT_DIR/release/adaptation.json exists: the
+# same from SAS only, the stores released at 45 s (full stores -> asymmetric store)
 # with the release discrete as an operator request at 45 s, MIDAAS_HIL_RELEASE_SECONDS (default
 # 90: two windows after the release and the cycle's second)).
 # MIDAAS_HIL_CLOCK=lockstep (default): the plant steps when the command for its frame is on the
