@@ -160,7 +160,7 @@ def main():
               for t in (sets[-1]["targets"] if sets else []) if "eta_dot_quiet" in t]
     print(f"RESULT {os.path.basename(scenario_file)}: {len(adopted)} of {len(cycles)} cycles "
           f"adopted" + (f", first set at {sets[0]['time_s']:.1f} s" if sets else "") +
-          f", {judged}" + (f"; resonant response with the excitation paused, against SAS only: "
+          f", {judged}" + ("; resonant response with the excitation paused, against SAS only: "
                            + ", ".join(paused) if paused else ""))
     print("PASS")
 
@@ -223,18 +223,31 @@ def check_stores_release(checks, cycles, sets, s):
 
 
 def check_frozen_surface(checks, cycles, sets, s):
-    frozen = checks["surface"]
-    later = [c for c in cycles if c["trigger"] == "surface flagged"]
-    if not later:
-        fail("no redesign after the surface was flagged")
+    """The frozen surface is flagged after the freeze, within detect_within_s; no cycle whose window
+    ends after the flag designs with it; a set flown before the freeze is redesigned without it
+    ("surface flagged"), and a freeze before any set leaves it out of the first one."""
+    frozen, t0 = checks["surface"], checks["freeze_s"]
+    flagged = s["surface_flag_time_s"][frozen]
+    if not t0 <= flagged <= t0 + checks["detect_within_s"]:
+        fail(f"{frozen} flagged at {flagged:.3f} s, not within {checks['detect_within_s']} s after "
+             f"the freeze at {t0} s (-1: never)")
+    print(f"{frozen} frozen at {t0} s, flagged at {flagged:.3f} s")
     for c in cycles:
-        if c["trigger"] == "surface flagged" and frozen in c["surfaces"]:
-            fail(f"cycle {c['cycle']} redesigned with the frozen {frozen}")
-    if sets and sets[-1]["time_s"] >= checks["freeze_s"]:
-        print("after the freeze the remaining surfaces reach: " + ", ".join(
-            f"{t['truth_hz']:.2f} Hz zeta {t['zeta_truth']:.4f}" for t in sets[-1]["targets"]))
-    print(f"redesigns without {frozen}: " + ", ".join(
-        f"cycle {c['cycle']} {c['outcome']}" for c in later))
+        if c["window_end_s"] >= flagged and frozen in c["surfaces"]:
+            fail(f"cycle {c['cycle']} ({c['trigger']}, window to {c['window_end_s']:.2f} s) "
+                 f"designed with the frozen {frozen}")
+    redesigns = [c for c in cycles if c["trigger"] == "surface flagged"]
+    if any(x["time_s"] < t0 for x in sets) and not redesigns:
+        fail("no redesign after the surface was flagged")
+    after = [x for x in sets if x["time_s"] >= flagged]
+    if not after:
+        fail(f"no set handed over after {frozen} was flagged")
+    print("after the freeze the remaining surfaces reach: " + ", ".join(
+        f"{t['truth_hz']:.2f} Hz zeta {t['zeta_truth']:.4f} (SAS alone {t['zeta_truth_sas']:.4f})"
+        for t in after[-1]["targets"]))
+    if redesigns:
+        print(f"redesigns without {frozen}: " + ", ".join(
+            f"cycle {c['cycle']} {c['outcome']}" for c in redesigns))
     if not s["stable"]:
         fail("the closed loop is not stable")
 

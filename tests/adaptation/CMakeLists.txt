@@ -10,8 +10,8 @@ midaas_gtest(NAME test_adaptation_thread LABEL unit SOURCES adaptation_thread_te
 # Issue 12's scenarios, each a lockstep flight of the flight computer with its adaptation thread
 # on a truth its nominal library does not hold (tools/adaptation_scenario.py prints the table and
 # checks).
-foreach(scenario cold_start stores_release frozen_aileron bad_sensor towards_flutter
-                 guard_rollback)
+foreach(scenario cold_start stores_release frozen_aileron frozen_aileron_cold bad_sensor
+                 towards_flutter guard_rollback)
   add_test(NAME adaptation_${scenario}
            COMMAND ${PROJECT_SOURCE_DIR}/tools/adaptation_scenario.py $<TARGET_FILE:midaas>
                    ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/${scenario}.json

@@ -28,6 +28,7 @@
 #include "fcs/app/sensor_consistency_setup.hpp"
 #include "fcs/app/telemetry_writer.hpp"
 #include "fcs/app/timed_requests.hpp"
+#include "fcs/config/dimensions.hpp"
 #include "fcs/config/fcs_config.hpp"
 #include "fcs/loop/flight_loop.hpp"
 #include "hal/loopback/loopback_links.hpp"
@@ -406,9 +407,9 @@ void run(const FlyOptions& o) {
       all.push_back(m);
     }
     j["all_modes"] = all;
-    nlohmann::json flags = nlohmann::json::array();
+    nlohmann::json flags = nlohmann::json::object();  // by surface command name; -1: never
     for (std::size_t i = 0; i < fcs::kSurfaces; ++i) {
-      flags.push_back(first_flag_step[i] >= 0 ? first_flag_step[i] * period : -1.0);
+      flags[fcs::kInputNames[i]] = first_flag_step[i] >= 0 ? first_flag_step[i] * period : -1.0;
     }
     j["surface_flag_time_s"] = flags;
     j["saturated_steps"] = saturated_steps;
