@@ -183,12 +183,24 @@ def reported_within(sets, tol, one_sided=False):
                      f" truth {t['zeta_truth']:.4f}")
 
 
+def damps_on_truth(x, truth="the truth"):
+    """Set x designs at least one target, and each gains damping on the truth beyond SAS alone."""
+    if not x["targets"]:
+        fail(f"set {x['version']} designs no target")
+    for t in x["targets"]:
+        if not t["zeta_truth"] > t["zeta_truth_sas"]:
+            fail(f"set {x['version']}: {t['truth_hz']:.2f} Hz zeta {t['zeta_truth']:.4f} on "
+                 f"{truth}, SAS alone {t['zeta_truth_sas']:.4f}")
+
+
 def check_adopts(checks, cycles, sets, s):
     if not sets:
         fail("no set was adopted")
     if sets[0]["time_s"] > checks["adopt_by_s"]:
         fail(f"first set at {sets[0]['time_s']:.2f} s, later than {checks['adopt_by_s']} s")
     reported_within(sets, checks["zeta_tolerance"])
+    for x in sets:
+        damps_on_truth(x)
     if not s["stable"]:
         fail("the closed loop is not stable")
 
@@ -209,10 +221,7 @@ def check_stores_release(checks, cycles, sets, s):
              f"({checks['adapt_within_windows']} windows)")
     # Restored: the first set designed after the release damps each of its targets on the new
     # truth beyond SAS alone, and no report after the release is optimistic by more than 0.01.
-    for t in after[0]["targets"]:
-        if not t["zeta_truth"] > t["zeta_truth_sas"]:
-            fail(f"set {after[0]['version']}: {t['truth_hz']:.2f} Hz zeta {t['zeta_truth']:.4f} on "
-                 f"the new truth, SAS alone {t['zeta_truth_sas']:.4f}")
+    damps_on_truth(after[0], "the new truth")
     reported_within(after, checks["zeta_tolerance"], one_sided=True)
     old = before[-1]
     print(f"set {old['version']} (before the release) on the new truth: " + ", ".join(
@@ -245,6 +254,8 @@ def check_frozen_surface(checks, cycles, sets, s):
     print("after the freeze the remaining surfaces reach: " + ", ".join(
         f"{t['truth_hz']:.2f} Hz zeta {t['zeta_truth']:.4f} (SAS alone {t['zeta_truth_sas']:.4f})"
         for t in after[-1]["targets"]))
+    damps_on_truth(after[-1])
+    reported_within(after, checks["zeta_tolerance"], one_sided=True)
     if redesigns:
         print(f"redesigns without {frozen}: " + ", ".join(
             f"cycle {c['cycle']} {c['outcome']}" for c in redesigns))
@@ -317,7 +328,7 @@ def check_towards_flutter(checks, cycles, sets, s):
     print(f"adaptation off: diverges -- {off['verdict']}")
     hz, light = checks["flutter_hz"], checks["light_zeta"]
     near = lambda f: abs(f - hz) <= 0.03 * hz  # noqa: E731
-    seen_light = False
+    seen_light = targeted = False
     for c in cycles:
         modes = [m for m in c["identified_modes"] if near(m["hz"])]
         if not modes:
@@ -332,11 +343,15 @@ def check_towards_flutter(checks, cycles, sets, s):
                   f"{target[0]['binding']})" if target else "; not a target"))
         if m["zeta"] < light:
             seen_light = True
+            targeted |= bool(target)
             if not target and c["outcome"] != "failed":
                 fail(f"cycle {c['cycle']} identified the flutter mode at zeta {m['zeta']:.4f} and "
                      "did not make it a target")
     if not seen_light:
         fail(f"no cycle identified the flutter mode near {hz} Hz below zeta {light}")
+    # A failed cycle names no targets; at least one that saw the mode light must have judged it.
+    if not targeted:
+        fail(f"every cycle that identified the flutter mode near {hz} Hz light failed")
     verdict = "stable" if s["stable"] else "diverges -- " + s["verdict"]
     print(f"adaptation on: {verdict}")
 

@@ -9,8 +9,7 @@
 namespace midaas::envelope {
 
 double required_damping(double zeta_open, const SpillOverRule& rule) {
-  const double kept = rule.retained * zeta_open;
-  return zeta_open >= rule.floor ? std::max(kept, rule.floor) : kept;
+  return synthesis::spill_over_least_damping(zeta_open, rule.retained, rule.floor);
 }
 
 SpillOver spill_over(const std::vector<synthesis::TrackedMode>& modes, const SpillOverRule& rule,

@@ -5,7 +5,8 @@
 // history depend on thread timing (two HIL runs flew different flights from the 20th step).
 // The wait is bounded, below the plant's own wait for the command (200 ms), and after a wait
 // that timed out there is no other until a newer stick lands, so a stalled or absent pilot stream
-// costs one wait, not one per step. Every step flown without its frame's stick is counted.
+// costs one wait, not one per step. Every step flown without its frame's stick is counted
+// (missed()).
 
 #include <algorithm>
 #include <chrono>
@@ -36,14 +37,17 @@ class LockstepPilotWait {
       stalled_at_.reset();
       return true;
     }
-    if (stalled_at_ == newest)
+    if (stalled_at_ == newest) {
+      ++missed_;
       return false;
+    }
     const auto deadline =
         std::chrono::steady_clock::now() + (newest > 0 || stalled_at_ ? kLimit : kFirstLimit);
     int backoff_us = 50;
     while (newest < sequence) {
       if (std::chrono::steady_clock::now() > deadline) {
         stalled_at_ = newest;
+        ++missed_;
         return false;
       }
       std::this_thread::sleep_for(std::chrono::microseconds(backoff_us));
@@ -54,10 +58,14 @@ class LockstepPilotWait {
     return true;
   }
 
+  // Calls of arrived() that returned false: steps flown without their frame's stick.
+  std::uint64_t missed() const { return missed_; }
+
  private:
   hal::PilotSource& pilot_;
   // The newest sequence (0: none yet) when the last wait timed out; unset since a stick came.
   std::optional<std::uint64_t> stalled_at_;
+  std::uint64_t missed_ = 0;
 };
 
 }  // namespace midaas::fcs

@@ -276,7 +276,7 @@ int main(int argc, char** argv) {
       last_seq = s.sequence;
       backoff_us = 200;
       last_progress = std::chrono::steady_clock::now();
-      if (!pilot_of_frame.arrived(s.sequence) && pilot_late++ == 0) {
+      if (!pilot_of_frame.arrived(s.sequence) && pilot_of_frame.missed() == 1) {
         std::fprintf(stderr, "midaas-fcs: lockstep frame %llu flew without its stick\n",
                      static_cast<unsigned long long>(s.sequence));
       }
@@ -292,6 +292,7 @@ int main(int argc, char** argv) {
       loop->step(timer.wait_next());
       ++done;
     }
+    pilot_late = pilot_of_frame.missed();
   };
   {
     // Off the loop thread: systemd hears READY=1 after the first step and WATCHDOG=1 while the

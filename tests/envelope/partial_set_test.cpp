@@ -4,12 +4,14 @@
 // actuators keeps the set's activity within the bound.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <iostream>
 #include <numbers>
 
 #include "adapt/envelope/candidate_envelope.hpp"
 #include "adapt/envelope/safe_design.hpp"
 #include "adapt/envelope/validation.hpp"
+#include "adapt/lti/model_file.hpp"
 #include "adapt/synthesis/design/synthesize.hpp"
 #include "tests/support/reordered_inputs.hpp"
 #include "tests/synthesis/synthetic_models.hpp"
@@ -76,6 +78,24 @@ TEST(PartialSet, AModeThatCannotGainDampingSafelyIsLeftOutAndTheOthersAreDesigne
   ASSERT_EQ(g->modes.size(), 1u);
   EXPECT_NEAR(g->modes[0].target.frequency_hz, 5.6, 0.2);
   EXPECT_GT(g->G.norm(), 0.0);
+}
+
+// Spill-over spares a target still to come: its own design will add damping. When it is then
+// left out, the designs before it must not have taken its damping below the rule. A random model
+// of the foreign-model trial (12 states, 2 inputs, 8 outputs): the 9.39 Hz design took 10.03 Hz
+// from zeta 0.0201 to 0.0069 while it was spared, 10.03 Hz was then left out, and no safe set was
+// written. Now the pass runs again with 10.03 Hz judged from the first design on.
+TEST(PartialSet, ATargetLeftOutLaterKeepsTheDampingTheDesignsBeforeItWouldTake) {
+  auto sys = lti::read_model(MIDAAS_SOURCE_DIR "/tests/envelope/data/spared_target_left_out.mat");
+  ASSERT_TRUE(sys.ok()) << sys.error().message;
+  auto d = design_inside_envelope(*sys, {}, {}, {}, {}, SynthesisOptions{});
+  ASSERT_TRUE(d.ok()) << d.error().message;
+  EXPECT_TRUE(d->verdict.valid) << d->verdict.failures();
+  const bool repeated =
+      std::any_of(d->gains.times.begin(), d->gains.times.end(),
+                  [](const auto& t) { return t.stage.find("(guarded 1)") != std::string::npos; });
+  EXPECT_TRUE(repeated) << "the first pass did not leave 10.03 Hz out below the rule";
+  EXPECT_FALSE(d->gains.modes.empty());
 }
 
 double abs_cos(const Eigen::RowVectorXd& a, const Eigen::RowVectorXd& b) {

@@ -90,6 +90,16 @@ TEST(AdaptationStatusSample, AFailedCycleSaysWhy) {
   EXPECT_STREQ(s.text.data(), "ssid: not persistently exciting");
 }
 
+TEST(AdaptationStatusSample, ARefusedCycleNamesTheChecksItFailed) {
+  adaptation::CycleReport r = adopted_report();
+  r.outcome = adaptation::CycleOutcome::refused;
+  r.reason = "envelope: 1 check failed";
+  r.failed_checks = "spill-over";
+  const Status s = status_sample(r, 0);
+  EXPECT_EQ(s.kind, Status::Kind::refused);
+  EXPECT_STREQ(s.text.data(), "envelope: 1 check failed: spill-over");
+}
+
 TEST(AdaptationStatusSample, ARollbackNamesBothSetsAndTheLevels) {
   adaptation::GuardEvent e;
   e.time_s = 26.0;

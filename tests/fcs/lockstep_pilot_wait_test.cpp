@@ -54,6 +54,7 @@ TEST(LockstepPilotWait, WaitsForTheFramesStick) {
   });
   EXPECT_TRUE(wait.arrived(7));
   EXPECT_TRUE(landed.load()) << "returned before frame 7's stick landed";
+  EXPECT_EQ(wait.missed(), 0u);
   listener.join();
 }
 
@@ -70,6 +71,7 @@ TEST(LockstepPilotWait, AStalledStreamCostsOneWaitUntilANewerStickLands) {
   EXPECT_LT(waited, LockstepPilotWait::kLimit);
   pilot.set(9);
   EXPECT_TRUE(wait.arrived(9));
+  EXPECT_EQ(wait.missed(), 2u);  // frames 7 and 8 flew without their stick
 }
 
 TEST(LockstepPilotWait, NoPilotStreamCostsOneLongerWaitAndIsCounted) {
@@ -83,6 +85,7 @@ TEST(LockstepPilotWait, NoPilotStreamCostsOneLongerWaitAndIsCounted) {
   EXPECT_LT(waited, LockstepPilotWait::kLimit);
   pilot.set(3);
   EXPECT_TRUE(wait.arrived(3));
+  EXPECT_EQ(wait.missed(), 2u);
 }
 
 }  // namespace

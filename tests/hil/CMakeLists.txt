@@ -2,9 +2,9 @@
 # fcs_hil_uml runs the flights in the User Mode Linux guest (tools/uml-run); fcs_hil_native runs
 # them on the host where `ip link add type vcan` works and is skipped (77) elsewhere. Both use
 # the lockstep clock (250 Hz of simulated time: the plant steps when the command for its frame is
-# on the bus), which the guest sustains whatever the host load. MIDAAS flight and its >= 50 % /
-# <= 5 % assertions join as soon as `midaas synth` writes a valid gain file (until then the
-# test prints that the comparison is not checked).
+# on the bus), which the guest sustains whatever the host load. The MIDAAS flight flies the
+# default set `midaas synth` writes for the export (its >= 40 % resonant response / <= 5 %
+# tracking checks); without a valid gain file the test fails.
 # The same flights on the real-time clock (250 Hz CLOCK_MONOTONIC in the guest) do not pass on a
 # loaded 2-core host (guest syscalls ~0.2 ms, ~20 per frame): off by default.
 if(TARGET midaas-fcs AND TARGET midaas-plant)

@@ -43,8 +43,10 @@ for n in ["sas", "midaas", "frozen", "unplug", "busoff", "adapt", "adapt_frozen"
     fcs.setdefault(n, None)
 print(f"HIL flights ({plan.get('clock', 'realtime')} clock, {seconds} s each, gains "
       f"{plan['gains']}): {' '.join(flights)}")
-if "midaas" not in flights:
-    print("SKIP MIDAAS comparison (>= 50 % flexible response, <= 5 % tracking): no valid gain file")
+# The export has a safe default set (midaas synth exits 0 or 5 on it): without it the MIDAAS
+# flight and its checks below would be lost, so its absence fails.
+check("midaas synth wrote a valid gain file for the MIDAAS flight", "midaas" in flights,
+      f"flights: {' '.join(flights)} (the synth log: {os.path.join(work, 'synth.log')})")
 
 for n in flights:
     status = load(f"{n}.exit.json")
@@ -278,6 +280,7 @@ def check_frozen_aileron(name, at, within_s):
           "not detected" if t_flag is None else f"{1000 * (t_flag - t_freeze):.1f} ms after the freeze")
     others = first_flag(rows, "flags_stab", 0xFF) is None and first_flag(rows, "flags_rud", 0xFF) is None
     check(f"{name}: only the frozen surface is flagged", others, "")
+    return t_flag
 
 
 if plant["frozen"] and fcs["frozen"]:
@@ -328,12 +331,14 @@ if fcs["busoff"]:
 if plant["adapt_frozen"] and fcs["adapt_frozen"]:
     # Not the excitation alone: whether it is still on at 26 s depends on how fast the first cycle
     # ran (CI: off, flagged 288 ms after the freeze; here: on, 84 ms).
-    check_frozen_aileron("adapt_frozen", 26.0, 0.1)
+    t_flag = check_frozen_aileron("adapt_frozen", 26.0, 0.1)
     cycles = cycles_of("adapt_frozen")
     redesigns = [c for c in cycles if c["trigger"] == "surface flagged"]
+    # Every cycle on a window that ends after the flag (any trigger) designs without it.
+    later = [c for c in cycles if t_flag is not None and c["window_end_s"] >= t_flag]
     check("adapt_frozen: the flagged aileron starts a design without it, which adopts a set or "
-          "says why not",
-          bool(redesigns) and all("aileron_cmd" not in c["surfaces"] for c in redesigns)
+          "says why not; no later cycle designs with it",
+          bool(redesigns) and all("aileron_cmd" not in c["surfaces"] for c in redesigns + later)
           and all(c["outcome"] == "adopt" or c["reason"] for c in redesigns), story_of(cycles))
     check_flies_last_adopted("adapt_frozen", cycles)
 

@@ -37,14 +37,14 @@ for config in full-stores asymmetric-store; do
 done
 echo '{"nominal_models": ["full-stores-low-q.mat", "full-stores-high-q.mat",
   "asymmetric-store-low-q.mat", "asymmetric-store-high-q.mat"]}' >"$work/release/adaptation.json"
-# The default set (exit 0: goals met, 5: a safe set short of a goal). No safe set: the SAS-only
-# flights still run and the MIDAAS comparison is reported as not checked.
+# The default set (exit 0: goals met, 5: a safe set short of a goal). No safe set: the other
+# flights still run, and check_hil.py fails the missing MIDAAS flight.
 gains=$work/G.mat
 rc=0
 "$bin/midaas" synth --model "$work/model.mat" --out "$gains" >"$work/synth.log" 2>&1 || rc=$?
 if { [ "$rc" -ne 0 ] && [ "$rc" -ne 5 ]; } || [ ! -f "$gains" ]; then
   tail -n 3 "$work/synth.log"
-  echo "midaas synth wrote no valid gain file: SAS-only flights, MIDAAS comparison not checked"
+  echo "midaas synth wrote no valid gain file: no MIDAAS flight (check_hil.py fails it)"
   gains=none
 fi
 secs=${MIDAAS_HIL_SECONDS:-8}

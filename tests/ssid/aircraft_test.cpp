@@ -468,21 +468,28 @@ TEST_P(AircraftFigure10, GainsDesignedOnTheIdentifiedModelDampTheTruth) {
               gate.passed ? "passed" : "failed", gate.value);
   EXPECT_LT(abscissa, 0.0) << "closed loop unstable at " << std::abs(worst) / (2 * M_PI) << " Hz";
   EXPECT_TRUE(gate.passed) << gate.detail;
-  // The contrast: the same design keeping out only the identified model's own rigid modes.
+  // The contrast (README): the same design keeping out only the identified model's own rigid
+  // modes.
   auto plain = figure10_gains(GetParam(), false);
   ASSERT_TRUE(plain.ok()) << plain.error().message;
   const Eigen::MatrixXd gp = over_truth_inputs(*plain);
   const TruthPole* most = nullptr;
+  double least_target_zeta = 1.0;
   const std::vector<TruthPole> plain_poles = truth_poles(gp);
   for (const TruthPole& p : plain_poles) {
-    if (!p.target && (!most || p.moved() > most->moved()))
+    if (p.target)
+      least_target_zeta = std::min(least_target_zeta, -p.closed.real() / std::abs(p.closed));
+    else if (!most || p.moved() > most->moved())
       most = &p;
   }
   ASSERT_NE(most, nullptr);
+  const double plain_abscissa = truth_abscissa(gp);
   std::printf(
-      "[%s] without the rigid-body output directions: %s moved %.4f, truth closed loop "
-      "largest real part %.3f\n",
-      label.c_str(), most->name.c_str(), most->moved(), truth_abscissa(gp));
+      "[%s] without the rigid-body output directions: %s moved %.4f, least target zeta %.4f, "
+      "truth closed loop largest real part %.3f\n",
+      label.c_str(), most->name.c_str(), most->moved(), least_target_zeta, plain_abscissa);
+  // Printed, not asserted: without the directions 5 of these 6 flights fail Figure 10 (README);
+  // open-loop seed 3 passes (spiral 1.8 %), so no single flight shows the difference.
 }
 
 INSTANTIATE_TEST_SUITE_P(Flights, AircraftFigure10, testing::ValuesIn(all_cases()), case_name);

@@ -28,6 +28,7 @@
 #include <pthread.h>
 #include <sched.h>
 #include <time.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <cmath>
@@ -416,6 +417,9 @@ void run_rate(double rate_hz, int slices, std::int64_t slice_ns, const char* nam
     f.overruns += r.overruns;
   }
   if (!rt_ok) {
+    // Root on two cores gets both: a refusal there is a broken set-up, not a host to tolerate.
+    if (geteuid() == 0 && std::thread::hardware_concurrency() >= 2)
+      ADD_FAILURE() << "SCHED_FIFO / affinity refused to root on a machine with two cores";
     std::printf("note: SCHED_FIFO / affinity refused: timing figures are not real-time\n");
   }
   std::printf(

@@ -15,6 +15,7 @@
 #include "adapt/synthesis/model/closed_loop.hpp"
 #include "adapt/synthesis/model/eigenbasis.hpp"
 #include "adapt/synthesis/model/rigid_body.hpp"
+#include "adapt/synthesis/verdict/verdict.hpp"
 #include "platform/core/blas_threads.hpp"
 
 namespace midaas::synthesis {
@@ -41,6 +42,9 @@ struct Sweep {
   std::vector<ModeGain> modes;
   std::vector<LeftOutMode> left_out;
   std::vector<cd> tracked;
+  // Targets left out whose damping the designs before them took below the spill-over rule while
+  // it spared them as targets still to come: the pass must run again with them guarded.
+  std::vector<size_t> spared_below_rule;
 };
 
 // What one pass designs on: the (canonical) design model and what is fixed about it.
@@ -52,6 +56,10 @@ struct SweepProblem {
   std::vector<cd> others;     // the other structural poles of the open loop (Im > 0)
   Eigen::Index model_inputs;  // the caller's inputs: G's rows the judge sees
   const CandidateJudge& judge;
+  // Spill-over spares a target still to come (its own design will add damping) unless it is
+  // guarded here: one that was left out after the designs before it had taken its damping below
+  // the rule.
+  std::vector<bool> guarded;
 };
 
 // The structural poles of the open loop (`poles`) that are not targets.
@@ -134,7 +142,8 @@ class TargetSearch {
     for (size_t j = 0; j < p_.targets.size(); ++j) {
       const cd closed = j == i_ ? d.pole_closed : d.tracked_closed[k++];
       const bool gone = j < left_out_.size() && left_out_[j];
-      structural.push_back({p_.targets[j].pole, closed, !gone});
+      const bool spared = j < i_ ? !gone : j == i_ || !p_.guarded[j];
+      structural.push_back({p_.targets[j].pole, closed, spared});
     }
     for (size_t j = 0; j < p_.others.size(); ++j)
       structural.push_back({p_.others[j], d.tracked_closed[k++], false});
@@ -330,6 +339,12 @@ Result<Sweep> design_sweep(const SweepProblem& problem, const std::vector<double
     const auto t0 = Clock::now();
     // A target left out took its time too (a search that ends empty is often the longest).
     const auto leave_out = [&](std::string reason) {
+      const ValidationOptions& vo = options.validation;
+      if (!problem.guarded[i] &&
+          damping_of(tracked[i]) < spill_over_least_damping(damping_of(targets[i].pole),
+                                                            vo.spillover_retained,
+                                                            vo.damping_floor))
+        out.spared_below_rule.push_back(i);
       out.left_out.push_back({targets[i], std::move(reason)});
       left_out[i] = true;
       times.push_back({"design mode " + fmt(targets[i].frequency_hz, 3) + " Hz (left out)" + label,
@@ -693,7 +708,8 @@ SweepProblem sweep_problem(const Prepared& pre, const lti::StateSpace& sys,
           pre.targets,
           other_structural_poles(pre.split.nonrigid_poles, pre.targets, options),
           sys.inputs(),
-          judge};
+          judge,
+          std::vector<bool>(pre.targets.size(), false)};
 }
 
 }  // namespace
@@ -714,13 +730,21 @@ Result<GainSet> synthesize(const lti::StateSpace& sys, const SynthesisOptions& o
   // Sweeps: a target that a later closure pulls below the goal is designed again with its own
   // nesting margin raised by its shortfall plus damping_margin, margin_i += (target_damping -
   // zeta_i) + damping_margin (the damping_margin guess corrected per mode by the measured pull).
-  const SweepProblem problem = sweep_problem(pre, sys, options, judge);
+  SweepProblem problem = sweep_problem(pre, sys, options, judge);
   std::vector<double> margins(pre.targets.size(), options.damping_margin);
   for (int sweep = 1;; ++sweep) {
     // A fixed rho does not depend on the margin: another sweep would repeat this one.
     const bool last = options.rho || sweep >= options.max_nesting_sweeps;
     const std::string label = sweep > 1 ? " (sweep " + std::to_string(sweep) + ")" : "";
     auto done = design_sweep(problem, margins, options, label, out.times);
+    // The pass's set lies outside the envelope for a target it left out: the pass again with that
+    // target judged from the first design on. Each repeat guards one more target at least.
+    for (int repeat = 1; done.ok() && !done->spared_below_rule.empty(); ++repeat) {
+      for (size_t i : done->spared_below_rule)
+        problem.guarded[i] = true;
+      done = design_sweep(problem, margins, options,
+                          label + " (guarded " + std::to_string(repeat) + ")", out.times);
+    }
     if (!done.ok()) {
       if (sweep == 1)
         return done.error();

@@ -23,4 +23,9 @@ void add_check(Verdict& verdict, Check check) {
   verdict.checks.push_back(std::move(check));
 }
 
+double spill_over_least_damping(double zeta_open, double retained, double floor) {
+  const double kept = retained * zeta_open;
+  return zeta_open >= floor ? std::max(kept, floor) : kept;
+}
+
 }  // namespace midaas::synthesis

@@ -50,4 +50,9 @@ struct Verdict {
 // Adds a check to a verdict (valid only while every check passes).
 void add_check(Verdict& verdict, Check check);
 
+// The spill-over rule's least closed-loop damping for a structural mode that is not a target
+// (ALGORITHM.md section 10; judged by adapt/envelope/spill_over.hpp): `retained` of its open-loop
+// damping, and at least `floor` when it met the floor in open loop.
+double spill_over_least_damping(double zeta_open, double retained, double floor);
+
 }  // namespace midaas::synthesis
