@@ -52,12 +52,7 @@ Result<Comparison> compare_with_notch(const lti::StateSpace& sys, const synthesi
     mc.frequency_hz = m.target.frequency_hz;
     mc.damping_open = m.target.damping;
     mc.damping_notch = m.target.damping;
-    mc.damping_midaas = std::nan("");
-    for (const synthesis::TrackedMode& t : verdict.structural) {
-      if (std::abs(t.open - m.target.pole) <= 1e-6 * std::abs(t.open)) {
-        mc.damping_midaas = synthesis::damping_of(t.closed);
-      }
-    }
+    mc.damping_midaas = verdict.closed_damping(m.target.pole);
     c.modes.push_back(mc);
   }
   c.rigid_change_midaas = verdict.rigid_max_relative_change;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 
 #include "adapt/envelope/candidate_envelope.hpp"
 
@@ -45,6 +46,19 @@ Result<SafeDesign> design_inside_envelope(const lti::StateSpace& sys,
     for (const NominalModel& n : nominal)
       envelope_on(d.verdict, n, d.gains, options);
     d.seconds_validation += seconds_since(t0);
+    // A target designed to its goal that the later targets' closures took below it (the nesting
+    // re-sweeps did not restore it) has not met its goal in the set: its status says so.
+    for (synthesis::ModeGain& m : d.gains.modes) {
+      const double zeta = d.verdict.closed_damping(m.target.pole);
+      if (m.status == synthesis::GoalStatus::met && zeta < options.target_damping) {
+        m.status = synthesis::GoalStatus::best_safe;
+        char why[96];
+        std::snprintf(why, sizeof why,
+                      "goal met when designed; the later targets' closures took it to zeta %.3g",
+                      zeta);
+        m.binding = why;
+      }
+    }
     return {};
   };
   if (auto s = design(false); !s)

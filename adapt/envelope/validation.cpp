@@ -250,7 +250,8 @@ Result<Eigen::MatrixXd> over_inputs_of(const lti::StateSpace& other,
     return make_error(where, "inputs cannot be matched by name (the gain set names " +
                                  std::to_string(mine.size()) + " of its " +
                                  std::to_string(G_mine.rows()) + " inputs, the model " +
-                                 std::to_string(theirs.size()) + ")");
+                                 std::to_string(theirs.size()) +
+                                 "; give both models input_names, or the same input count)");
   }
   Eigen::MatrixXd G = Eigen::MatrixXd::Zero(other.inputs(), G_mine.cols());
   std::vector<bool> taken(theirs.size(), false);

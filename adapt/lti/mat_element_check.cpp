@@ -73,6 +73,16 @@ std::optional<std::string> inflate_all(std::string_view compressed) {
   return out;  // a damaged stream is still checked as far as it inflated
 }
 
+// `where` with the array's name when it has a printable one (a cell's elements have none).
+std::string with_name(std::string_view b, const Tag& name, const std::string& where) {
+  if (name.size == 0 || name.size > 63 || name.data + name.size > b.size())
+    return where;
+  const std::string_view text = b.substr(name.data, name.size);
+  const bool printable =
+      std::all_of(text.begin(), text.end(), [](char c) { return c > ' ' && c < 127; });
+  return printable ? where + " (\"" + std::string(text) + "\")" : where;
+}
+
 // One miMATRIX payload [begin, end): its element count against its bytes; the elements of a cell
 // or struct go on `pending` (a work list, not recursion: nesting depth is the file's to choose).
 Status check_matrix(std::string_view b, std::size_t begin, std::size_t end, bool swap,
@@ -86,6 +96,7 @@ Status check_matrix(std::string_view b, std::size_t begin, std::size_t end, bool
   if (!name)
     return make_error(where, "is corrupt: its array header runs past its " +
                                  std::to_string(end - begin) + " bytes");
+  const std::string named = with_name(b, *name, where);
   const std::uint32_t cls = u32(b, begin + 8, swap) & 0xFF;
   const bool container = cls == kCellClass || cls == kStructClass;
   const bool dense = cls == kCharClass || (cls >= kDoubleClass && cls <= kUint64Class);
@@ -97,18 +108,24 @@ Status check_matrix(std::string_view b, std::size_t begin, std::size_t end, bool
     const auto length = tag_at(b, at, end, swap);
     const auto names = length ? tag_at(b, length->next, end, swap) : std::nullopt;
     if (!names || length->size < 4 || u32(b, length->data, swap) == 0)
-      return make_error(where, "is corrupt: a struct's field names are missing or of length 0");
+      return make_error(named, "is corrupt: a struct's field names are missing or of length 0");
     per_element = names->size / u32(b, length->data, swap);
     at = names->next;
   }
   // A container's elements are data elements (8 bytes at least); a dense array's a byte at least
   // (MATLAB may store doubles as uint8).
   const std::size_t room = (end > at ? end - at : 0) / (container ? kSmallestElement : 1);
-  std::size_t count = per_element;
-  for (std::size_t k = 0; k < dims->size / 4; ++k) {
+  // An array with a zero dimension (n x 0: a model without disturbances) holds nothing, however
+  // large its other dimensions.
+  const std::size_t rank = dims->size / 4;
+  bool empty = false;
+  for (std::size_t k = 0; k < rank; ++k)
+    empty = empty || u32(b, dims->data + 4 * k, swap) == 0;
+  std::size_t count = empty ? 0 : per_element;
+  for (std::size_t k = 0; k < rank && !empty; ++k) {
     const std::size_t d = u32(b, dims->data + 4 * k, swap);
-    if (d != 0 && count > room / d) {
-      return make_error(where, "is corrupt: an array declares more elements than its " +
+    if (count > room / d) {
+      return make_error(named, "is corrupt: an array declares more elements than its " +
                                    std::to_string(end - begin) + " bytes can hold");
     }
     count *= d;
@@ -118,7 +135,7 @@ Status check_matrix(std::string_view b, std::size_t begin, std::size_t end, bool
     while (end - at >= 8) {
       const auto data = tag_at(b, at, end, swap);
       if (!data)
-        return make_error(where, "is corrupt: a data element runs past its array");
+        return make_error(named, "is corrupt: a data element runs past its array");
       at = data->next;
     }
     return {};
@@ -128,7 +145,7 @@ Status check_matrix(std::string_view b, std::size_t begin, std::size_t end, bool
   for (std::size_t k = 0; k < count; ++k) {
     const auto sub = tag_at(b, at, end, swap);
     if (!sub)  // libmatio reads on into whatever follows
-      return make_error(where, "is corrupt: an element of a cell or struct runs past its array");
+      return make_error(named, "is corrupt: an element of a cell or struct runs past its array");
     if (sub->type == kMiMatrix)
       pending.emplace_back(sub->data, sub->data + sub->size);
     at = sub->next;

@@ -12,14 +12,16 @@ std::string shape(const Eigen::MatrixXd& m) {
   return s.str();
 }
 
-// First non-finite entry, reported 1-based as MATLAB users read it.
-Status check_finite(const Eigen::MatrixXd& m, const char* name, const std::string& where) {
+// First non-finite or too large entry, reported 1-based as MATLAB users read it.
+Status check_entries(const Eigen::MatrixXd& m, const char* name, const std::string& where) {
   for (Eigen::Index j = 0; j < m.cols(); ++j) {
     for (Eigen::Index i = 0; i < m.rows(); ++i) {
-      if (!std::isfinite(m(i, j))) {
+      const double x = m(i, j);
+      if (!std::isfinite(x) || std::abs(x) > kLargestEntry) {
         std::ostringstream s;
-        s << name << "(" << i + 1 << "," << j + 1 << ") is " << m(i, j)
-          << " (every entry must be finite)";
+        s << name << "(" << i + 1 << "," << j + 1 << ") is " << x
+          << (std::isfinite(x) ? " (beyond 1e100: rescale the model's units)"
+                               : " (every entry must be finite)");
         return make_error(where, s.str());
       }
     }
@@ -56,7 +58,7 @@ Status validate(const StateSpace& sys, const std::string& where) {
   }
   for (const auto& [m, name] : {std::pair{&sys.A, "A"}, std::pair{&sys.B, "B"},
                                 std::pair{&sys.C, "C"}, std::pair{&sys.D, "D"}}) {
-    if (Status s = check_finite(*m, name, where); !s)
+    if (Status s = check_entries(*m, name, where); !s)
       return s;
   }
   if (!std::isfinite(sys.Ts) || sys.Ts < 0.0) {
@@ -82,7 +84,7 @@ Status validate(const Disturbances& w, const StateSpace& sys, const std::string&
                                  " outputs (Bw must be n x q, Dw p x q)");
   }
   for (const auto& [m, name] : {std::pair{&w.Bw, "Bw"}, std::pair{&w.Dw, "Dw"}}) {
-    if (Status s = check_finite(*m, name, where); !s)
+    if (Status s = check_entries(*m, name, where); !s)
       return s;
   }
   return check_names(w.names, w.count(), "disturbance_names", "disturbances", where);
@@ -94,7 +96,7 @@ Status validate_rigid_outputs(const Eigen::MatrixXd& r, const StateSpace& sys,
     return make_error(where, "rigid_outputs is " + shape(r) + " but the model has " +
                                  std::to_string(sys.C.rows()) + " outputs (it must be p x k)");
   }
-  if (Status s = check_finite(r, "rigid_outputs", where); !s)
+  if (Status s = check_entries(r, "rigid_outputs", where); !s)
     return s;
   if (rigid_output_basis(r).cols() == 0)
     return make_error(where, "rigid_outputs has no non-zero direction (" + shape(r) + ")");

@@ -10,6 +10,11 @@
 
 namespace midaas::lti {
 
+// Beyond this a model's or a record's entry overflows in products inside the eigenvalue,
+// Lyapunov and subspace solvers (a model scaled by 1e300 gave every pole as 0 with no error); no
+// physical model or record in SI units comes near it. Refused by the validators.
+inline constexpr double kLargestEntry = 1e100;
+
 struct StateSpace {
   Eigen::MatrixXd A;                      // n x n
   Eigen::MatrixXd B;                      // n x m

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "adapt/lti/mat_file.hpp"
+#include "adapt/lti/state_space.hpp"
 
 namespace midaas::ssid {
 namespace {
@@ -53,6 +54,12 @@ Status check_record(const RunRecord& r, const std::string& where) {
         if (!std::isfinite((*m)(k, c))) {
           return make_error(where, std::string(name) + " sample " + std::to_string(k + 1) +
                                        ", channel " + std::to_string(c + 1) + " is not finite");
+        }
+        if (std::abs((*m)(k, c)) > lti::kLargestEntry) {
+          std::ostringstream s;
+          s << name << " sample " << k + 1 << ", channel " << c + 1 << " is " << (*m)(k, c)
+            << " (beyond 1e100: rescale the record's units)";
+          return make_error(where, s.str());
         }
       }
     }
@@ -129,12 +136,25 @@ Result<RunRecord> read_csv(const std::filesystem::path& file, const std::string&
   std::string line;
   if (!std::getline(in, line))
     return make_error(where, "empty file (expected a header row)");
-  const auto header = split(line, ',');
-  if (header.size() < 3)
-    return make_error(where, "need a time column and at least one input and output");
+  auto header = split(line, ',');
+  if (header.size() < 3) {
+    return make_error(where, "need a time column and at least one input and output" +
+                                 std::string(line.find(';') != std::string::npos
+                                                 ? " (the header has ';': columns are separated "
+                                                   "by ',')"
+                                                 : ""));
+  }
   for (std::size_t c = 0; c < header.size(); ++c) {
-    if (header[c].empty())
+    std::string& h = header[c];
+    if (h.size() >= 2 && h.front() == '"' && h.back() == '"')  // R's write.csv quotes names
+      h = h.substr(1, h.size() - 2);
+    if (h.empty())
       return make_error(where, "header column " + std::to_string(c + 1) + " has no name");
+    const auto first = std::find(header.begin(), header.begin() + static_cast<long>(c), h);
+    if (first != header.begin() + static_cast<long>(c)) {
+      return make_error(where, "header columns " + std::to_string(first - header.begin() + 1) +
+                                   " and " + std::to_string(c + 1) + " are both named '" + h + "'");
+    }
   }
   std::vector<bool> is_input(header.size(), false);
   const auto wanted = input_list.empty() ? std::vector<std::string>{} : split(input_list, ',');

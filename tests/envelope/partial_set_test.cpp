@@ -98,6 +98,31 @@ TEST(PartialSet, ATargetLeftOutLaterKeepsTheDampingTheDesignsBeforeItWouldTake) 
   EXPECT_FALSE(d->gains.modes.empty());
 }
 
+// A target designed to its goal and then taken below it by the later targets' closures has not
+// met its goal: its status says so, as the verdict does (the console and the gain file's JSON
+// said "goal met" beside a closed-loop zeta of 0.0954; found by the foreign-model trial). With 20
+// sensors, no nesting margin and no re-sweep, the later closures pull 8 and 9.8 Hz below.
+TEST(PartialSet, AGoalPulledBelowByLaterClosuresIsNotReportedMet) {
+  test::SyntheticSpec spec;
+  spec.sensors = 20;
+  spec.seed = 1;
+  const lti::StateSpace sys = test::make_aeroelastic_model(spec);
+  SynthesisOptions o = four_targets();
+  o.damping_margin = 0.0;
+  o.max_nesting_sweeps = 1;
+  auto d = design_inside_envelope(sys, {}, {}, {}, {}, o);
+  ASSERT_TRUE(d.ok()) << d.error().message;
+  int pulled = 0;
+  for (const auto& m : d->gains.modes) {
+    const double zeta = d->verdict.closed_damping(m.target.pole);
+    EXPECT_EQ(m.status == GoalStatus::met, zeta >= o.target_damping)
+        << m.target.frequency_hz << " Hz: " << synthesis::goal_status_name(m.status) << ", zeta "
+        << zeta;
+    pulled += m.binding.find("later targets' closures") != std::string::npos;
+  }
+  EXPECT_GE(pulled, 1) << "no target was pulled below its goal here";
+}
+
 double abs_cos(const Eigen::RowVectorXd& a, const Eigen::RowVectorXd& b) {
   return std::abs(a.dot(b)) / (a.norm() * b.norm());
 }

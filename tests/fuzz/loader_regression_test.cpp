@@ -156,15 +156,34 @@ TEST(LoaderRegression, EmptyRigidOutputsIsAnErrorNotACrash) {
 }
 
 TEST(LoaderRegression, CsvRecordNeedsAdvancingTimeAndFiniteCells) {
-  // A constant time column gave Ts = 0 and passed the uniform-sampling check; strtod took "inf".
+  // A constant time column gave Ts = 0 and passed the uniform-sampling check; strtod took "inf";
+  // a 3e300 cell overflowed the identification ("singular value 1 is 0 (relative -nan)").
   for (const auto& [file, expected] :
        {std::pair{"regress_time_does_not_advance.csv", "column 'time': time does not increase"},
-        std::pair{"regress_infinite_cells.csv", "column 'aileron_cmd': not a finite number"}}) {
+        std::pair{"regress_infinite_cells.csv", "column 'aileron_cmd': not a finite number"},
+        std::pair{"regress_huge_cells.csv", "y sample 2, channel 1 is 3e+300 (beyond 1e100"}}) {
     const auto b = seed("run_csv", file);
     const auto path = scratch_file("run.csv", b.data(), b.size());
     const auto m = error_of([&] { return ssid::read_run_record(path, ""); });
     EXPECT_NE(m.find(expected), std::string::npos) << file << ": " << m;
   }
+}
+
+TEST(LoaderRegression, CsvHeaderNamesMayBeQuotedButNotRepeated) {
+  // R's write.csv quotes every name: it read as "no input columns". Two columns of one name both
+  // became channels of that name.
+  {
+    const auto b = seed("run_csv", "regress_quoted_header.csv");
+    const auto path = scratch_file("run.csv", b.data(), b.size());
+    auto rec = ssid::read_run_record(path, "");
+    ASSERT_TRUE(rec) << rec.error().message;
+    EXPECT_EQ(rec->input_names, std::vector<std::string>{"aileron_cmd"});
+    EXPECT_EQ(rec->output_names, std::vector<std::string>{"p"});
+  }
+  const auto b = seed("run_csv", "regress_duplicate_columns.csv");
+  const auto path = scratch_file("run.csv", b.data(), b.size());
+  const auto m = error_of([&] { return ssid::read_run_record(path, ""); });
+  EXPECT_NE(m.find("header columns 3 and 4 are both named 'p'"), std::string::npos) << m;
 }
 
 TEST(LoaderRegression, MatRecordChecksSampleTimeSamplesAndNames) {

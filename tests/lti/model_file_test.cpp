@@ -155,6 +155,29 @@ TEST(ModelFile, ReadsUncompressedV5AndIgnoresOtherVariables) {
   EXPECT_EQ(r->Ts, 0.01);
 }
 
+// An n x 0 variable holds nothing, however large n: it was refused as "corrupt: declares more
+// elements than its bytes can hold" (a model without disturbances, Bw n x 0 and Dw p x 0, as
+// scipy and MATLAB write it; found by the foreign-model trial).
+TEST(ModelFile, ReadsEmptyVariablesWithALargeDimension) {
+  TempDir dir;
+  for (const auto compression : {MAT_COMPRESSION_NONE, MAT_COMPRESSION_ZLIB}) {
+    const auto file = dir / "empty.mat";
+    {
+      RawMat raw(file, MAT_FT_MAT5, compression);
+      write_abcd(raw, small_model());
+      raw.matrix("notes", Eigen::MatrixXd(20, 0));
+      raw.matrix("Bw", Eigen::MatrixXd(small_model().states(), 0));
+      raw.matrix("Dw", Eigen::MatrixXd(small_model().outputs(), 0));
+    }
+    auto r = read_model(file);
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    EXPECT_EQ(r->A, small_model().A);
+    auto w = read_disturbances(file, *r);
+    ASSERT_TRUE(w.ok()) << w.error().message;
+    EXPECT_EQ(w->count(), 0);
+  }
+}
+
 TEST(ModelFile, ReadsV73HdfFile) {
   TempDir dir;
   const auto file = dir / "v73.mat";
@@ -232,6 +255,15 @@ TEST(ModelFileErrors, NanAndInf) {
     write_abcd(raw, s);
   }
   expect_error(read_model(inf), inf, {"D(2,1) is inf"});
+  // Finite but beyond what the solvers can square: every pole came out as 0, with no error.
+  s = small_model();
+  s.B(1, 0) = 3e300;
+  const auto huge = dir / "huge.mat";
+  {
+    RawMat raw(huge);
+    write_abcd(raw, s);
+  }
+  expect_error(read_model(huge), huge, {"B(2,1) is 3e+300", "rescale"});
 }
 
 TEST(ModelFileErrors, TruncatedFile) {

@@ -9,10 +9,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -89,6 +91,21 @@ void run(const IdentifyCli& cli) {
 
   if (!ends_with(cli.data, ".mat") && !ends_with(cli.data, ".csv"))
     fail(cli.data + ": unknown data format (expected .mat or .csv)", 2);
+  // What is asked of the result is checked before the identification's work, not after it.
+  if (!cli.out.empty() && !ends_with(cli.out, ".mat") && !ends_with(cli.out, ".json"))
+    fail("--out " + cli.out + ": unknown model format (expected .mat or .json)", 2);
+  for (const std::string& file : {cli.out, cli.report}) {
+    const auto folder = std::filesystem::path(file).parent_path();
+    if (!file.empty() && !folder.empty() && !std::filesystem::is_directory(folder))
+      fail(file + ": folder " + folder.string() + " does not exist", 2);
+  }
+  std::optional<lti::StateSpace> truth;
+  if (!cli.truth.empty()) {
+    auto t = lti::read_model(cli.truth);
+    if (!t)
+      fail(t.error().message, 2);
+    truth = std::move(t).value();
+  }
   auto read = ssid::read_run_record(cli.data, cli.inputs);
   if (!read)
     fail(read.error().message);
@@ -166,10 +183,7 @@ void run(const IdentifyCli& cli) {
         std::vector<double>(fit_val->vaf.data(), fit_val->vaf.data() + fit_val->vaf.size());
   }
 
-  if (!cli.truth.empty()) {
-    auto truth = lti::read_model(cli.truth);
-    if (!truth)
-      fail(truth.error().message);
+  if (truth) {
     std::printf("\ntruth %s: each truth mode and the nearest identified one\n", cli.truth.c_str());
     std::printf("%10s %8s %-10s | %10s %8s | %9s %9s\n", "f [Hz]", "zeta", "class", "f_id [Hz]",
                 "zeta_id", "df [%]", "dzeta");
@@ -214,9 +228,11 @@ void setup(CLI::App& root) {
       "identify", "Identify a discrete state-space model from a recorded run (subspace, PO-MOESP)");
   cmd->add_option("--data", cli->data, "Run record: .mat (u N x m, y N x p, Ts) or .csv")
       ->required();
-  cmd->add_option("--order", cli->order, "Model order n (0: from the singular-value gap)");
+  cmd->add_option("--order", cli->order, "Model order n (0: from the singular-value gap)")
+      ->check(CLI::Range(0L, 100000L));
   cmd->add_option("--block-rows", cli->block_rows,
-                  "Block rows s (default: see adapt/ssid/README.md)");
+                  "Block rows s (default: see adapt/ssid/README.md)")
+      ->check(CLI::Range(0L, 100000L));
   cmd->add_option("--truth", cli->truth, "Truth model: match each of its modes");
   cmd->add_option("--validation-fraction", cli->validation_fraction,
                   "Final fraction of the record held out for validation")

@@ -259,11 +259,7 @@ env::NominalModel nominal_model(const std::string& flag, const std::string& file
 void print_goal_report(const syn::GainSet& gains, const syn::Verdict& verdict) {
   std::cout << "\ndamping goals:\n";
   for (const auto& m : gains.modes) {
-    double z = std::nan("");
-    for (const auto& t : verdict.structural) {
-      if (std::abs(t.open - m.target.pole) <= 1e-6 * std::abs(t.open))
-        z = syn::damping_of(t.closed);
-    }
+    const double z = verdict.closed_damping(m.target.pole);
     std::printf("  %7.3f Hz  %-9s zeta %.4f -> %.4f", m.target.frequency_hz,
                 syn::goal_status_name(m.status), m.target.damping, z);
     if (m.status != syn::GoalStatus::met)
@@ -389,12 +385,7 @@ void run(const SynthCli& cli) {
               "zeta closed", "zeta notch", "rho", "K/L", "LQR", "notes");
   for (size_t i = 0; i < gains->modes.size(); ++i) {
     const auto& m = gains->modes[i];
-    double z_closed = std::nan("");
-    for (const auto& t : verdict.structural) {
-      if (std::abs(t.open - m.target.pole) <= 1e-6 * std::abs(t.open)) {
-        z_closed = syn::damping_of(t.closed);
-      }
-    }
+    const double z_closed = verdict.closed_damping(m.target.pole);
     std::string notes = m.design.rho_automatic ? "rho auto" : "rho fixed";
     if (m.design.blend == syn::BlendRule::modal_filter)
       notes += ", modal filter";

@@ -318,11 +318,6 @@ class ModeProblem {
 
 }  // namespace
 
-double damping_of(std::complex<double> pole) {
-  const double mag = std::abs(pole);
-  return mag > 0.0 ? -pole.real() / mag : 1.0;
-}
-
 namespace {
 
 // Index of the eigenvalue nearest to p in p's half plane, and its distance.

@@ -13,6 +13,7 @@
 #include "adapt/synthesis/design/synthesis_options.hpp"
 #include "adapt/synthesis/lqr/output_feedback_lqr.hpp"
 #include "adapt/synthesis/model/rigid_body.hpp"
+#include "adapt/synthesis/verdict/verdict.hpp"
 #include "platform/core/result.hpp"
 
 namespace midaas::synthesis {
@@ -41,8 +42,6 @@ struct ModeDesign {
   bool goal_met = true;
   std::string shortfall;
 };
-
-double damping_of(std::complex<double> pole);
 
 // What every design of one target on one loop shares, whatever rho or blend rule: the reduced
 // plant's LQR with its eigenbasis, the target's index, the blend constraints. Built once, it

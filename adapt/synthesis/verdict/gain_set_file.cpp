@@ -66,12 +66,8 @@ json gain_set_to_json(const GainSet& gains, const Verdict& verdict) {
     e["kl_converged"] = m.design.kl_converged;  // false: a stalled K/L iteration's design
     e["status"] = goal_status_name(m.status);
     // The damping the verdict found with the whole set (null when it did not track the mode).
-    json closed = nullptr;
-    for (const TrackedMode& t : verdict.structural) {
-      if (std::abs(t.open - m.target.pole) <= 1e-6 * std::abs(t.open))
-        closed = damping_of(t.closed);
-    }
-    e["damping_closed"] = closed;
+    const double closed = verdict.closed_damping(m.target.pole);
+    e["damping_closed"] = std::isnan(closed) ? json(nullptr) : json(closed);
     e["binding"] = m.binding;
     e["K"] = row(m.K.transpose());
     e["L"] = row(m.L);

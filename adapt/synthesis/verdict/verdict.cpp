@@ -1,6 +1,7 @@
 #include "adapt/synthesis/verdict/verdict.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 
 namespace midaas::synthesis {
@@ -21,6 +22,20 @@ bool Verdict::goals_met() const {
 void add_check(Verdict& verdict, Check check) {
   verdict.valid = verdict.valid && check.passed;
   verdict.checks.push_back(std::move(check));
+}
+
+double damping_of(std::complex<double> pole) {
+  const double mag = std::abs(pole);
+  return mag > 0.0 ? -pole.real() / mag : 1.0;
+}
+
+double Verdict::closed_damping(std::complex<double> open) const {
+  double z = std::nan("");
+  for (const TrackedMode& t : structural) {
+    if (std::abs(t.open - open) <= 1e-6 * std::abs(t.open))
+      z = damping_of(t.closed);
+  }
+  return z;
 }
 
 double spill_over_least_damping(double zeta_open, double retained, double floor) {

@@ -20,6 +20,9 @@ struct Check {
   std::string detail;  // "value >= limit" etc., in words
 };
 
+// -Re p / |p| (1 at the origin).
+double damping_of(std::complex<double> pole);
+
 struct TrackedMode {
   std::complex<double> open;
   std::complex<double> closed;  // followed through the gain homotopy
@@ -44,6 +47,9 @@ struct Verdict {
   std::vector<SurfaceActivityFigure> activity;  // when the model declares its actuators
   // Failed checks, one per line ("" when valid).
   std::string failures() const;
+  // The closed-loop damping of the structural mode whose open-loop pole is `open` (NaN when the
+  // verdict did not track it).
+  double closed_damping(std::complex<double> open) const;
   bool goals_met() const;
 };
 
