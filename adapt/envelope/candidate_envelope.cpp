@@ -241,6 +241,14 @@ CandidateJudgement CandidateEnvelope::judge_all(const State& state,
   if (!G.allFinite())
     return {false, "the candidate gain has NaN or Inf entries"};
   CandidateJudgement j;
+  // The verdict's bound on ||G||_2, judged here too: the search must not hand it a set it refuses
+  // for the gain norm alone (a model with inputs in small units needs large gains).
+  const double norm = G.jacobiSvd().singularValues()(0);
+  if (!(norm <= state.options.validation.max_gain_norm)) {
+    j.safe = false;
+    j.binding = "gain norm (||G||_2 = " + fmt(norm) + ", bound " +
+                fmt(state.options.validation.max_gain_norm) + ")";
+  }
   for (size_t i = 0; i < state.models.size(); ++i) {
     const Model& m = state.models[i];
     const bool design = m.rows.empty();

@@ -123,6 +123,22 @@ TEST(PartialSet, AGoalPulledBelowByLaterClosuresIsNotReportedMet) {
   EXPECT_GE(pulled, 1) << "no target was pulled below its goal here";
 }
 
+// The search judges the verdict's bound on ||G||_2 too. With the inputs in units 1e4 times
+// smaller the same design needs gains 1e4 times larger: the search handed the verdict sets it
+// then refused for the gain norm, and no set was written (the foreign-model trial, B x 1e-4).
+TEST(PartialSet, TheSearchStaysWithinTheGainNormBound) {
+  lti::StateSpace sys = test::make_aeroelastic_model({});
+  sys.B *= 1e-4;
+  auto d = design_inside_envelope(sys, {}, {}, {}, {}, four_targets());
+  ASSERT_TRUE(d.ok()) << d.error().message;
+  EXPECT_TRUE(d->verdict.valid) << d->verdict.failures();
+  EXPECT_LE(d->verdict.gain_norm, four_targets().validation.max_gain_norm);
+  const bool bound = std::any_of(d->gains.modes.begin(), d->gains.modes.end(), [](const auto& m) {
+    return m.binding.find("gain norm") != std::string::npos;
+  });
+  EXPECT_TRUE(bound) << "the gain norm bound did not bind here";
+}
+
 double abs_cos(const Eigen::RowVectorXd& a, const Eigen::RowVectorXd& b) {
   return std::abs(a.dot(b)) / (a.norm() * b.norm());
 }
