@@ -22,7 +22,7 @@ SpillOver spill_over(const std::vector<synthesis::TrackedMode>& modes, const Spi
     const double z = -t.closed.real() / std::abs(t.closed);
     const double need = required_damping(z0, rule);
     ++out.judged;
-    const double margin = z - need;
+    const double margin = z - need + synthesis::kDampingRoundoff;
     if (!(margin >= out.worst_margin)) {  // a NaN pole is the worst there is
       out.worst_margin = std::isnan(margin) ? -std::numeric_limits<double>::infinity() : margin;
       std::ostringstream s;

@@ -45,9 +45,17 @@ TEST(SpillOver, TheWorstModeIsNamedAndTargetsAreNotJudged) {
   const SpillOver s = spill_over(
       {moved(5.6, 0.02, 0.001, true), moved(13.0, 0.026, 0.0175), moved(11.2, 0.03, 0.019)}, rule);
   EXPECT_EQ(s.judged, 2);
-  EXPECT_NEAR(s.worst_margin, 0.019 - 0.02, 1e-12);
+  EXPECT_NEAR(s.worst_margin, 0.019 - 0.02 + synthesis::kDampingRoundoff, 1e-12);
   EXPECT_NE(s.worst.find("11.2 Hz"), std::string::npos) << s.worst;
   EXPECT_LT(spill_over({moved(5.6, 0.02, 0.001, true)}, rule, true).worst_margin, 0.0);
+}
+
+// A mode the set leaves where it was, exactly at the floor, passes whatever the last bit of its
+// closed-loop damping (the search's judge refused such a set under qemu-aarch64: margin -4e-16).
+TEST(SpillOver, AModeLeftAtTheFloorPassesDespiteRoundoff) {
+  const SpillOverRule rule;
+  EXPECT_GE(spill_over({moved(8.0, 0.015, 0.015 - 4e-16)}, rule).worst_margin, 0.0);
+  EXPECT_LT(spill_over({moved(8.0, 0.015, 0.015 - 1e-6)}, rule).worst_margin, 0.0);
 }
 
 TEST(SpillOver, BothNumbersAreOptions) {

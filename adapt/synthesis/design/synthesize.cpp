@@ -341,9 +341,9 @@ Result<Sweep> design_sweep(const SweepProblem& problem, const std::vector<double
     const auto leave_out = [&](std::string reason) {
       const ValidationOptions& vo = options.validation;
       if (!problem.guarded[i] &&
-          damping_of(tracked[i]) < spill_over_least_damping(damping_of(targets[i].pole),
-                                                            vo.spillover_retained,
-                                                            vo.damping_floor))
+          damping_of(tracked[i]) + kDampingRoundoff <
+              spill_over_least_damping(damping_of(targets[i].pole), vo.spillover_retained,
+                                       vo.damping_floor))
         out.spared_below_rule.push_back(i);
       out.left_out.push_back({targets[i], std::move(reason)});
       left_out[i] = true;

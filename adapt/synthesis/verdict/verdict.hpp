@@ -60,5 +60,8 @@ void add_check(Verdict& verdict, Check check);
 // (ALGORITHM.md section 10; judged by adapt/envelope/spill_over.hpp): `retained` of its open-loop
 // damping, and at least `floor` when it met the floor in open loop.
 double spill_over_least_damping(double zeta_open, double retained, double floor);
+// Roundoff in a closed-loop damping, allowed by the spill-over rule: a mode the set leaves
+// exactly at the floor passes (it failed by 4e-16 under qemu-aarch64's arithmetic).
+inline constexpr double kDampingRoundoff = 1e-10;
 
 }  // namespace midaas::synthesis
