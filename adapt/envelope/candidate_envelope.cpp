@@ -4,6 +4,7 @@
 #include <cmath>
 #include <mutex>
 #include <sstream>
+#include <utility>
 
 #include "adapt/envelope/rank_one_activity.hpp"
 #include "adapt/envelope/spill_over.hpp"
@@ -175,16 +176,51 @@ Result<CandidateEnvelope> CandidateEnvelope::create(const lti::StateSpace& sys,
 }
 
 // Every bound is evaluated (the fronts want the margins); the first that fails is the binding one.
+// Except on the design model: there the search's figures need no eigenvalue problem (spill-over
+// on the tracked poles, the activity from a Lyapunov solve), so they come first, and a candidate
+// whose figures put it outside the envelope is refused without the closed loop's eigenvalues (the
+// search judges many such candidates; the eigenvalue problem was two thirds of each judgement).
+// An activity that cannot be evaluated (an unstable loop has none) waits for the stability check.
 void CandidateEnvelope::judge_model(CandidateJudgement& j, const State& state, const Model& m,
                                     const Eigen::MatrixXd& G,
                                     const std::vector<TrackedMode>* tracked, double rigid_tolerance,
                                     const std::function<ActivityFigures()>& activity) {
   const synthesis::ValidationOptions& vo = state.options.validation;
-  auto fail = [&j](std::string why) {
+  bool refused = false;  // by a bound of this model
+  auto fail = [&j, &refused](std::string why) {
     if (j.safe)
       j.binding = std::move(why);
     j.safe = false;
+    refused = true;
   };
+  auto judge_spill_over = [&](const std::vector<TrackedMode>& matched) {
+    const SpillOver spill =
+        spill_over(matched, {vo.spillover_retained, vo.damping_floor}, tracked == nullptr);
+    j.spill_margin = std::min(j.spill_margin, spill.worst_margin);
+    if (spill.worst_margin < 0.0)
+      fail("spill-over" + m.label + " " + spill.worst);
+  };
+  auto judge_activity = [&](const ActivityFigures& figures) {
+    if (!figures)
+      return fail("surface activity" + m.label + ": " + figures.error().message);
+    const ActivityMargin a = activity_share(*figures, vo.activity_sigmas);
+    j.activity_share = std::max(j.activity_share, a.worst_share);
+    j.activity_bound = vo.activity_authority_share;
+    if (a.worst_share > vo.activity_authority_share) {
+      fail("surface activity" + m.label + " (" + a.binding + " " + fmt(100.0 * a.worst_share) +
+           " % of authority)");
+    }
+  };
+  std::optional<ActivityFigures> figures;
+  if (m.activity)
+    figures = activity ? activity() : m.activity->evaluate(G);
+  if (tracked) {
+    judge_spill_over(*tracked);
+    if (figures && figures->ok())
+      judge_activity(*std::exchange(figures, std::nullopt));
+    if (refused)
+      return;
+  }
   auto cl = synthesis::close_loop(m.sys, G);
   if (!cl)
     return fail("closed loop" + m.label + ": " + cl.error().message);
@@ -198,13 +234,8 @@ void CandidateEnvelope::judge_model(CandidateJudgement& j, const State& state, c
     fail("stability" + m.label + " (abscissa " + fmt(poles.nonrigid_abscissa) + ")");
   if (poles.rigid_max_relative_change > rigid_tolerance)
     fail("rigid-body poles" + m.label + " (" + fmt(poles.rigid_max_relative_change) + ")");
-  const std::vector<TrackedMode> matched =
-      tracked ? *tracked : match_by_proximity(m.structural, *closed);
-  const SpillOver spill =
-      spill_over(matched, {vo.spillover_retained, vo.damping_floor}, tracked == nullptr);
-  j.spill_margin = std::min(j.spill_margin, spill.worst_margin);
-  if (spill.worst_margin < 0.0)
-    fail("spill-over" + m.label + " " + spill.worst);
+  if (!tracked)
+    judge_spill_over(match_by_proximity(m.structural, *closed));
   if (!state.margin_grid.empty()) {  // on every model, as the verdict (envelope_on) checks them
     for (Eigen::Index k = 0; k < G.rows(); ++k) {
       if (G.row(k).norm() == 0.0)
@@ -219,18 +250,8 @@ void CandidateEnvelope::judge_model(CandidateJudgement& j, const State& state, c
         fail("phase margin " + name + " (" + fmt(margins->phase_margin_deg) + " deg)");
     }
   }
-  if (m.activity) {
-    auto figures = activity ? activity() : m.activity->evaluate(G);
-    if (!figures)
-      return fail("surface activity" + m.label + ": " + figures.error().message);
-    const ActivityMargin a = activity_share(*figures, vo.activity_sigmas);
-    j.activity_share = std::max(j.activity_share, a.worst_share);
-    j.activity_bound = vo.activity_authority_share;
-    if (a.worst_share > vo.activity_authority_share) {
-      fail("surface activity" + m.label + " (" + a.binding + " " + fmt(100.0 * a.worst_share) +
-           " % of authority)");
-    }
-  }
+  if (figures)
+    judge_activity(*figures);
 }
 
 CandidateJudgement CandidateEnvelope::judge_all(const State& state,

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <mutex>
 #include <numbers>
 #include <optional>
 #include <sstream>
@@ -338,6 +340,14 @@ std::pair<Eigen::Index, double> nearest_pole(const Eigenbasis& eb, cd p) {
 
 }  // namespace
 
+// The modal filter's blends of one set-up, built by the first design that uses them (a fit that
+// meets the goal never does) and shared by every rho after it.
+struct IsolatedBlends {
+  std::once_flag built;
+  std::optional<Result<BlendPair>> pair;
+  double ridge = 0.0;  // the blend_ridge they were built with
+};
+
 // What both blend rules design on: the reduced plant's solver, the target's index, the blend
 // constraints (so blend_rule auto builds them once for the fit and the modal filter).
 struct ModeSetup {
@@ -346,6 +356,7 @@ struct ModeSetup {
   Eigen::Index k = 0;
   OutputBlend blend;
   std::string where;  // "mode <target> Hz"
+  std::unique_ptr<IsolatedBlends> isolated = std::make_unique<IsolatedBlends>();
 };
 
 namespace {
@@ -395,10 +406,18 @@ Result<ModeDesign> design_with(const ModeSetup& setup, BlendRule rule, const lti
   std::optional<BlendPair> isolated;
   if (rule == BlendRule::modal_filter) {
     // Leakage weight of each other mode: its modal controllability |y_j B| (scale-free with x_j).
-    const Eigenbasis& b = lqr.basis();
-    const Eigen::VectorXd weight = lqr.modal_B().rowwise().norm();
-    auto pair = setup.blend.isolate(split.W.cast<cd>() * b.X, k, b.partner[size_t(k)], weight,
-                                    options.blend_ridge);
+    auto isolate = [&] {
+      const Eigenbasis& b = lqr.basis();
+      const Eigen::VectorXd weight = lqr.modal_B().rowwise().norm();
+      return setup.blend.isolate(split.W.cast<cd>() * b.X, k, b.partner[size_t(k)], weight,
+                                 options.blend_ridge);
+    };
+    IsolatedBlends& built = *setup.isolated;
+    std::call_once(built.built, [&] {
+      built.pair = isolate();
+      built.ridge = options.blend_ridge;
+    });
+    const Result<BlendPair> pair = built.ridge == options.blend_ridge ? *built.pair : isolate();
     if (!pair.ok())
       return make_error(where, pair.error().message);
     isolated = pair.value();
@@ -668,7 +687,8 @@ Result<ModeDesign> design_mode(const lti::StateSpace& sys, const std::vector<Eig
 Result<ModeDesign> design_mode(const PreparedMode& prepared, const lti::StateSpace& sys,
                                const RigidBodySplit& split,
                                const std::vector<std::complex<double>>& track,
-                               const SynthesisOptions& options) {
+                               const SynthesisOptions& options,
+                               std::optional<ModeDesign>* other_family) {
   const ModeSetup* setup = prepared.setup_.get();
   const std::string& where = setup->where;
   if (options.blend_rule != BlendRule::automatic)
@@ -681,10 +701,16 @@ Result<ModeDesign> design_mode(const PreparedMode& prepared, const lti::StateSpa
   auto filtered = design_with(*setup, BlendRule::modal_filter, sys, split, track, options, where);
   // Short of the goal with both: the one that damps more.
   if (filtered.ok() && (!fitted.ok() || filtered->goal_met ||
-                        damping_of(filtered->pole_closed) > damping_of(fitted->pole_closed)))
+                        damping_of(filtered->pole_closed) > damping_of(fitted->pole_closed))) {
+    if (other_family && fitted.ok())
+      *other_family = std::move(fitted.value());
     return filtered;
-  if (fitted.ok())
+  }
+  if (fitted.ok()) {
+    if (other_family && filtered.ok())
+      *other_family = std::move(filtered.value());
     return fitted;
+  }
   // Both messages already start with the mode ("mode 9.802 Hz: ..."): name it once.
   std::string second = filtered.error().message;
   if (const std::string prefix = where + ": "; second.rfind(prefix, 0) == 0)

@@ -5,6 +5,7 @@
 #include <Eigen/Dense>
 #include <complex>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -60,7 +61,7 @@ class PreparedMode {
   friend Result<ModeDesign> design_mode(const PreparedMode&, const lti::StateSpace&,
                                         const RigidBodySplit&,
                                         const std::vector<std::complex<double>>&,
-                                        const SynthesisOptions&);
+                                        const SynthesisOptions&, std::optional<ModeDesign>*);
   std::shared_ptr<const ModeSetup> setup_;
 };
 
@@ -73,9 +74,12 @@ Result<ModeDesign> design_mode(const lti::StateSpace& sys, const std::vector<Eig
                                const std::vector<std::complex<double>>& track,
                                const SynthesisOptions& options);
 // The same on a set-up made by PreparedMode::create for that sys, inputs, split and target.
+// other_family (if given): with blend_rule automatic, the design of the blend family it did not
+// choose when it designed that one too (a search that finds the chosen one unsafe tries it next).
 Result<ModeDesign> design_mode(const PreparedMode& prepared, const lti::StateSpace& sys,
                                const RigidBodySplit& split,
                                const std::vector<std::complex<double>>& track,
-                               const SynthesisOptions& options);
+                               const SynthesisOptions& options,
+                               std::optional<ModeDesign>* other_family = nullptr);
 
 }  // namespace midaas::synthesis

@@ -122,7 +122,7 @@ class TargetSearch {
         return prepared.error();
       prepared_ = std::move(prepared.value());
     }
-    auto design = design_mode(*prepared_, current_, p_.split, track_, o);
+    auto design = designed(o, rho, blend);
     if (!design.ok())
       return design.error();
     JudgedDesign out{std::move(design.value()), {}};
@@ -132,6 +132,20 @@ class TargetSearch {
   }
 
  private:
+  // The design at rho (blend unset: the automatic rule), or the one of this family that the
+  // automatic rule designed at this rho and did not choose.
+  Result<ModeDesign> designed(const SynthesisOptions& o, std::optional<double> rho,
+                              std::optional<BlendRule> blend) const {
+    if (blend && other_family_ && other_family_->first == rho &&
+        other_family_->second.blend == *blend)
+      return std::move(std::exchange(other_family_, std::nullopt)->second);
+    std::optional<ModeDesign> other;
+    auto design = design_mode(*prepared_, current_, p_.split, track_, o, blend ? nullptr : &other);
+    if (other)
+      other_family_.emplace(rho, std::move(*other));
+    return design;
+  }
+
   CandidateJudgement judge(const ModeDesign& d) const {
     Eigen::VectorXd K = Eigen::VectorXd::Zero(p_.model.B.cols());
     for (size_t j = 0; j < p_.inputs.size(); ++j)
@@ -160,6 +174,9 @@ class TargetSearch {
   std::vector<cd> track_;
   // The target's set-up on this loop, shared by every rho the search probes.
   mutable std::optional<PreparedMode> prepared_;
+  // The blend family the automatic rule designed at a rho and did not choose: what the first call
+  // for that family at that rho gets (the same design).
+  mutable std::optional<std::pair<std::optional<double>, ModeDesign>> other_family_;
 };
 
 // The figure a search for the best safe design interpolates to find where the envelope is met: the
