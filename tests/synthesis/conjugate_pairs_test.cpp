@@ -77,15 +77,22 @@ TEST(ConjugatePairs, DiagonalProductsOnTheRealFormAreTheRealFormsOfTheComplexPro
   Eigen::MatrixXd R, expected;
   cp.to_real(M, R);
 
-  Eigen::MatrixXd rows = R;
-  cp.scale_rows(w, rows);
+  const Eigen::VectorXcd none;
+  Eigen::MatrixXd rows;
+  cp.scale(w, R, none, rows);
   cp.to_real(Eigen::MatrixXcd(w.asDiagonal() * M), expected);
   EXPECT_LT((rows - expected).norm(), 1e-10 * expected.norm());
 
-  Eigen::MatrixXd cols = R;
-  cp.scale_cols(w, cols);
+  Eigen::MatrixXd cols;
+  cp.scale(none, R, w, cols);
   cp.to_real(Eigen::MatrixXcd(M * w.asDiagonal()), expected);
   EXPECT_LT((cols - expected).norm(), 1e-10 * expected.norm());
+
+  const Eigen::VectorXcd v = (Eigen::RowVectorXd::Random(9).cast<cd>() * eb.X).transpose();
+  Eigen::MatrixXd both;
+  cp.scale(w, R, v, both);
+  cp.to_real(Eigen::MatrixXcd(w.asDiagonal() * M * v.asDiagonal()), expected);
+  EXPECT_LT((both - expected).norm(), 1e-10 * expected.norm());
 
   Eigen::MatrixXd sum = R;
   cp.add_diagonal(w, sum);

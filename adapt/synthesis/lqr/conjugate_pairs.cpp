@@ -1,6 +1,7 @@
 #include "adapt/synthesis/lqr/conjugate_pairs.hpp"
 
 #include <numbers>
+#include <vector>
 
 namespace midaas::synthesis {
 namespace {
@@ -49,43 +50,121 @@ Eigen::VectorXcd ConjugatePairs::from_real(const Eigen::VectorXd& r) const {
   return z;
 }
 
-void ConjugatePairs::scale_rows(const Eigen::VectorXcd& w, Eigen::MatrixXd& R) const {
-  // Column by column (contiguous in column-major storage).
-  for (Eigen::Index j = 0; j < R.cols(); ++j) {
-    double* col = R.col(j).data();
-    for (size_t k = 0; k < first_.size(); ++k) {
-      const Eigen::Index a = first_[k];
-      const double c = w(a).real();
-      if (!pair_[k]) {
-        col[a] *= c;
+namespace {
+
+// Per block (ConjugatePairs' order) the rotation [[c, -s], [s, c]] of D_w (s unused on a real
+// eigenvalue).
+struct Rotation {
+  double c, s;
+};
+
+// out <- D_x R D_y block by block (each 1 x 1, 2 x 1, 1 x 2 or 2 x 2): first the rows' rotation,
+// then the columns' (the arithmetic of two passes, in one).
+template <bool kRows, bool kCols>
+void scale_blocks(const std::vector<Eigen::Index>& first, const std::vector<char>& pair,
+                  const std::vector<Rotation>& x, const Eigen::MatrixXd& R,
+                  const std::vector<Rotation>& y, Eigen::MatrixXd& out) {
+  const size_t blocks = first.size();
+  for (size_t kc = 0; kc < blocks; ++kc) {
+    const Eigen::Index b = first[kc];
+    const double* r0 = R.col(b).data();
+    double* o0 = out.col(b).data();
+    if (!pair[kc]) {
+      for (size_t kr = 0; kr < blocks; ++kr) {
+        const Eigen::Index a = first[kr];
+        double p = r0[a];
+        if (!pair[kr]) {
+          if constexpr (kRows)
+            p *= x[kr].c;
+          if constexpr (kCols)
+            p *= y[kc].c;
+          o0[a] = p;
+          continue;
+        }
+        double r = r0[a + 1];
+        if constexpr (kRows) {
+          const double c = x[kr].c, s = x[kr].s, p1 = c * p - s * r, r1 = s * p + c * r;
+          p = p1;
+          r = r1;
+        }
+        if constexpr (kCols) {
+          p *= y[kc].c;
+          r *= y[kc].c;
+        }
+        o0[a] = p;
+        o0[a + 1] = r;
+      }
+      continue;
+    }
+    const double* r1c = R.col(b + 1).data();
+    double* o1 = out.col(b + 1).data();
+    for (size_t kr = 0; kr < blocks; ++kr) {
+      const Eigen::Index a = first[kr];
+      double p = r0[a], q = r1c[a];
+      if (!pair[kr]) {
+        if constexpr (kRows) {
+          p *= x[kr].c;
+          q *= x[kr].c;
+        }
+        if constexpr (kCols) {
+          const double c = y[kc].c, s = y[kc].s, p1 = c * p + s * q, q1 = c * q - s * p;
+          p = p1;
+          q = q1;
+        }
+        o0[a] = p;
+        o1[a] = q;
         continue;
       }
-      const double s = w(a).imag(), x = col[a], y = col[a + 1];
-      col[a] = c * x - s * y;
-      col[a + 1] = s * x + c * y;
+      double r = r0[a + 1], t = r1c[a + 1];
+      if constexpr (kRows) {
+        const double c = x[kr].c, s = x[kr].s;
+        const double p1 = c * p - s * r, r1 = s * p + c * r;
+        const double q1 = c * q - s * t, t1 = s * q + c * t;
+        p = p1;
+        r = r1;
+        q = q1;
+        t = t1;
+      }
+      if constexpr (kCols) {
+        const double c = y[kc].c, s = y[kc].s;
+        const double p1 = c * p + s * q, q1 = c * q - s * p;
+        const double r1 = c * r + s * t, t1 = c * t - s * r;
+        p = p1;
+        q = q1;
+        r = r1;
+        t = t1;
+      }
+      o0[a] = p;
+      o0[a + 1] = r;
+      o1[a] = q;
+      o1[a + 1] = t;
     }
   }
 }
 
-void ConjugatePairs::scale_cols(const Eigen::VectorXcd& w, Eigen::MatrixXd& R) const {
-  const Eigen::Index m = R.rows();
-  for (size_t k = 0; k < first_.size(); ++k) {
-    const Eigen::Index a = first_[k];
-    const double c = w(a).real();
-    double* x = R.col(a).data();
-    if (!pair_[k]) {
-      for (Eigen::Index i = 0; i < m; ++i)
-        x[i] *= c;
-      continue;
-    }
-    const double s = w(a).imag();
-    double* y = R.col(a + 1).data();
-    for (Eigen::Index i = 0; i < m; ++i) {
-      const double xi = x[i], yi = y[i];
-      x[i] = c * xi + s * yi;
-      y[i] = c * yi - s * xi;
-    }
-  }
+}  // namespace
+
+void ConjugatePairs::scale(const Eigen::VectorXcd& x, const Eigen::MatrixXd& R,
+                           const Eigen::VectorXcd& y, Eigen::MatrixXd& out) const {
+  auto rotations = [this](const Eigen::VectorXcd& w) {
+    std::vector<Rotation> r;
+    if (w.size() == 0)
+      return r;
+    r.reserve(first_.size());
+    for (const Eigen::Index a : first_)
+      r.push_back({w(a).real(), w(a).imag()});
+    return r;
+  };
+  const std::vector<Rotation> rx = rotations(x), ry = rotations(y);
+  out.resize(R.rows(), R.cols());
+  if (rx.empty() && ry.empty())
+    out = R;
+  else if (ry.empty())
+    scale_blocks<true, false>(first_, pair_, rx, R, ry, out);
+  else if (rx.empty())
+    scale_blocks<false, true>(first_, pair_, rx, R, ry, out);
+  else
+    scale_blocks<true, true>(first_, pair_, rx, R, ry, out);
 }
 
 void ConjugatePairs::add_diagonal(const Eigen::VectorXcd& w, Eigen::MatrixXd& R) const {

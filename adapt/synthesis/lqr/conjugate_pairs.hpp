@@ -29,8 +29,10 @@ class ConjugatePairs {
   // Products with the real form D_w = U diag(w) U^H of a pair-structured diagonal (per pair the
   // block [[Re w, -Im w], [Im w, Re w]], Re w on a real eigenvalue): the real form of
   // diag(x) M diag(y) is D_x (U M U^H) D_y, O(n^2) real work on a real form computed once.
-  void scale_rows(const Eigen::VectorXcd& w, Eigen::MatrixXd& R) const;    // R <- D_w R
-  void scale_cols(const Eigen::VectorXcd& w, Eigen::MatrixXd& R) const;    // R <- R D_w
+  // out <- D_x R D_y in one pass over R (x or y empty: no scaling on that side); out is resized
+  // and must not be R.
+  void scale(const Eigen::VectorXcd& x, const Eigen::MatrixXd& R, const Eigen::VectorXcd& y,
+             Eigen::MatrixXd& out) const;
   void add_diagonal(const Eigen::VectorXcd& w, Eigen::MatrixXd& R) const;  // R <- R + D_w
 
  private:

@@ -84,12 +84,10 @@ OutputFeedbackLqr::FastTerms OutputFeedbackLqr::fast_terms(const Eigen::RowVecto
   t.Hg = (shift != 0.0 ? t.H_shifted : H_) * t.g;
   if (shift != 0.0) {
     pairs_.to_real(t.cauchy_shifted, t.cauchy_real_shifted);
-    t.g_cauchy_real = t.cauchy_real_shifted;
     pi_real_forms(t.cauchy_shifted, t.H_shifted, t.cauchy_pi_real_shifted, t.H_pi_real_shifted);
-  } else {
-    t.g_cauchy_real = cauchy_real_;
   }
-  pairs_.scale_rows(t.g, t.g_cauchy_real);
+  pairs_.scale(t.g, shift != 0.0 ? t.cauchy_real_shifted : cauchy_real_, {}, t.minus_g_cauchy_real);
+  t.minus_g_cauchy_real = -t.minus_g_cauchy_real;
   return t;
 }
 
@@ -118,9 +116,9 @@ CostEvaluation OutputFeedbackLqr::evaluate_fast(const FastTerms& t, const Eigen:
   const Eigen::VectorXcd d = Eigen::VectorXcd::Ones(n) - cauchy_times(gf);
   // M = diag(d) - diag(g) C diag(f) and the right-hand sides have the conjugate-pair structure:
   // solve in the real form R = U M U^H (M^T v = b is R^T (U conj(v)) = U conj(b)), here
-  // D_d - (D_g C_r) D_f with D_g C_r fixed during the descent (ConjugatePairs::scale_rows).
-  Eigen::MatrixXd R = -t.g_cauchy_real;
-  pairs_.scale_cols(f, R);
+  // D_d - (D_g C_r) D_f with D_g C_r fixed during the descent (FastTerms).
+  Eigen::MatrixXd R;
+  pairs_.scale({}, t.minus_g_cauchy_real, f, R);
   pairs_.add_diagonal(d, R);
   const lapack_int nn = static_cast<lapack_int>(n);
   std::vector<lapack_int> pivots(static_cast<size_t>(n));
@@ -141,10 +139,13 @@ CostEvaluation OutputFeedbackLqr::evaluate_fast(const FastTerms& t, const Eigen:
   // so the real form is D_f (C Pi)_r D_conj(v) plus its transpose minus (H Pi)_r.
   const Eigen::MatrixXd& CPi = t.shift != 0.0 ? t.cauchy_pi_real_shifted : cauchy_pi_real_;
   const Eigen::MatrixXd& HPi = t.shift != 0.0 ? t.H_pi_real_shifted : H_pi_real_;
-  Eigen::MatrixXd T = CPi;
-  pairs_.scale_rows(f, T);
-  pairs_.scale_cols(v.conjugate(), T);
-  R = T + T.transpose() - HPi;
+  Eigen::MatrixXd T;
+  pairs_.scale(f, CPi, v.conjugate(), T);
+  // The lower triangle only: all that the Cholesky reads.
+  for (Eigen::Index j = 0; j < n; ++j) {
+    for (Eigen::Index i = j; i < n; ++i)
+      R(i, j) = T(i, j) + T(j, i) - HPi(i, j);
+  }
   if (LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'L', nn, R.data(), nn) != 0)
     return e;
 

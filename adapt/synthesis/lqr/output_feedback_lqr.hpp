@@ -74,7 +74,7 @@ class OutputFeedbackLqr {
     Eigen::MatrixXd cauchy_real_shifted, cauchy_pi_real_shifted, H_pi_real_shifted;  // likewise
     Eigen::VectorXcd g;                                                              // (c X)'
     Eigen::VectorXcd Hg;                                                             // H g
-    Eigen::MatrixXd g_cauchy_real;  // real form of diag(g) C
+    Eigen::MatrixXd minus_g_cauchy_real;  // real form of -diag(g) C
   };
   FastTerms fast_terms(const Eigen::RowVectorXd& c, double shift) const;
   CostEvaluation evaluate_fast(const FastTerms& t, const Eigen::VectorXd& K, double rho) const;
