@@ -31,7 +31,13 @@ struct Split {
     return out;
   }
   Eigen::MatrixXcd congruence(const Eigen::MatrixXd& N) const {  // Y N Y^H, N real
-    const Eigen::MatrixXd a = re * N, b = im * N;
+    return product(re * N, im * N);
+  }
+  Eigen::MatrixXcd gram() const { return product(re, im); }  // Y Y^H
+
+ private:
+  // (a + j b) Y^H for the real and imaginary parts a, b of Y N.
+  Eigen::MatrixXcd product(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) const {
     Eigen::MatrixXcd out(re.rows(), re.rows());
     out.real() = a * re.transpose() + b * im.transpose();
     out.imag() = b * re.transpose() - a * im.transpose();
@@ -112,7 +118,7 @@ Result<std::optional<RankOneActivity>> RankOneActivity::create(const SurfaceActi
   out.hZ_ = Y.times(Bp0 * W.asDiagonal() * q.Z.transpose());
   out.ZWZt_ = q.Z * W.asDiagonal() * q.Z.transpose();
   out.P0_ = out.cauchy_.cwiseProduct(Y.congruence(Bp0 * W.asDiagonal() * Bp0.transpose()));
-  out.S0_ = out.cauchy_.cwiseProduct(Y.congruence(Eigen::MatrixXd::Identity(np, np)));
+  out.S0_ = out.cauchy_.cwiseProduct(Y.gram());
   out.Xhe_ = Xt.times(q.actuator_rows.leftCols(np).transpose()).conjugate();
   return std::optional<RankOneActivity>{std::move(out)};
 }
