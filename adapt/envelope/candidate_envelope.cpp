@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <mutex>
-#include <sstream>
 #include <utility>
 
 #include "adapt/envelope/rank_one_activity.hpp"
@@ -11,20 +10,15 @@
 #include "adapt/synthesis/model/closed_loop.hpp"
 #include "adapt/synthesis/model/eigenbasis.hpp"
 #include "adapt/synthesis/model/frequency_response.hpp"
+#include "adapt/synthesis/verdict/report_text.hpp"
 
 namespace midaas::envelope {
 namespace {
 
 using cd = std::complex<double>;
 using synthesis::CandidateJudgement;
+using synthesis::significant;
 using synthesis::TrackedMode;
-
-std::string fmt(double v) {
-  std::ostringstream s;
-  s.precision(4);
-  s << v;
-  return s.str();
-}
 
 // Each open-loop structural pole's nearest unused closed-loop pole of positive frequency.
 std::vector<TrackedMode> match_by_proximity(const std::vector<cd>& open,
@@ -207,8 +201,8 @@ void CandidateEnvelope::judge_model(CandidateJudgement& j, const State& state, c
     j.activity_share = std::max(j.activity_share, a.worst_share);
     j.activity_bound = vo.activity_authority_share;
     if (a.worst_share > vo.activity_authority_share) {
-      fail("surface activity" + m.label + " (" + a.binding + " " + fmt(100.0 * a.worst_share) +
-           " % of authority)");
+      fail("surface activity" + m.label + " (" + a.binding + " " +
+           significant(100.0 * a.worst_share) + " % of authority)");
     }
   };
   std::optional<ActivityFigures> figures;
@@ -231,9 +225,9 @@ void CandidateEnvelope::judge_model(CandidateJudgement& j, const State& state, c
   if (poles.nonrigid == 0)
     fail("stability" + m.label + ": no pole outside the rigid-body radius");
   else if (!(poles.nonrigid_abscissa <= -vo.stability_margin))
-    fail("stability" + m.label + " (abscissa " + fmt(poles.nonrigid_abscissa) + ")");
+    fail("stability" + m.label + " (abscissa " + significant(poles.nonrigid_abscissa) + ")");
   if (poles.rigid_max_relative_change > rigid_tolerance)
-    fail("rigid-body poles" + m.label + " (" + fmt(poles.rigid_max_relative_change) + ")");
+    fail("rigid-body poles" + m.label + " (" + significant(poles.rigid_max_relative_change) + ")");
   if (!tracked)
     judge_spill_over(match_by_proximity(m.structural, *closed));
   if (!state.margin_grid.empty()) {  // on every model, as the verdict (envelope_on) checks them
@@ -245,9 +239,9 @@ void CandidateEnvelope::judge_model(CandidateJudgement& j, const State& state, c
       if (!margins)
         fail("margins " + name + ": " + margins.error().message);
       else if (!(margins->gain_margin_db >= vo.gain_margin_db))
-        fail("gain margin " + name + " (" + fmt(margins->gain_margin_db) + " dB)");
+        fail("gain margin " + name + " (" + significant(margins->gain_margin_db) + " dB)");
       else if (!(margins->phase_margin_deg >= vo.phase_margin_deg))
-        fail("phase margin " + name + " (" + fmt(margins->phase_margin_deg) + " deg)");
+        fail("phase margin " + name + " (" + significant(margins->phase_margin_deg) + " deg)");
     }
   }
   if (figures)
@@ -264,11 +258,11 @@ CandidateJudgement CandidateEnvelope::judge_all(const State& state,
   CandidateJudgement j;
   // The verdict's bound on ||G||_2, judged here too: the search must not hand it a set it refuses
   // for the gain norm alone (a model with inputs in small units needs large gains).
-  const double norm = G.jacobiSvd().singularValues()(0);
+  const double norm = synthesis::gain_norm_of(G);
   if (!(norm <= state.options.validation.max_gain_norm)) {
     j.safe = false;
-    j.binding = "gain norm (||G||_2 = " + fmt(norm) + ", bound " +
-                fmt(state.options.validation.max_gain_norm) + ")";
+    j.binding = "gain norm (||G||_2 = " + significant(norm) + ", bound " +
+                significant(state.options.validation.max_gain_norm) + ")";
   }
   for (size_t i = 0; i < state.models.size(); ++i) {
     const Model& m = state.models[i];

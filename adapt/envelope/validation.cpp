@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numbers>
-#include <sstream>
 
 #include "adapt/envelope/spill_over.hpp"
 #include "adapt/envelope/surface_activity.hpp"
@@ -12,6 +10,7 @@
 #include "adapt/synthesis/model/closed_loop.hpp"
 #include "adapt/synthesis/model/eigenbasis.hpp"
 #include "adapt/synthesis/model/pole_tracking.hpp"
+#include "adapt/synthesis/verdict/report_text.hpp"
 
 namespace midaas::envelope {
 namespace {
@@ -19,17 +18,6 @@ namespace {
 using namespace synthesis;
 
 using cd = std::complex<double>;
-
-std::string fmt(double v, int precision = 4) {
-  std::ostringstream s;
-  s.precision(precision);
-  s << v;
-  return s.str();
-}
-
-std::string hz(cd p) {
-  return fmt(std::abs(p) / (2.0 * std::numbers::pi), 4) + " Hz";
-}
 
 void add(Verdict& v, std::string name, bool passed, double value, double limit,
          std::string detail) {
@@ -44,8 +32,8 @@ void add_kept_out(Verdict& v, const char* name, const std::string& symbol, const
   const double scale = G.norm() * M.norm();
   const double rel = scale > 0.0 ? direct / scale : 0.0;
   add(v, name, rel <= tolerance, rel, tolerance,
-      "||G " + symbol + "|| = " + fmt(direct, 3) + " (relative " + fmt(rel, 3) + ", tolerance " +
-          fmt(tolerance, 3) + ")");
+      "||G " + symbol + "|| = " + significant(direct, 3) + " (relative " + significant(rel, 3) +
+          ", tolerance " + significant(tolerance, 3) + ")");
 }
 
 // The envelope on one model: the checks every set must pass (gain shape, finite, gain norm,
@@ -88,8 +76,8 @@ void judge_model(Verdict& v, const ModelJudgement& m, const std::vector<cd>& tar
     v.rigid_max_relative_change = poles.rigid_max_relative_change;
   add(v, "rigid-body poles" + on, poles.rigid_max_relative_change <= m.rigid_pole_tolerance,
       poles.rigid_max_relative_change, m.rigid_pole_tolerance,
-      "max relative change " + fmt(poles.rigid_max_relative_change, 3) + " (tolerance " +
-          fmt(m.rigid_pole_tolerance, 3) + ")");
+      "max relative change " + significant(poles.rigid_max_relative_change, 3) + " (tolerance " +
+          significant(m.rigid_pole_tolerance, 3) + ")");
   if (poles.nonrigid == 0) {
     add(v, "closed-loop stability" + on, false, 0, -vo.stability_margin,
         "no pole outside the rigid-body radius: nothing to judge");
@@ -100,8 +88,9 @@ void judge_model(Verdict& v, const ModelJudgement& m, const std::vector<cd>& tar
     v.closed_loop_abscissa = poles.nonrigid_abscissa;
   add(v, "closed-loop stability" + on, poles.nonrigid_abscissa <= -vo.stability_margin,
       poles.nonrigid_abscissa, -vo.stability_margin,
-      "largest real part of the non-rigid closed-loop poles " + fmt(poles.nonrigid_abscissa) +
-          " (must be <= " + fmt(-vo.stability_margin) + ")");
+      "largest real part of the non-rigid closed-loop poles " +
+          significant(poles.nonrigid_abscissa) +
+          " (must be <= " + significant(-vo.stability_margin) + ")");
 
   // Structural modes followed through the homotopy G -> kappa G.
   const std::vector<cd> start = structural_poles(open, options);
@@ -124,22 +113,23 @@ void judge_model(Verdict& v, const ModelJudgement& m, const std::vector<cd>& tar
         t = &s;
     }
     if (!t) {
-      v.goals.push_back({"target damping " + hz(target), false, 0, options.target_damping,
+      v.goals.push_back({"target damping " + hz_of(target), false, 0, options.target_damping,
                          "target mode not found among the open-loop structural poles"});
       continue;
     }
     const double z = damping_of(t->closed);
-    v.goals.push_back({"target damping " + hz(target), z >= options.target_damping, z,
+    v.goals.push_back({"target damping " + hz_of(target), z >= options.target_damping, z,
                        options.target_damping,
-                       "zeta " + fmt(damping_of(t->open), 3) + " -> " + fmt(z, 4) + " (goal " +
-                           fmt(options.target_damping, 3) + ")"});
+                       "zeta " + significant(damping_of(t->open), 3) + " -> " + significant(z, 4) +
+                           " (goal " + significant(options.target_damping, 3) + ")"});
   }
   const SpillOver spill =
       spill_over(structural, {vo.spillover_retained, vo.damping_floor}, m.judge_targets);
   add(v, "spill-over" + on, spill.worst_margin >= 0.0, spill.judged ? spill.worst_margin : 0.0, 0.0,
-      "worst mode " + spill.worst + ", margin " + fmt(spill.judged ? spill.worst_margin : 0.0, 3) +
-          " (keeps " + fmt(100.0 * vo.spillover_retained, 3) + " % of its damping, floor " +
-          fmt(vo.damping_floor, 3) + ")");
+      "worst mode " + spill.worst + ", margin " +
+          significant(spill.judged ? spill.worst_margin : 0.0, 3) + " (keeps " +
+          significant(100.0 * vo.spillover_retained, 3) + " % of its damping, floor " +
+          significant(vo.damping_floor, 3) + ")");
   if (on.empty())
     v.structural = std::move(structural);
 
@@ -155,9 +145,10 @@ void judge_model(Verdict& v, const ModelJudgement& m, const std::vector<cd>& tar
       const ActivityMargin a = activity_share(*figures, vo.activity_sigmas);
       add(v, "surface activity" + on, a.worst_share <= vo.activity_authority_share, a.worst_share,
           vo.activity_authority_share,
-          fmt(vo.activity_sigmas, 2) + " sigma uses " + fmt(100.0 * a.worst_share, 3) +
-              " % of the " + (a.binding.empty() ? "surfaces'" : a.binding) + " authority (bound " +
-              fmt(100.0 * vo.activity_authority_share, 3) + " %)");
+          significant(vo.activity_sigmas, 2) + " sigma uses " +
+              significant(100.0 * a.worst_share, 3) + " % of the " +
+              (a.binding.empty() ? "surfaces'" : a.binding) + " authority (bound " +
+              significant(100.0 * vo.activity_authority_share, 3) + " %)");
       if (on.empty())
         v.activity = std::move(*figures);
     }
@@ -179,11 +170,12 @@ void judge_model(Verdict& v, const ModelJudgement& m, const std::vector<cd>& tar
       v.input_margins.push_back(margins.value());
     add(v, "gain margin " + name + on, margins->gain_margin_db >= vo.gain_margin_db,
         margins->gain_margin_db, vo.gain_margin_db,
-        "GM " + fmt(margins->gain_margin_db) + " dB (need >= " + fmt(vo.gain_margin_db) + " dB)");
+        "GM " + significant(margins->gain_margin_db) +
+            " dB (need >= " + significant(vo.gain_margin_db) + " dB)");
     add(v, "phase margin " + name + on, margins->phase_margin_deg >= vo.phase_margin_deg,
         margins->phase_margin_deg, vo.phase_margin_deg,
-        "PM " + fmt(margins->phase_margin_deg) + " deg (need >= " + fmt(vo.phase_margin_deg) +
-            " deg)");
+        "PM " + significant(margins->phase_margin_deg) +
+            " deg (need >= " + significant(vo.phase_margin_deg) + " deg)");
   }
 }
 
@@ -283,9 +275,9 @@ Verdict validate(const lti::StateSpace& sys, const GainSet& gains, const Synthes
   add(v, "finite entries", finite, 0, 0, finite ? "all finite" : "G has NaN or Inf entries");
   if (!shape_ok || !finite)
     return v;
-  v.gain_norm = gains.G.jacobiSvd().singularValues()(0);
+  v.gain_norm = gain_norm_of(gains.G);
   add(v, "gain norm", v.gain_norm <= vo.max_gain_norm, v.gain_norm, vo.max_gain_norm,
-      "||G||_2 = " + fmt(v.gain_norm) + " (bound " + fmt(vo.max_gain_norm) + ")");
+      "||G||_2 = " + significant(v.gain_norm) + " (bound " + significant(vo.max_gain_norm) + ")");
   if (!disturbances.empty()) {
     if (auto s = lti::validate(disturbances, sys, "disturbances"); !s.ok()) {
       add(v, "disturbances", false, 0, 0, s.error().message);
@@ -321,7 +313,7 @@ void envelope_on(Verdict& verdict, const NominalModel& other, const GainSet& gai
     verdict.valid = false;
   };
   if (other.sys.is_discrete()) {
-    reject(other.label + " is discrete (Ts = " + fmt(other.sys.Ts) +
+    reject(other.label + " is discrete (Ts = " + significant(other.sys.Ts) +
            " s); convert it with d2c first");
     return;
   }

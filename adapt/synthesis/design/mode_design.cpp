@@ -12,18 +12,12 @@
 #include "adapt/synthesis/blend/output_blend.hpp"
 #include "adapt/synthesis/design/crossing_search.hpp"
 #include "adapt/synthesis/model/pole_tracking.hpp"
+#include "adapt/synthesis/verdict/report_text.hpp"
 
 namespace midaas::synthesis {
 namespace {
 
 using cd = std::complex<double>;
-
-std::string hz(cd pole) {
-  std::ostringstream s;
-  s.precision(4);
-  s << std::abs(pole) / (2.0 * std::numbers::pi) << " Hz";
-  return s.str();
-}
 
 // Passes over which the K/L contraction rate is measured (max change per window).
 constexpr int kContractionWindow = 5;
@@ -104,7 +98,8 @@ class ModeProblem {
   Result<Blend> blend_for(const Eigen::VectorXd& K) const {
     const cd yb = (yB_ * K.cast<cd>()).value();
     if (!(std::abs(yb) > 0.0)) {
-      return make_error("mode " + hz(pole()), "input blend K does not excite the mode (y B K = 0)");
+      return make_error("mode " + hz_of(pole()),
+                        "input blend K does not excite the mode (y B K = 0)");
     }
     return blend_of(yb, K);
   }
@@ -129,7 +124,7 @@ class ModeProblem {
     const Eigen::RowVectorXd LC = alpha.real() * LCr_ - alpha.imag() * LCi_;
     const double nrm = LC.norm();
     if (!(nrm > 0.0))
-      return make_error("mode " + hz(pole()), "blended output is zero");
+      return make_error("mode " + hz_of(pole()), "blended output is zero");
     Blend b;
     b.L = (alpha.real() * Lr_ - alpha.imag() * Li_) / nrm;
     b.c = (LC / nrm) * W;
@@ -218,7 +213,7 @@ class ModeProblem {
         if (*stalled)
           (*stalled)->kl_iterations = it.kl_iterations;
       }
-      return make_error("mode " + hz(pole()), why);
+      return make_error("mode " + hz_of(pole()), why);
     };
     for (it.kl_iterations = 1; it.kl_iterations <= options_.kl_max_iterations; ++it.kl_iterations) {
       // Inexact passes: each LQR only as accurate as a fraction of the last K/L change (never
@@ -233,12 +228,12 @@ class ModeProblem {
       auto sol = lqr_.solve(
           it.blend.c, rho, have_lqr ? std::optional<Eigen::VectorXd>(it.K) : std::nullopt, descent);
       if (!sol.ok()) {
-        return make_error("mode " + hz(pole()), sol.error().message);
+        return make_error("mode " + hz_of(pole()), sol.error().message);
       }
       lqr_iterations += sol->iterations;
       ++lqr_solves;
       if (!sol->converged) {
-        return make_error("mode " + hz(pole()),
+        return make_error("mode " + hz_of(pole()),
                           "output-feedback LQR did not converge: " + sol->message);
       }
       auto next = blend_for(sol->K);
@@ -650,7 +645,7 @@ Result<ModeDesign> finish_design(ModeDesign out, const Iterate& best, const Mode
   for (cd p : track) {
     const auto [i, d] = nearest_pole(eb, p);
     if (d > 1e-3 * std::max(1.0, std::abs(p))) {
-      return make_error(where, "tracked pole " + hz(p) + " not found among the non-rigid poles");
+      return make_error(where, "tracked pole " + hz_of(p) + " not found among the non-rigid poles");
     }
     auto moved = track_rank_one_pole(eb.lambda, q, i, options.pole_tracking_steps);
     if (!moved.ok())
@@ -666,7 +661,7 @@ Result<PreparedMode> PreparedMode::create(const lti::StateSpace& sys,
                                           const std::vector<Eigen::Index>& inputs,
                                           const RigidBodySplit& split, std::complex<double> target,
                                           const SynthesisOptions& options) {
-  auto setup = set_up_mode(sys, inputs, split, target, options, "mode " + hz(target));
+  auto setup = set_up_mode(sys, inputs, split, target, options, "mode " + hz_of(target));
   if (!setup.ok())
     return setup.error();
   PreparedMode out;

@@ -15,6 +15,7 @@
 #include "adapt/synthesis/model/closed_loop.hpp"
 #include "adapt/synthesis/model/eigenbasis.hpp"
 #include "adapt/synthesis/model/rigid_body.hpp"
+#include "adapt/synthesis/verdict/report_text.hpp"
 #include "adapt/synthesis/verdict/verdict.hpp"
 #include "platform/core/blas_threads.hpp"
 
@@ -26,13 +27,6 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-std::string fmt(double v, int precision = 4) {
-  std::ostringstream s;
-  s.precision(precision);
-  s << v;
-  return s.str();
 }
 
 // One pass's gains: G = sum K_i L_i over the designed targets, the targets left out, and every
@@ -223,8 +217,9 @@ std::optional<JudgedDesign> best_safe_design(const TargetSearch& search, JudgedD
   const auto gains_enough = [&](const JudgedDesign& d) {
     if (gain_of(d) > options.min_damping_gain)
       return true;
-    why += (why.empty() ? "" : "; ") + std::string("the safe design gains ") + fmt(gain_of(d), 2) +
-           " of damping, less than " + fmt(options.min_damping_gain, 2);
+    why += (why.empty() ? "" : "; ") + std::string("the safe design gains ") +
+           significant(gain_of(d), 2) + " of damping, less than " +
+           significant(options.min_damping_gain, 2);
     return false;
   };
   // Every safe design lies at a larger rho than an unsafe one, so gains less: once an unsafe
@@ -233,8 +228,8 @@ std::optional<JudgedDesign> best_safe_design(const TargetSearch& search, JudgedD
   const auto gains_too_little_unsafe = [&](const JudgedDesign& d) {
     if (!d.design.kl_converged || gain_of(d) > options.min_damping_gain)
       return false;
-    why += "; a design that is not yet safe gains only " + fmt(gain_of(d), 2) +
-           " of damping, less than " + fmt(options.min_damping_gain, 2);
+    why += "; a design that is not yet safe gains only " + significant(gain_of(d), 2) +
+           " of damping, less than " + significant(options.min_damping_gain, 2);
     return true;
   };
   if (goal.judgement.safe) {
@@ -364,8 +359,9 @@ Result<Sweep> design_sweep(const SweepProblem& problem, const std::vector<double
         out.spared_below_rule.push_back(i);
       out.left_out.push_back({targets[i], std::move(reason)});
       left_out[i] = true;
-      times.push_back({"design mode " + fmt(targets[i].frequency_hz, 3) + " Hz (left out)" + label,
-                       seconds_since(t0)});
+      times.push_back(
+          {"design mode " + significant(targets[i].frequency_hz, 3) + " Hz (left out)" + label,
+           seconds_since(t0)});
     };
     SynthesisOptions mode_options = options;
     mode_options.damping_margin = margins[i];
@@ -439,8 +435,8 @@ Result<Sweep> design_sweep(const SweepProblem& problem, const std::vector<double
     }
     out.G += mg.K * mg.L;
     out.modes.push_back(std::move(mg));
-    times.push_back(
-        {"design mode " + fmt(targets[i].frequency_hz, 3) + " Hz" + label, seconds_since(t0)});
+    times.push_back({"design mode " + significant(targets[i].frequency_hz, 3) + " Hz" + label,
+                     seconds_since(t0)});
   }
   return out;
 }
@@ -571,9 +567,9 @@ Result<std::vector<TargetMode>> targets_of(const lti::StateSpace& sys, const Mod
     }
     if (out.empty()) {
       return make_error("target selection", "no lightly damped structural mode (zeta < " +
-                                                fmt(t.damping_threshold) + ") in the band " +
-                                                fmt(t.band_min_hz) + "-" + fmt(t.band_max_hz) +
-                                                " Hz");
+                                                significant(t.damping_threshold) +
+                                                ") in the band " + significant(t.band_min_hz) +
+                                                "-" + significant(t.band_max_hz) + " Hz");
     }
   } else {
     // An explicit frequency names a mode: the nearest structural one, however damped (an
@@ -586,15 +582,17 @@ Result<std::vector<TargetMode>> targets_of(const lti::StateSpace& sys, const Mod
       }
       if (!best || std::abs(best->f - want) > t.explicit_match_tolerance * want) {
         return make_error("target selection",
-                          "no structural mode within " + fmt(100.0 * t.explicit_match_tolerance) +
-                              " % of " + fmt(want) + " Hz" +
-                              (best ? " (nearest " + fmt(best->f) + " Hz)" : ""));
+                          "no structural mode within " +
+                              significant(100.0 * t.explicit_match_tolerance) + " % of " +
+                              significant(want) + " Hz" +
+                              (best ? " (nearest " + significant(best->f) + " Hz)" : ""));
       }
       for (const TargetMode& m : out) {
         if (m.pole == best->pole) {
           return make_error("target selection",
-                            "requested frequencies " + fmt(m.requested_hz) + " and " + fmt(want) +
-                                " Hz pick the same mode at " + fmt(best->f) + " Hz");
+                            "requested frequencies " + significant(m.requested_hz) + " and " +
+                                significant(want) + " Hz pick the same mode at " +
+                                significant(best->f) + " Hz");
         }
       }
       out.push_back({best->pole, best->f, best->zeta, want, best->peak});
@@ -667,8 +665,8 @@ Result<Prepared> prepare(const lti::StateSpace& sys, const SynthesisOptions& opt
                       "need 0 < rho_min <= rho_max, rho_ratio_tolerance > 1, safe_rho_ratio > 1");
   }
   if (sys.is_discrete()) {
-    return make_error("synthesis model",
-                      "model is discrete (Ts = " + fmt(sys.Ts) + " s); convert with d2c first");
+    return make_error("synthesis model", "model is discrete (Ts = " + significant(sys.Ts) +
+                                             " s); convert with d2c first");
   }
   if (!disturbances.empty()) {
     if (auto s = lti::validate(disturbances, sys, "synthesis disturbances"); !s.ok())

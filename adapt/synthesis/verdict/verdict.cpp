@@ -24,6 +24,10 @@ void add_check(Verdict& verdict, Check check) {
   verdict.checks.push_back(std::move(check));
 }
 
+double gain_norm_of(const Eigen::MatrixXd& G) {
+  return G.size() == 0 ? 0.0 : G.jacobiSvd().singularValues()(0);
+}
+
 double damping_of(std::complex<double> pole) {
   const double mag = std::abs(pole);
   return mag > 0.0 ? -pole.real() / mag : 1.0;

@@ -4,6 +4,8 @@
 // (valid) only when every check passes; a goal it misses does not make it unsafe (ALGORITHM.md
 // section 8: target damping is a goal, not a safety check).
 
+#include <Eigen/Dense>
+
 #include <complex>
 #include <string>
 #include <vector>
@@ -55,6 +57,9 @@ struct Verdict {
 
 // Adds a check to a verdict (valid only while every check passes).
 void add_check(Verdict& verdict, Check check);
+
+// ||G||_2: what the verdict's `gain norm` check and the search's judge bound.
+double gain_norm_of(const Eigen::MatrixXd& G);
 
 // The spill-over rule's least closed-loop damping for a structural mode that is not a target
 // (ALGORITHM.md section 10; judged by adapt/envelope/spill_over.hpp): `retained` of its open-loop
