@@ -7,9 +7,11 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <optional>
 #include <random>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "adapt/envelope/validation.hpp"
 #include "adapt/synthesis/design/crossing_search.hpp"
@@ -197,6 +199,50 @@ TEST(Synthesis, ExactDcZeroesTheBlendedDcGain) {
   };
   EXPECT_LT(relative_dc(AlphaRule::exact_dc), 1e-12);
   EXPECT_GT(relative_dc(AlphaRule::zero_at_origin), 1e-5);
+}
+
+// Where the fit misses the goal the automatic rule designs both blend families; the one it does
+// not choose, handed back for the search to try next, is bit for bit that family's own design,
+// also from a fresh set-up (the modal filter's blends are built once per set-up and reused).
+TEST(Synthesis, TheBlendFamilyNotChosenIsThatFamilysOwnDesign) {
+  const lti::StateSpace sys = test::make_aeroelastic_model({});
+  SynthesisOptions o;
+  o.targets.frequencies_hz = {5.6};
+  o.max_mode_gain = 3.0;  // the goal out of reach of both families
+  const std::vector<Eigen::Index> inputs = synthesis_inputs(sys, o).value();
+  const CanonicalModel c =
+      canonical_basis(sys, inputs, o.rigid_max_rad_s, o.rank_tolerance, o.state_basis).value();
+  const cd target = select_targets(sys, o).value().at(0).pole;
+  const PreparedMode prepared = PreparedMode::create(c.sys, inputs, c.split, target, o).value();
+  std::optional<ModeDesign> other;
+  auto chosen = design_mode(prepared, c.sys, c.split, {}, o, &other);
+  ASSERT_TRUE(chosen.ok()) << chosen.error().message;
+  ASSERT_TRUE(other.has_value());
+  EXPECT_NE(other->blend, chosen->blend);
+  // Each family's design, chosen or handed back, again on the prepared set-up and on a fresh one.
+  for (const ModeDesign* d : {&chosen.value(), &other.value()}) {
+    SynthesisOptions family = o;
+    family.blend_rule = d->blend;
+    for (auto own : {design_mode(prepared, c.sys, c.split, {}, family),
+                     design_mode(c.sys, inputs, c.split, target, {}, family)}) {
+      ASSERT_TRUE(own.ok()) << own.error().message;
+      EXPECT_EQ(own->rho, d->rho);
+      EXPECT_EQ((own->K - d->K).norm(), 0.0);
+      EXPECT_EQ((own->L - d->L).norm(), 0.0);
+      EXPECT_EQ(own->pole_closed, d->pole_closed);
+    }
+  }
+  // A set-up whose modal blends were built for another blend_ridge designs as a fresh one.
+  SynthesisOptions ridge = o;
+  ridge.blend_rule = BlendRule::modal_filter;
+  ridge.blend_ridge = 10.0 * o.blend_ridge;
+  auto reused = design_mode(prepared, c.sys, c.split, {}, ridge);
+  auto fresh = design_mode(c.sys, inputs, c.split, target, {}, ridge);
+  ASSERT_TRUE(reused.ok() && fresh.ok());
+  EXPECT_EQ((reused->K - fresh->K).norm(), 0.0);
+  EXPECT_EQ((reused->L - fresh->L).norm(), 0.0);
+  const ModeDesign& modal = chosen->blend == BlendRule::modal_filter ? *chosen : *other;
+  EXPECT_NE((reused->L - modal.L).norm(), 0.0);  // the ridge did change the blend
 }
 
 TEST(Synthesis, ModalFilterBlendIsValid) {
