@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numbers>
-#include <sstream>
+
+#include "adapt/synthesis/verdict/report_text.hpp"
 
 namespace midaas::envelope {
 
@@ -25,11 +25,8 @@ SpillOver spill_over(const std::vector<synthesis::TrackedMode>& modes, const Spi
     const double margin = z - need + synthesis::kDampingRoundoff;
     if (!(margin >= out.worst_margin)) {  // a NaN pole is the worst there is
       out.worst_margin = std::isnan(margin) ? -std::numeric_limits<double>::infinity() : margin;
-      std::ostringstream s;
-      s.precision(4);
-      s << std::abs(t.open) / (2.0 * std::numbers::pi) << " Hz: zeta " << z0 << " -> " << z
-        << " (needs " << need << ")";
-      out.worst = s.str();
+      out.worst = synthesis::hz_of(t.open) + ": zeta " + synthesis::significant(z0) + " -> " +
+                  synthesis::significant(z) + " (needs " + synthesis::significant(need) + ")";
     }
   }
   return out;
