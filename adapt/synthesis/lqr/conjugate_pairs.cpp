@@ -58,8 +58,17 @@ struct Rotation {
   double c, s;
 };
 
-// out <- D_x R D_y block by block (each 1 x 1, 2 x 1, 1 x 2 or 2 x 2): first the rows' rotation,
-// then the columns' (the arithmetic of two passes, in one).
+// (a, b) <- (c a - s b, s a + c b): a pair's rotation of two entries.
+inline void rotate(double c, double s, double& a, double& b) {
+  const double a1 = c * a - s * b, b1 = s * a + c * b;
+  a = a1;
+  b = b1;
+}
+
+// out <- D_x R D_y block by block, one loop per column block shape (1 or 2 columns), each block
+// 1 x 1, 2 x 1, 1 x 2 or 2 x 2 (entries p q / r t): first the rows' rotation by D_x, then the
+// columns' by D_y, the rotation by (c, -s) of each row's two entries (the arithmetic of two
+// passes, in one).
 template <bool kRows, bool kCols>
 void scale_blocks(const std::vector<Eigen::Index>& first, const std::vector<char>& pair,
                   const std::vector<Rotation>& x, const Eigen::MatrixXd& R,
@@ -82,11 +91,8 @@ void scale_blocks(const std::vector<Eigen::Index>& first, const std::vector<char
           continue;
         }
         double r = r0[a + 1];
-        if constexpr (kRows) {
-          const double c = x[kr].c, s = x[kr].s, p1 = c * p - s * r, r1 = s * p + c * r;
-          p = p1;
-          r = r1;
-        }
+        if constexpr (kRows)
+          rotate(x[kr].c, x[kr].s, p, r);
         if constexpr (kCols) {
           p *= y[kc].c;
           r *= y[kc].c;
@@ -106,33 +112,20 @@ void scale_blocks(const std::vector<Eigen::Index>& first, const std::vector<char
           p *= x[kr].c;
           q *= x[kr].c;
         }
-        if constexpr (kCols) {
-          const double c = y[kc].c, s = y[kc].s, p1 = c * p + s * q, q1 = c * q - s * p;
-          p = p1;
-          q = q1;
-        }
+        if constexpr (kCols)
+          rotate(y[kc].c, -y[kc].s, p, q);
         o0[a] = p;
         o1[a] = q;
         continue;
       }
       double r = r0[a + 1], t = r1c[a + 1];
       if constexpr (kRows) {
-        const double c = x[kr].c, s = x[kr].s;
-        const double p1 = c * p - s * r, r1 = s * p + c * r;
-        const double q1 = c * q - s * t, t1 = s * q + c * t;
-        p = p1;
-        r = r1;
-        q = q1;
-        t = t1;
+        rotate(x[kr].c, x[kr].s, p, r);
+        rotate(x[kr].c, x[kr].s, q, t);
       }
       if constexpr (kCols) {
-        const double c = y[kc].c, s = y[kc].s;
-        const double p1 = c * p + s * q, q1 = c * q - s * p;
-        const double r1 = c * r + s * t, t1 = c * t - s * r;
-        p = p1;
-        q = q1;
-        r = r1;
-        t = t1;
+        rotate(y[kc].c, -y[kc].s, p, q);
+        rotate(y[kc].c, -y[kc].s, r, t);
       }
       o0[a] = p;
       o0[a + 1] = r;
