@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <mutex>
+#include <optional>
 #include <utility>
 
 #include "adapt/envelope/rank_one_activity.hpp"
@@ -205,13 +206,17 @@ void CandidateEnvelope::judge_model(CandidateJudgement& j, const State& state, c
            significant(100.0 * a.worst_share) + " % of authority)");
     }
   };
-  std::optional<ActivityFigures> figures;
-  if (m.activity)
-    figures = activity ? activity() : m.activity->evaluate(G);
+  auto figures_of_set = [&] { return activity ? activity() : m.activity->evaluate(G); };
+  std::optional<ActivityFigures> deferred;  // the design model's, not evaluable: judged last
   if (tracked) {
     judge_spill_over(*tracked);
-    if (figures && figures->ok())
-      judge_activity(*std::exchange(figures, std::nullopt));
+    if (m.activity) {
+      ActivityFigures figures = figures_of_set();
+      if (figures)
+        judge_activity(figures);
+      else
+        deferred = std::move(figures);
+    }
     if (refused)
       return;
   }
@@ -244,8 +249,10 @@ void CandidateEnvelope::judge_model(CandidateJudgement& j, const State& state, c
         fail("phase margin " + name + " (" + significant(margins->phase_margin_deg) + " deg)");
     }
   }
-  if (figures)
-    judge_activity(*figures);
+  if (deferred)
+    judge_activity(*deferred);
+  else if (!tracked && m.activity)
+    judge_activity(figures_of_set());
 }
 
 CandidateJudgement CandidateEnvelope::judge_all(const State& state,
